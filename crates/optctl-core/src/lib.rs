@@ -1,0 +1,1 @@
+//! optctl-core

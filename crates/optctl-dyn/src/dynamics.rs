@@ -1,0 +1,75 @@
+//! The model-level interface every controller and the simulator stand on: the rigid-body
+//! terms of eq (1), `M(q) qdd + C(q, qd) qd + G(q) = tau`, and their linear
+//! parameterization `Y theta` (eq 47 and the standard / Slotine-Li forms).
+//!
+//! Conventions for every method: slices have length `dof()` (the caller checks lengths at
+//! the boundary; a wrong length is a programming error and may panic), matrices are
+//! `dof() x dof()` (or `dof() x num_params()` for regressors) and are overwritten, and no
+//! method allocates: implementors keep their own preallocated workspace, hence `&mut self`.
+
+use nalgebra::DMatrix;
+
+/// Rigid-body terms of eq (1) of Johansson (1990): `M(q) qdd + C(q, qd) qd + G(q) = tau`.
+///
+/// `C` is the Christoffel-consistent Coriolis matrix: `Mdot - 2C` is skew-symmetric and
+/// `Mdot = C + C'` (except for models that document a different, paper-given `C`).
+pub trait Dynamics {
+    /// Number of joints n.
+    fn dof(&self) -> usize;
+    /// Joint names in the model's joint order.
+    fn joint_names(&self) -> &[String];
+    /// Joint-space inertia matrix `M(q)` of eq (1).
+    fn mass_matrix(&mut self, q: &[f64], m: &mut DMatrix<f64>);
+    /// Coriolis/centripetal matrix `C(q, qd)` of eq (1).
+    fn coriolis_matrix(&mut self, q: &[f64], qd: &[f64], c: &mut DMatrix<f64>);
+    /// Gravity torques `G(q)` of eq (1).
+    fn gravity(&mut self, q: &[f64], g: &mut [f64]);
+    /// Time derivative of the inertia matrix along `qd`: `Mdot = sum_k dM/dq_k qd_k`.
+    fn mass_matrix_derivative(&mut self, q: &[f64], qd: &[f64], mdot: &mut DMatrix<f64>);
+    /// Bias torques `C(q, qd) qd + G(q)`.
+    fn bias(&mut self, q: &[f64], qd: &[f64], out: &mut [f64]);
+    /// Inverse dynamics `tau = M qdd + C qd + G`.
+    fn inverse_dynamics(&mut self, q: &[f64], qd: &[f64], qdd: &[f64], tau: &mut [f64]);
+    /// Forward dynamics `qdd = M^-1 (tau - C qd - G)`. Returns false (and leaves `qdd`
+    /// unspecified) when `M(q)` is numerically not positive definite.
+    fn forward_dynamics(&mut self, q: &[f64], qd: &[f64], tau: &[f64], qdd: &mut [f64]) -> bool;
+}
+
+/// Dynamics that are linear in a vector of physical parameters `theta`.
+///
+/// For URDF models `theta` stacks, per moving body in joint order,
+/// `[m, m*cx, m*cy, m*cz, Ixx, Ixy, Iyy, Ixz, Iyz, Izz]` about the body's joint frame
+/// origin and in that frame; names are `<body link>.<m|mcx|mcy|mcz|Ixx|Ixy|Iyy|Ixz|Iyz|Izz>`.
+/// Analytic models document their own parameter set.
+pub trait LinearInParameters: Dynamics {
+    /// Number of parameters p.
+    fn num_params(&self) -> usize;
+    /// Parameter names, length p.
+    fn param_names(&self) -> &[String];
+    /// Body (link) names owning the parameters, in the model's body order.
+    fn body_names(&self) -> &[String];
+    /// The model's own parameter values theta, length p.
+    fn params(&self) -> &[f64];
+    /// Standard regressor: `M qdd + C qd + G = Y theta`.
+    fn regressor_standard(&mut self, q: &[f64], qd: &[f64], qdd: &[f64], y: &mut DMatrix<f64>);
+    /// Slotine-Li regressor: `M a + C(q, qd) v + G = Y theta`.
+    fn regressor_slotine_li(
+        &mut self,
+        q: &[f64],
+        qd: &[f64],
+        v: &[f64],
+        a: &[f64],
+        y: &mut DMatrix<f64>,
+    );
+    /// The paper's regressor, eq (47): `M a - 1/2 Mdot z + t11 (C qd + G) = Y theta`, with
+    /// `a = t11 qdd_r - T12 qd~` and `z = B' T0 x~`.
+    fn regressor_paper(
+        &mut self,
+        q: &[f64],
+        qd: &[f64],
+        a: &[f64],
+        z: &[f64],
+        t11: f64,
+        y: &mut DMatrix<f64>,
+    );
+}

@@ -1,0 +1,7 @@
+//! optctl-dyn: multibody models for the optimal and adaptive motion control of
+//! Johansson (IEEE TAC 1990): the rigid-body terms of eq (1) from any fixed-base URDF,
+//! and the paper's analytic two-link arm (eqs 53-58).
+
+pub mod dynamics;
+
+pub use dynamics::{Dynamics, LinearInParameters};
