@@ -3,5 +3,7 @@
 //! and the paper's analytic two-link arm (eqs 53-58).
 
 pub mod dynamics;
+pub mod scalar;
 
 pub use dynamics::{Dynamics, LinearInParameters};
+pub use scalar::Scalar;
