@@ -4,6 +4,8 @@
 
 pub mod dynamics;
 pub mod scalar;
+pub mod two_link;
 
 pub use dynamics::{Dynamics, LinearInParameters};
 pub use scalar::Scalar;
+pub use two_link::{CoriolisVariant, TwoLinkArm, TwoLinkParams};
