@@ -1,0 +1,191 @@
+//! Why a model could not be built. Every message names the source (file path, or the label
+//! given for an in-memory string), the element (link or joint name) and the reason.
+
+use thiserror::Error;
+
+/// A URDF that cannot become a rigid-body model, or parameters that do not describe one.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum ModelError {
+    /// The file could not be read.
+    #[error("{file}: cannot read the file: {reason}")]
+    Io {
+        /// Source file.
+        file: String,
+        /// Operating-system message.
+        reason: String,
+    },
+    /// Not well-formed XML, or not a `<robot>` document.
+    #[error("{file}: not a URDF robot: {reason}")]
+    NotUrdf {
+        /// Source file.
+        file: String,
+        /// What is wrong.
+        reason: String,
+    },
+    /// A numeric attribute that does not parse as a number (e.g. `1.0abc`) or has the wrong
+    /// number of components.
+    #[error("{file}: {element}: attribute {attribute}=\"{value}\" is not {expected}")]
+    BadNumber {
+        /// Source file.
+        file: String,
+        /// The owning link or joint and the XML element, e.g. `link 'arm' <inertia>`.
+        element: String,
+        /// Attribute name.
+        attribute: String,
+        /// The raw attribute text.
+        value: String,
+        /// What was expected, e.g. `3 numbers`.
+        expected: String,
+    },
+    /// A number that parses but is NaN or infinite where a finite value is required.
+    #[error("{file}: {element}: attribute {attribute}=\"{value}\" is not finite")]
+    NonFinite {
+        /// Source file.
+        file: String,
+        /// The owning link or joint and the XML element.
+        element: String,
+        /// Attribute name.
+        attribute: String,
+        /// The raw attribute text.
+        value: String,
+    },
+    /// Two links or two joints share a name.
+    #[error("{file}: duplicate {kind} name '{name}'")]
+    DuplicateName {
+        /// Source file.
+        file: String,
+        /// `link` or `joint`.
+        kind: &'static str,
+        /// The repeated name.
+        name: String,
+    },
+    /// A joint's `<parent>` or `<child>` names a link that does not exist.
+    #[error("{file}: joint '{joint}': {role} link '{link}' does not exist")]
+    MissingLink {
+        /// Source file.
+        file: String,
+        /// Joint name.
+        joint: String,
+        /// `parent` or `child`.
+        role: &'static str,
+        /// The missing link name.
+        link: String,
+    },
+    /// A link is the child of more than one joint (the links do not form a tree).
+    #[error("{file}: link '{link}' is the child of several joints ('{first}' and '{second}')")]
+    SeveralParents {
+        /// Source file.
+        file: String,
+        /// Link name.
+        link: String,
+        /// First joint naming it as child.
+        first: String,
+        /// Second joint naming it as child.
+        second: String,
+    },
+    /// The joints form a cycle.
+    #[error("{file}: the joints form a cycle through link '{link}' (joint '{joint}')")]
+    Cycle {
+        /// Source file.
+        file: String,
+        /// A link on the cycle.
+        link: String,
+        /// A joint on the cycle.
+        joint: String,
+    },
+    /// No link is without a parent joint.
+    #[error("{file}: no root link: every link is the child of a joint")]
+    NoRoot {
+        /// Source file.
+        file: String,
+    },
+    /// More than one link is without a parent joint.
+    #[error("{file}: several root links ({roots}): the links must form one tree")]
+    SeveralRoots {
+        /// Source file.
+        file: String,
+        /// The root link names, comma separated.
+        roots: String,
+    },
+    /// A floating, planar or spherical joint (or an unknown type).
+    #[error(
+        "{file}: joint '{joint}': joint type '{kind}' is not supported (supported: revolute, continuous, prismatic, fixed)"
+    )]
+    UnsupportedJoint {
+        /// Source file.
+        file: String,
+        /// Joint name.
+        joint: String,
+        /// The URDF type.
+        kind: String,
+    },
+    /// A joint with a `<mimic>` element.
+    #[error(
+        "{file}: joint '{joint}': <mimic> joints are not supported (it mimics '{mimicked}'); make it fixed or independent"
+    )]
+    Mimic {
+        /// Source file.
+        file: String,
+        /// Joint name.
+        joint: String,
+        /// The mimicked joint.
+        mimicked: String,
+    },
+    /// A moving joint with a zero `<axis>`.
+    #[error("{file}: joint '{joint}': the <axis> is zero")]
+    ZeroAxis {
+        /// Source file.
+        file: String,
+        /// Joint name.
+        joint: String,
+    },
+    /// Physically impossible inertial data on one link: negative mass, an inertia tensor
+    /// that is not positive definite or violates the triangle inequality.
+    #[error("{file}: link '{link}': {reason}")]
+    BadInertia {
+        /// Source file.
+        file: String,
+        /// Link name.
+        link: String,
+        /// What is wrong.
+        reason: String,
+    },
+    /// Inertial data that make `M(q)` singular: a moving joint that moves no mass.
+    #[error(
+        "{file}: joint '{joint}' moves no mass (body '{link}'{detail}): M(q) would be singular"
+    )]
+    SingularMass {
+        /// Source file.
+        file: String,
+        /// Joint name.
+        joint: String,
+        /// The body (child link) name.
+        link: String,
+        /// Extra information, e.g. a missing `<inertial>`.
+        detail: String,
+    },
+    /// The tree has no revolute, continuous or prismatic joint.
+    #[error("{file}: the robot has no moving (revolute, continuous or prismatic) joint")]
+    NoMovingJoint {
+        /// Source file.
+        file: String,
+    },
+    /// A parameter vector of the wrong length.
+    #[error("parameter vector has {got} values, the model needs {expected} (10 per body)")]
+    ParamLength {
+        /// Expected length.
+        expected: usize,
+        /// Given length.
+        got: usize,
+    },
+    /// Parameters of one body that do not describe a physical rigid body.
+    #[error("parameters of body '{body}' (theta[{offset}..{end}]): {reason}", end = offset + 10)]
+    BadParams {
+        /// Body (link) name.
+        body: String,
+        /// Offset of the body's ten parameters.
+        offset: usize,
+        /// What is wrong.
+        reason: String,
+    },
+}

@@ -1,0 +1,399 @@
+//! The immutable multibody model: a kinematic tree of moving bodies, each attached to its
+//! parent by one revolute or prismatic joint, with the bodies' spatial inertias.
+//!
+//! Bodies and joints share one index `i` (joint `i` moves body `i`), in depth-first order
+//! from the root with children in URDF document order, so `parent(i) < i` and the subtree
+//! of `i` is the index range `i..subtree_end(i)`. The fixed base is not a body; links
+//! attached by fixed joints are merged into the moving body (or the base) they hang from.
+//!
+//! A `Model<T>` is built once (from a URDF, see [`crate::urdf`]) as `Model<f64>` and can be
+//! cast to any [`Scalar`] (`Model::cast`), e.g. dual numbers or a symbolic type, whose
+//! inertial parameters can then be replaced by [`Model::set_params`].
+
+use crate::error::ModelError;
+use crate::joint::{Joint, JointKind};
+use crate::scalar::Scalar;
+use crate::spatial::{Inertia, skew};
+use nalgebra::{Matrix3, SymmetricEigen, Vector3};
+
+/// Names of the ten inertial parameters of one body, in order.
+pub const PARAM_SUFFIXES: [&str; 10] = [
+    "m", "mcx", "mcy", "mcz", "Ixx", "Ixy", "Iyy", "Ixz", "Iyz", "Izz",
+];
+
+/// Joint limits from the URDF `<limit>` element (continuous joints: infinite position
+/// limits).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct JointLimits {
+    /// Maximum effort (N m or N).
+    pub effort: f64,
+    /// Lower position limit (rad or m).
+    pub lower: f64,
+    /// Upper position limit (rad or m).
+    pub upper: f64,
+    /// Maximum velocity (rad/s or m/s).
+    pub velocity: f64,
+}
+
+/// Joint friction from the URDF `<dynamics>` element. Not part of the rigid-body terms
+/// `M, C, G`; exposed for an optional friction model.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct JointFriction {
+    /// Viscous damping coefficient (N m s / rad or N s / m).
+    pub damping: f64,
+    /// Static (Coulomb) friction (N m or N).
+    pub friction: f64,
+}
+
+/// A fixed-base kinematic tree with `n` one-degree-of-freedom joints.
+#[derive(Clone, Debug)]
+pub struct Model<T: Scalar = f64> {
+    pub(crate) name: String,
+    pub(crate) source: String,
+    pub(crate) base_name: String,
+    pub(crate) joint_names: Vec<String>,
+    pub(crate) body_names: Vec<String>,
+    pub(crate) merged_links: Vec<Vec<String>>,
+    pub(crate) param_names: Vec<String>,
+    pub(crate) parents: Vec<Option<usize>>,
+    pub(crate) subtree_end: Vec<usize>,
+    pub(crate) is_leaf: Vec<bool>,
+    pub(crate) joints: Vec<Joint<T>>,
+    pub(crate) inertias: Vec<Inertia<T>>,
+    pub(crate) gravity: Vector3<T>,
+    pub(crate) limits: Vec<JointLimits>,
+    pub(crate) friction: Vec<JointFriction>,
+}
+
+/// One moving body as the URDF loader hands it to [`Model::from_bodies`].
+#[derive(Clone, Debug)]
+pub(crate) struct BodySpec {
+    pub joint_name: String,
+    pub body_name: String,
+    pub merged_links: Vec<String>,
+    pub parent: Option<usize>,
+    pub joint: Joint<f64>,
+    pub inertia: Inertia<f64>,
+    pub limits: JointLimits,
+    pub friction: JointFriction,
+}
+
+impl<T: Scalar> Model<T> {
+    /// Number of joints (= moving bodies) n.
+    #[inline]
+    pub fn dof(&self) -> usize {
+        self.joints.len()
+    }
+    /// The URDF `<robot name>`.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+    /// Where the model came from (file path or string label).
+    pub fn source(&self) -> &str {
+        &self.source
+    }
+    /// The root link (the fixed base, with every link fixed to it).
+    pub fn base_name(&self) -> &str {
+        &self.base_name
+    }
+    /// Joint names in model order.
+    pub fn joint_names(&self) -> &[String] {
+        &self.joint_names
+    }
+    /// Body names: the child link of each joint, in model order.
+    pub fn body_names(&self) -> &[String] {
+        &self.body_names
+    }
+    /// The URDF links lumped into body `i` (its child link first, then links attached to it
+    /// by fixed joints).
+    pub fn merged_links(&self, i: usize) -> &[String] {
+        &self.merged_links[i]
+    }
+    /// Index of a joint by name.
+    pub fn joint_index(&self, name: &str) -> Option<usize> {
+        self.joint_names.iter().position(|n| n == name)
+    }
+    /// Parent body of body `i` (`None`: the fixed base).
+    #[inline]
+    pub fn parent(&self, i: usize) -> Option<usize> {
+        self.parents[i]
+    }
+    /// Parent of every body (`None`: the fixed base).
+    pub fn parents(&self) -> &[Option<usize>] {
+        &self.parents
+    }
+    /// The subtree of body `i` is the index range `i..subtree_end(i)`.
+    #[inline]
+    pub fn subtree_end(&self, i: usize) -> usize {
+        self.subtree_end[i]
+    }
+    /// Joint `i` (kind, axis, placement).
+    pub fn joint(&self, i: usize) -> &Joint<T> {
+        &self.joints[i]
+    }
+    /// Whether joint `i` is prismatic (else revolute).
+    pub fn is_prismatic(&self, i: usize) -> bool {
+        self.joints[i].kind == JointKind::Prismatic
+    }
+    /// Spatial inertia of body `i` about its joint frame origin, in that frame.
+    pub fn inertia(&self, i: usize) -> &Inertia<T> {
+        &self.inertias[i]
+    }
+    /// Gravity acceleration in the root frame (default `[0, 0, -9.81]`).
+    pub fn gravity(&self) -> Vector3<T> {
+        self.gravity
+    }
+    /// Sets the gravity acceleration (root frame).
+    pub fn set_gravity(&mut self, g: Vector3<T>) {
+        self.gravity = g;
+    }
+    /// Joint limits of joint `i`.
+    pub fn limits(&self, i: usize) -> &JointLimits {
+        &self.limits[i]
+    }
+    /// Joint limits of all joints.
+    pub fn all_limits(&self) -> &[JointLimits] {
+        &self.limits
+    }
+    /// `<dynamics>` damping and friction of joint `i`.
+    pub fn friction(&self, i: usize) -> &JointFriction {
+        &self.friction[i]
+    }
+    /// Number of inertial parameters, `10 n`.
+    pub fn num_params(&self) -> usize {
+        10 * self.dof()
+    }
+    /// Parameter names `<body>.<m|mcx|mcy|mcz|Ixx|Ixy|Iyy|Ixz|Iyz|Izz>`.
+    pub fn param_names(&self) -> &[String] {
+        &self.param_names
+    }
+    /// Inertial parameters theta: per body in model order
+    /// `[m, m cx, m cy, m cz, Ixx, Ixy, Iyy, Ixz, Iyz, Izz]`, inertia about the body's
+    /// joint frame origin, in that frame.
+    pub fn params(&self) -> Vec<T> {
+        let mut out = Vec::with_capacity(self.num_params());
+        for inertia in &self.inertias {
+            out.extend_from_slice(&inertia.to_params());
+        }
+        out
+    }
+    /// Replaces all inertial parameters (layout of [`Model::params`]) without physical
+    /// checks (any scalar type, e.g. symbolic parameters). Use [`Model::with_params`] for a
+    /// checked `f64` model.
+    pub fn set_params(&mut self, theta: &[T]) -> Result<(), ModelError> {
+        if theta.len() != self.num_params() {
+            return Err(ModelError::ParamLength {
+                expected: self.num_params(),
+                got: theta.len(),
+            });
+        }
+        for (inertia, p) in self.inertias.iter_mut().zip(theta.chunks_exact(10)) {
+            let mut a = [T::zero(); 10];
+            a.copy_from_slice(p);
+            *inertia = Inertia::from_params(&a);
+        }
+        Ok(())
+    }
+}
+
+impl Model<f64> {
+    /// Assembles a model from bodies in depth-first order (parents before children,
+    /// subtrees contiguous). The caller has validated the data.
+    pub(crate) fn from_bodies(
+        name: String,
+        source: String,
+        base_name: String,
+        bodies: Vec<BodySpec>,
+    ) -> Model<f64> {
+        let n = bodies.len();
+        let parents: Vec<Option<usize>> = bodies.iter().map(|b| b.parent).collect();
+        let mut subtree_end: Vec<usize> = (1..=n).collect();
+        let mut is_leaf = vec![true; n];
+        for i in (0..n).rev() {
+            if let Some(p) = parents[i] {
+                subtree_end[p] = subtree_end[p].max(subtree_end[i]);
+                is_leaf[p] = false;
+            }
+        }
+        let mut param_names = Vec::with_capacity(10 * n);
+        for b in &bodies {
+            for s in PARAM_SUFFIXES {
+                param_names.push(format!("{}.{}", b.body_name, s));
+            }
+        }
+        Model {
+            name,
+            source,
+            base_name,
+            joint_names: bodies.iter().map(|b| b.joint_name.clone()).collect(),
+            body_names: bodies.iter().map(|b| b.body_name.clone()).collect(),
+            merged_links: bodies.iter().map(|b| b.merged_links.clone()).collect(),
+            param_names,
+            parents,
+            subtree_end,
+            is_leaf,
+            joints: bodies.iter().map(|b| b.joint).collect(),
+            inertias: bodies.iter().map(|b| b.inertia).collect(),
+            gravity: Vector3::new(0.0, 0.0, -9.81),
+            limits: bodies.iter().map(|b| b.limits).collect(),
+            friction: bodies.iter().map(|b| b.friction).collect(),
+        }
+    }
+
+    /// The same model over another scalar type (dual numbers, symbolic expressions).
+    pub fn cast<U: Scalar>(&self) -> Model<U> {
+        let c = U::from_f64;
+        Model {
+            name: self.name.clone(),
+            source: self.source.clone(),
+            base_name: self.base_name.clone(),
+            joint_names: self.joint_names.clone(),
+            body_names: self.body_names.clone(),
+            merged_links: self.merged_links.clone(),
+            param_names: self.param_names.clone(),
+            parents: self.parents.clone(),
+            subtree_end: self.subtree_end.clone(),
+            is_leaf: self.is_leaf.clone(),
+            joints: self.joints.iter().map(|j| j.cast()).collect(),
+            inertias: self
+                .inertias
+                .iter()
+                .map(|i| Inertia {
+                    mass: c(i.mass),
+                    h: i.h.map(c),
+                    i: i.i.map(c),
+                })
+                .collect(),
+            gravity: self.gravity.map(c),
+            limits: self.limits.clone(),
+            friction: self.friction.clone(),
+        }
+    }
+
+    /// A copy of this model with gravity `g` (root frame).
+    pub fn with_gravity(&self, g: [f64; 3]) -> Model<f64> {
+        let mut m = self.clone();
+        m.gravity = Vector3::from(g);
+        m
+    }
+
+    /// A copy of this model with the inertial parameters `theta` (layout of
+    /// [`Model::params`]), e.g. a scaled plant or one carrying a payload. Each body must be
+    /// physically consistent (see [`check_rigid_body`]) and no joint may move zero mass.
+    pub fn with_params(&self, theta: &[f64]) -> Result<Model<f64>, ModelError> {
+        if theta.len() != self.num_params() {
+            return Err(ModelError::ParamLength {
+                expected: self.num_params(),
+                got: theta.len(),
+            });
+        }
+        for (k, p) in theta.chunks_exact(10).enumerate() {
+            let bad = |reason: String| ModelError::BadParams {
+                body: self.body_names[k].clone(),
+                offset: 10 * k,
+                reason,
+            };
+            if let Some(j) = p.iter().position(|x| !x.is_finite()) {
+                return Err(bad(format!(
+                    "{} = {} is not finite",
+                    PARAM_SUFFIXES[j], p[j]
+                )));
+            }
+            let mut a = [0.0; 10];
+            a.copy_from_slice(p);
+            let inertia = Inertia::from_params(&a);
+            let m = inertia.mass;
+            if m == 0.0 && inertia.h != Vector3::zeros() {
+                return Err(bad(
+                    "first moment m*c is nonzero but the mass is zero".into()
+                ));
+            }
+            let ic = if m > 0.0 {
+                let s = skew(&inertia.h);
+                inertia.i + s * s / m
+            } else {
+                inertia.i
+            };
+            check_rigid_body(m, &ic).map_err(bad)?;
+        }
+        let mut out = self.clone();
+        out.set_params(theta)?;
+        if let Some(j) = out.first_massless_joint() {
+            return Err(ModelError::BadParams {
+                body: out.body_names[j].clone(),
+                offset: 10 * j,
+                reason: format!(
+                    "joint '{}' moves no mass: M(q) would be singular",
+                    out.joint_names[j]
+                ),
+            });
+        }
+        Ok(out)
+    }
+
+    /// The first joint (if any) for which `M(q)` is structurally singular: a leaf body with
+    /// zero mass (prismatic) or zero inertia about the axis (revolute), or a subtree with no
+    /// inertia at all.
+    pub(crate) fn first_massless_joint(&self) -> Option<usize> {
+        let n = self.dof();
+        for i in 0..n {
+            let moves_something = (i..self.subtree_end[i]).any(|k| {
+                let b = &self.inertias[k];
+                b.mass > 0.0 || b.i.iter().any(|x| *x != 0.0)
+            });
+            if !moves_something {
+                return Some(i);
+            }
+            if self.is_leaf[i] {
+                let b = &self.inertias[i];
+                let ok = match self.joints[i].kind {
+                    JointKind::Prismatic => b.mass > 0.0,
+                    JointKind::Revolute => {
+                        let a = self.joints[i].axis.vector();
+                        a.dot(&(b.i * a)) > 0.0
+                    }
+                };
+                if !ok {
+                    return Some(i);
+                }
+            }
+        }
+        None
+    }
+}
+
+/// Relative tolerance of the triangle inequality on principal moments of inertia, for the
+/// rounding found in published URDFs: `I1 + I2 >= I3 - TRIANGLE_TOL * (I1 + I2 + I3)`.
+pub const TRIANGLE_TOL: f64 = 1e-6;
+
+/// Checks one rigid body given its mass and its rotational inertia about the centre of
+/// mass: mass `>= 0`; for `m > 0` the inertia must be positive definite, for `m = 0`
+/// positive semidefinite; principal moments satisfy the triangle inequality.
+pub fn check_rigid_body(mass: f64, ic: &Matrix3<f64>) -> Result<(), String> {
+    if mass < 0.0 {
+        return Err(format!("negative mass {mass}"));
+    }
+    let eig = SymmetricEigen::new(*ic).eigenvalues;
+    let mut l = [eig[0], eig[1], eig[2]];
+    l.sort_by(f64::total_cmp);
+    let trace = l[0] + l[1] + l[2];
+    if mass > 0.0 && l[0] <= 0.0 {
+        return Err(format!(
+            "inertia tensor is not positive definite (principal moments {:e}, {:e}, {:e})",
+            l[0], l[1], l[2]
+        ));
+    }
+    if l[0] < -1e-12 * trace.abs() {
+        return Err(format!(
+            "inertia tensor is not positive semidefinite (principal moments {:e}, {:e}, {:e})",
+            l[0], l[1], l[2]
+        ));
+    }
+    if l[0] + l[1] < l[2] - TRIANGLE_TOL * trace {
+        return Err(format!(
+            "principal moments {:e}, {:e}, {:e} violate the triangle inequality (I1 + I2 >= I3)",
+            l[0], l[1], l[2]
+        ));
+    }
+    Ok(())
+}

@@ -1,0 +1,475 @@
+//! Small typed spatial algebra (Featherstone, "Rigid Body Dynamics Algorithms", ch. 2) over
+//! any [`Scalar`]: motion vectors, force vectors, rigid transforms and spatial inertias.
+//!
+//! Conventions: a spatial vector stacks an angular part and a linear part, both expressed in
+//! one frame and taken about that frame's origin. A [`Transform`] `X = (rot, trans)` is the
+//! pose of a frame `b` in a frame `a`: a point with coordinates `p_b` in `b` has
+//! coordinates `p_a = rot * p_b + trans` in `a`. `X.act_*` maps quantities from `b` to `a`,
+//! `X.inv_act_*` from `a` to `b`.
+
+use crate::scalar::Scalar;
+use nalgebra::{Matrix3, Vector3};
+
+/// `a x b` on fixed-size vectors, written out so it inlines to six products.
+#[inline(always)]
+pub fn cross<T: Scalar>(a: &Vector3<T>, b: &Vector3<T>) -> Vector3<T> {
+    Vector3::new(
+        a.y * b.z - a.z * b.y,
+        a.z * b.x - a.x * b.z,
+        a.x * b.y - a.y * b.x,
+    )
+}
+
+/// `a . b`.
+#[inline(always)]
+pub fn dot<T: Scalar>(a: &Vector3<T>, b: &Vector3<T>) -> T {
+    a.x * b.x + a.y * b.y + a.z * b.z
+}
+
+/// `R v`.
+#[inline(always)]
+pub fn mat_vec<T: Scalar>(r: &Matrix3<T>, v: &Vector3<T>) -> Vector3<T> {
+    Vector3::new(
+        r.m11 * v.x + r.m12 * v.y + r.m13 * v.z,
+        r.m21 * v.x + r.m22 * v.y + r.m23 * v.z,
+        r.m31 * v.x + r.m32 * v.y + r.m33 * v.z,
+    )
+}
+
+/// `R' v`.
+#[inline(always)]
+pub fn mat_tr_vec<T: Scalar>(r: &Matrix3<T>, v: &Vector3<T>) -> Vector3<T> {
+    Vector3::new(
+        r.m11 * v.x + r.m21 * v.y + r.m31 * v.z,
+        r.m12 * v.x + r.m22 * v.y + r.m32 * v.z,
+        r.m13 * v.x + r.m23 * v.y + r.m33 * v.z,
+    )
+}
+
+/// `A B` for 3 x 3 matrices, written out.
+#[inline(always)]
+pub fn mat_mul<T: Scalar>(a: &Matrix3<T>, b: &Matrix3<T>) -> Matrix3<T> {
+    let c0 = mat_vec(a, &Vector3::new(b.m11, b.m21, b.m31));
+    let c1 = mat_vec(a, &Vector3::new(b.m12, b.m22, b.m32));
+    let c2 = mat_vec(a, &Vector3::new(b.m13, b.m23, b.m33));
+    Matrix3::new(c0.x, c1.x, c2.x, c0.y, c1.y, c2.y, c0.z, c1.z, c2.z)
+}
+
+/// `R S R'` for a symmetric `S`; the result is exactly symmetric.
+#[inline(always)]
+pub fn rotate_symmetric<T: Scalar>(r: &Matrix3<T>, s: &Matrix3<T>) -> Matrix3<T> {
+    // A = R S (rows of A), then only the upper triangle of A R'.
+    let a = mat_mul(r, s);
+    let xx = a.m11 * r.m11 + a.m12 * r.m12 + a.m13 * r.m13;
+    let xy = a.m11 * r.m21 + a.m12 * r.m22 + a.m13 * r.m23;
+    let xz = a.m11 * r.m31 + a.m12 * r.m32 + a.m13 * r.m33;
+    let yy = a.m21 * r.m21 + a.m22 * r.m22 + a.m23 * r.m23;
+    let yz = a.m21 * r.m31 + a.m22 * r.m32 + a.m23 * r.m33;
+    let zz = a.m31 * r.m31 + a.m32 * r.m32 + a.m33 * r.m33;
+    Matrix3::new(xx, xy, xz, xy, yy, yz, xz, yz, zz)
+}
+
+/// A spatial motion vector (twist or spatial acceleration): angular part `ang`, linear part
+/// `lin` (velocity of the point at the frame origin).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Motion<T: Scalar> {
+    /// Angular velocity (or acceleration).
+    pub ang: Vector3<T>,
+    /// Linear velocity (or acceleration) of the frame origin.
+    pub lin: Vector3<T>,
+}
+
+/// A spatial force vector (wrench): moment `ang` about the frame origin, force `lin`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Force<T: Scalar> {
+    /// Moment about the frame origin.
+    pub ang: Vector3<T>,
+    /// Force.
+    pub lin: Vector3<T>,
+}
+
+impl<T: Scalar> Motion<T> {
+    /// `(ang, lin)`.
+    #[inline(always)]
+    pub fn new(ang: Vector3<T>, lin: Vector3<T>) -> Self {
+        Self { ang, lin }
+    }
+    /// The zero motion.
+    #[inline(always)]
+    pub fn zero() -> Self {
+        Self {
+            ang: Vector3::zeros(),
+            lin: Vector3::zeros(),
+        }
+    }
+    /// Spatial cross product on motions, `self x m` (Featherstone eq 2.31).
+    #[inline(always)]
+    pub fn cross_motion(&self, m: &Motion<T>) -> Motion<T> {
+        Motion {
+            ang: cross(&self.ang, &m.ang),
+            lin: cross(&self.ang, &m.lin) + cross(&self.lin, &m.ang),
+        }
+    }
+    /// Spatial cross product on forces, `self x* f` (Featherstone eq 2.32).
+    #[inline(always)]
+    pub fn cross_force(&self, f: &Force<T>) -> Force<T> {
+        Force {
+            ang: cross(&self.ang, &f.ang) + cross(&self.lin, &f.lin),
+            lin: cross(&self.ang, &f.lin),
+        }
+    }
+    /// The pairing `m . f` (power).
+    #[inline(always)]
+    pub fn dot(&self, f: &Force<T>) -> T {
+        dot(&self.ang, &f.ang) + dot(&self.lin, &f.lin)
+    }
+    /// `s * self`.
+    #[inline(always)]
+    pub fn scale(&self, s: T) -> Motion<T> {
+        Motion {
+            ang: self.ang * s,
+            lin: self.lin * s,
+        }
+    }
+}
+
+impl<T: Scalar> std::ops::Add for Motion<T> {
+    type Output = Motion<T>;
+    #[inline(always)]
+    fn add(self, o: Motion<T>) -> Motion<T> {
+        Motion {
+            ang: self.ang + o.ang,
+            lin: self.lin + o.lin,
+        }
+    }
+}
+
+impl<T: Scalar> std::ops::AddAssign for Motion<T> {
+    #[inline(always)]
+    fn add_assign(&mut self, o: Motion<T>) {
+        self.ang += o.ang;
+        self.lin += o.lin;
+    }
+}
+
+impl<T: Scalar> std::ops::Sub for Motion<T> {
+    type Output = Motion<T>;
+    #[inline(always)]
+    fn sub(self, o: Motion<T>) -> Motion<T> {
+        Motion {
+            ang: self.ang - o.ang,
+            lin: self.lin - o.lin,
+        }
+    }
+}
+
+impl<T: Scalar> Force<T> {
+    /// `(ang, lin)`.
+    #[inline(always)]
+    pub fn new(ang: Vector3<T>, lin: Vector3<T>) -> Self {
+        Self { ang, lin }
+    }
+    /// The zero force.
+    #[inline(always)]
+    pub fn zero() -> Self {
+        Self {
+            ang: Vector3::zeros(),
+            lin: Vector3::zeros(),
+        }
+    }
+    /// `s * self`.
+    #[inline(always)]
+    pub fn scale(&self, s: T) -> Force<T> {
+        Force {
+            ang: self.ang * s,
+            lin: self.lin * s,
+        }
+    }
+}
+
+impl<T: Scalar> std::ops::Add for Force<T> {
+    type Output = Force<T>;
+    #[inline(always)]
+    fn add(self, o: Force<T>) -> Force<T> {
+        Force {
+            ang: self.ang + o.ang,
+            lin: self.lin + o.lin,
+        }
+    }
+}
+
+impl<T: Scalar> std::ops::AddAssign for Force<T> {
+    #[inline(always)]
+    fn add_assign(&mut self, o: Force<T>) {
+        self.ang += o.ang;
+        self.lin += o.lin;
+    }
+}
+
+impl<T: Scalar> std::ops::Sub for Force<T> {
+    type Output = Force<T>;
+    #[inline(always)]
+    fn sub(self, o: Force<T>) -> Force<T> {
+        Force {
+            ang: self.ang - o.ang,
+            lin: self.lin - o.lin,
+        }
+    }
+}
+
+/// A rigid transform: the pose `(rot, trans)` of a frame `b` in a frame `a`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Transform<T: Scalar> {
+    /// Rotation from `b` coordinates to `a` coordinates.
+    pub rot: Matrix3<T>,
+    /// Origin of `b` in `a` coordinates.
+    pub trans: Vector3<T>,
+}
+
+impl<T: Scalar> Transform<T> {
+    /// The identity.
+    #[inline(always)]
+    pub fn identity() -> Self {
+        Self {
+            rot: Matrix3::identity(),
+            trans: Vector3::zeros(),
+        }
+    }
+    /// `(rot, trans)`.
+    #[inline(always)]
+    pub fn new(rot: Matrix3<T>, trans: Vector3<T>) -> Self {
+        Self { rot, trans }
+    }
+    /// Composition `aXc = aXb * bXc`.
+    #[inline(always)]
+    pub fn compose(&self, other: &Transform<T>) -> Transform<T> {
+        Transform {
+            rot: mat_mul(&self.rot, &other.rot),
+            trans: mat_vec(&self.rot, &other.trans) + self.trans,
+        }
+    }
+    /// A point of `b` in `a` coordinates.
+    #[inline(always)]
+    pub fn act_point(&self, p: &Vector3<T>) -> Vector3<T> {
+        mat_vec(&self.rot, p) + self.trans
+    }
+    /// A motion from `b` to `a` coordinates.
+    #[inline(always)]
+    pub fn act_motion(&self, m: &Motion<T>) -> Motion<T> {
+        let ang = mat_vec(&self.rot, &m.ang);
+        let lin = mat_vec(&self.rot, &m.lin) + cross(&self.trans, &ang);
+        Motion { ang, lin }
+    }
+    /// A motion from `a` to `b` coordinates.
+    #[inline(always)]
+    pub fn inv_act_motion(&self, m: &Motion<T>) -> Motion<T> {
+        Motion {
+            ang: mat_tr_vec(&self.rot, &m.ang),
+            lin: mat_tr_vec(&self.rot, &(m.lin - cross(&self.trans, &m.ang))),
+        }
+    }
+    /// A force from `b` to `a` coordinates.
+    #[inline(always)]
+    pub fn act_force(&self, f: &Force<T>) -> Force<T> {
+        let lin = mat_vec(&self.rot, &f.lin);
+        let ang = mat_vec(&self.rot, &f.ang) + cross(&self.trans, &lin);
+        Force { ang, lin }
+    }
+    /// A force from `a` to `b` coordinates.
+    #[inline(always)]
+    pub fn inv_act_force(&self, f: &Force<T>) -> Force<T> {
+        Force {
+            ang: mat_tr_vec(&self.rot, &(f.ang - cross(&self.trans, &f.lin))),
+            lin: mat_tr_vec(&self.rot, &f.lin),
+        }
+    }
+    /// A spatial inertia from `b` to `a` coordinates (parallel-axis theorem):
+    /// `m' = m`, `h' = R h + m t`, `I' = R I R' + 2 (u.t) 1 - (t u' + u t')` with
+    /// `u = R h + m t / 2`.
+    #[inline(always)]
+    pub fn act_inertia(&self, inertia: &Inertia<T>) -> Inertia<T> {
+        let t = &self.trans;
+        let r = mat_vec(&self.rot, &inertia.h);
+        let mt = *t * inertia.mass;
+        let h = r + mt;
+        let u = r + mt * T::from_f64(0.5);
+        let rir = rotate_symmetric(&self.rot, &inertia.i);
+        let d = dot(&u, t);
+        let d2 = d + d;
+        let xx = rir.m11 + d2 - (t.x * u.x + t.x * u.x);
+        let yy = rir.m22 + d2 - (t.y * u.y + t.y * u.y);
+        let zz = rir.m33 + d2 - (t.z * u.z + t.z * u.z);
+        let xy = rir.m12 - (t.x * u.y + u.x * t.y);
+        let xz = rir.m13 - (t.x * u.z + u.x * t.z);
+        let yz = rir.m23 - (t.y * u.z + u.y * t.z);
+        Inertia {
+            mass: inertia.mass,
+            h,
+            i: Matrix3::new(xx, xy, xz, xy, yy, yz, xz, yz, zz),
+        }
+    }
+}
+
+/// A spatial inertia in the ten-parameter form that is linear in the inertial parameters:
+/// mass `m`, first moment `h = m c` (c: centre of mass) and rotational inertia `i` about the
+/// frame origin (`i = I_c - m [c]x^2`), all in the frame's coordinates.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Inertia<T: Scalar> {
+    /// Mass m.
+    pub mass: T,
+    /// First moment of mass `m c`.
+    pub h: Vector3<T>,
+    /// Rotational inertia about the frame origin (symmetric).
+    pub i: Matrix3<T>,
+}
+
+impl<T: Scalar> Inertia<T> {
+    /// The zero inertia (massless body).
+    #[inline(always)]
+    pub fn zero() -> Self {
+        Self {
+            mass: T::zero(),
+            h: Vector3::zeros(),
+            i: Matrix3::zeros(),
+        }
+    }
+    /// From the ten parameters `[m, m cx, m cy, m cz, Ixx, Ixy, Iyy, Ixz, Iyz, Izz]`
+    /// (inertia about the frame origin).
+    pub fn from_params(p: &[T; 10]) -> Self {
+        Self {
+            mass: p[0],
+            h: Vector3::new(p[1], p[2], p[3]),
+            i: Matrix3::new(p[4], p[5], p[7], p[5], p[6], p[8], p[7], p[8], p[9]),
+        }
+    }
+    /// The ten parameters `[m, m cx, m cy, m cz, Ixx, Ixy, Iyy, Ixz, Iyz, Izz]`.
+    pub fn to_params(&self) -> [T; 10] {
+        let i = &self.i;
+        [
+            self.mass, self.h.x, self.h.y, self.h.z, i.m11, i.m12, i.m22, i.m13, i.m23, i.m33,
+        ]
+    }
+    /// `I v`: the momentum of a body with this inertia moving with twist `v`:
+    /// `(i w + h x v, m v - h x w)`.
+    #[inline(always)]
+    pub fn mul_motion(&self, v: &Motion<T>) -> Force<T> {
+        Force {
+            ang: mat_vec(&self.i, &v.ang) + cross(&self.h, &v.lin),
+            lin: v.lin * self.mass - cross(&self.h, &v.ang),
+        }
+    }
+}
+
+impl<T: Scalar> std::ops::Add for Inertia<T> {
+    type Output = Inertia<T>;
+    #[inline(always)]
+    fn add(self, o: Inertia<T>) -> Inertia<T> {
+        Inertia {
+            mass: self.mass + o.mass,
+            h: self.h + o.h,
+            i: self.i + o.i,
+        }
+    }
+}
+
+impl<T: Scalar> std::ops::AddAssign for Inertia<T> {
+    #[inline(always)]
+    fn add_assign(&mut self, o: Inertia<T>) {
+        self.mass += o.mass;
+        self.h += o.h;
+        self.i += o.i;
+    }
+}
+
+/// Rotation matrix of URDF roll-pitch-yaw angles: `Rz(yaw) Ry(pitch) Rx(roll)`.
+pub fn rpy_to_matrix(rpy: [f64; 3]) -> Matrix3<f64> {
+    let (sr, cr) = rpy[0].sin_cos();
+    let (sp, cp) = rpy[1].sin_cos();
+    let (sy, cy) = rpy[2].sin_cos();
+    Matrix3::new(
+        cy * cp,
+        cy * sp * sr - sy * cr,
+        cy * sp * cr + sy * sr,
+        sy * cp,
+        sy * sp * sr + cy * cr,
+        sy * sp * cr - cy * sr,
+        -sp,
+        cp * sr,
+        cp * cr,
+    )
+}
+
+/// The skew matrix `[a]x` with `[a]x b = a x b`.
+pub fn skew<T: Scalar>(a: &Vector3<T>) -> Matrix3<T> {
+    let z = T::zero();
+    Matrix3::new(z, -a.z, a.y, a.z, z, -a.x, -a.y, a.x, z)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn tf() -> Transform<f64> {
+        Transform::new(
+            rpy_to_matrix([0.3, -0.7, 1.1]),
+            Vector3::new(0.2, -0.5, 0.9),
+        )
+    }
+
+    fn inertia() -> Inertia<f64> {
+        let c = Vector3::new(0.1, -0.2, 0.3);
+        let m = 2.5;
+        let ic = Matrix3::new(0.3, 0.01, -0.02, 0.01, 0.25, 0.03, -0.02, 0.03, 0.2);
+        Inertia {
+            mass: m,
+            h: c * m,
+            i: ic - skew(&c) * skew(&c) * m,
+        }
+    }
+
+    #[test]
+    fn motion_force_duality_is_preserved() {
+        let x = tf();
+        let m = Motion::new(Vector3::new(0.3, 0.1, -0.4), Vector3::new(1.0, 2.0, -0.5));
+        let f = Force::new(Vector3::new(-0.2, 0.7, 0.1), Vector3::new(0.5, -1.0, 2.0));
+        let p1 = x.act_motion(&m).dot(&x.act_force(&f));
+        assert!((p1 - m.dot(&f)).abs() < 1e-14);
+        let back = x.inv_act_motion(&x.act_motion(&m));
+        assert!((back.ang - m.ang).norm() + (back.lin - m.lin).norm() < 1e-14);
+        let fb = x.inv_act_force(&x.act_force(&f));
+        assert!((fb.ang - f.ang).norm() + (fb.lin - f.lin).norm() < 1e-14);
+    }
+
+    #[test]
+    fn inertia_transform_matches_momentum_transform() {
+        // (X I X^-1) v = X (I (X^-1 v))
+        let x = tf();
+        let i = inertia();
+        let v = Motion::new(Vector3::new(0.3, 0.1, -0.4), Vector3::new(1.0, 2.0, -0.5));
+        let lhs = x.act_inertia(&i).mul_motion(&v);
+        let rhs = x.act_force(&i.mul_motion(&x.inv_act_motion(&v)));
+        assert!((lhs.ang - rhs.ang).norm() + (lhs.lin - rhs.lin).norm() < 1e-13);
+    }
+
+    #[test]
+    fn rpy_is_extrinsic_xyz() {
+        let r = rpy_to_matrix([0.4, 0.0, 0.0]);
+        assert!(
+            (r * Vector3::new(0.0, 1.0, 0.0) - Vector3::new(0.0, 0.4f64.cos(), 0.4f64.sin()))
+                .norm()
+                < 1e-15
+        );
+        let r = rpy_to_matrix([0.1, 0.2, 0.3]);
+        let rx = rpy_to_matrix([0.1, 0.0, 0.0]);
+        let ry = rpy_to_matrix([0.0, 0.2, 0.0]);
+        let rz = rpy_to_matrix([0.0, 0.0, 0.3]);
+        assert!((r - rz * ry * rx).norm() < 1e-15);
+    }
+
+    #[test]
+    fn params_round_trip() {
+        let i = inertia();
+        let j = Inertia::from_params(&i.to_params());
+        assert_eq!(i, j);
+    }
+}

@@ -1,0 +1,354 @@
+//! Building a [`Model`] from a URDF (read with urdf-rs after the strict raw pass of
+//! [`crate::urdf_check`]).
+//!
+//! - Exactly one root link; revolute, continuous, prismatic and fixed joints; serial chains
+//!   and branched trees. Floating, planar, spherical and mimic joints are rejected.
+//! - Joint order: depth-first from the root, the children of a link in document order of
+//!   their joints.
+//! - Links attached by fixed joints are merged into the moving body they hang from (their
+//!   inertias lumped with the parallel-axis theorem, rotated `<inertial>` frames included);
+//!   fixed joints at the root merge into the fixed base, whose inertia plays no role.
+//! - Joint axes are normalized (a zero axis is an error); joint and inertial origins take
+//!   `xyz` and `rpy`.
+//! - Inertial data are checked per link ([`crate::model::check_rigid_body`]), and a joint
+//!   that moves no mass (e.g. a leaf link without `<inertial>`) is an error since `M(q)`
+//!   would be singular.
+
+use crate::error::ModelError;
+use crate::joint::{Axis, Joint, JointKind};
+use crate::model::{BodySpec, JointFriction, JointLimits, Model, check_rigid_body};
+use crate::spatial::{Inertia, Transform, rpy_to_matrix, skew};
+use crate::urdf_check::{RawFacts, check_raw};
+use nalgebra::{Matrix3, Vector3};
+use std::collections::HashMap;
+use std::path::Path;
+
+impl Model<f64> {
+    /// Loads a URDF file.
+    pub fn from_urdf_file(path: impl AsRef<Path>) -> Result<Model<f64>, ModelError> {
+        let path = path.as_ref();
+        let file = path.display().to_string();
+        let text = std::fs::read_to_string(path).map_err(|e| ModelError::Io {
+            file: file.clone(),
+            reason: e.to_string(),
+        })?;
+        Self::from_urdf_str_named(&text, &file)
+    }
+
+    /// Loads a URDF document held in memory (errors name it `<string>`).
+    pub fn from_urdf_str(xml: &str) -> Result<Model<f64>, ModelError> {
+        Self::from_urdf_str_named(xml, "<string>")
+    }
+
+    /// Loads a URDF document held in memory; errors name it `source`.
+    pub fn from_urdf_str_named(xml: &str, source: &str) -> Result<Model<f64>, ModelError> {
+        let facts = check_raw(xml, source)?;
+        let robot = urdf_rs::read_from_string(xml).map_err(|e| ModelError::NotUrdf {
+            file: source.to_string(),
+            reason: e.to_string(),
+        })?;
+        build(&robot, &facts, source)
+    }
+}
+
+/// The inertia of one URDF link about its own frame origin, in its frame.
+fn link_inertia(link: &urdf_rs::Link) -> (f64, Inertia<f64>) {
+    let inl = &link.inertial;
+    let m = inl.mass.value;
+    let t = &inl.inertia;
+    let i_frame = Matrix3::new(
+        t.ixx, t.ixy, t.ixz, t.ixy, t.iyy, t.iyz, t.ixz, t.iyz, t.izz,
+    );
+    let r = rpy_to_matrix(*inl.origin.rpy);
+    let ic = r * i_frame * r.transpose();
+    let ic = (ic + ic.transpose()) * 0.5;
+    let c = Vector3::from(*inl.origin.xyz);
+    let s = skew(&c);
+    (
+        m,
+        Inertia {
+            mass: m,
+            h: c * m,
+            i: ic - s * s * m,
+        },
+    )
+}
+
+fn origin(pose: &urdf_rs::Pose) -> Transform<f64> {
+    Transform::new(rpy_to_matrix(*pose.rpy), Vector3::from(*pose.xyz))
+}
+
+fn build(robot: &urdf_rs::Robot, facts: &RawFacts, file: &str) -> Result<Model<f64>, ModelError> {
+    let f = || file.to_string();
+    if robot.links.is_empty() {
+        return Err(ModelError::NotUrdf {
+            file: f(),
+            reason: "no <link> element".into(),
+        });
+    }
+    // Names.
+    let mut link_index: HashMap<&str, usize> = HashMap::new();
+    for (k, l) in robot.links.iter().enumerate() {
+        if link_index.insert(l.name.as_str(), k).is_some() {
+            return Err(ModelError::DuplicateName {
+                file: f(),
+                kind: "link",
+                name: l.name.clone(),
+            });
+        }
+    }
+    let mut joint_names: HashMap<&str, usize> = HashMap::new();
+    for (k, j) in robot.joints.iter().enumerate() {
+        if joint_names.insert(j.name.as_str(), k).is_some() {
+            return Err(ModelError::DuplicateName {
+                file: f(),
+                kind: "joint",
+                name: j.name.clone(),
+            });
+        }
+    }
+    // Joint types and references.
+    let mut parent_joint: Vec<Option<usize>> = vec![None; robot.links.len()];
+    let mut children: Vec<Vec<usize>> = vec![Vec::new(); robot.links.len()];
+    for (k, j) in robot.joints.iter().enumerate() {
+        use urdf_rs::JointType as J;
+        let kind = match j.joint_type {
+            J::Floating => Some("floating"),
+            J::Planar => Some("planar"),
+            J::Spherical => Some("spherical"),
+            _ => None,
+        };
+        if let Some(kind) = kind {
+            return Err(ModelError::UnsupportedJoint {
+                file: f(),
+                joint: j.name.clone(),
+                kind: kind.into(),
+            });
+        }
+        if let Some(m) = &j.mimic {
+            return Err(ModelError::Mimic {
+                file: f(),
+                joint: j.name.clone(),
+                mimicked: m.joint.clone(),
+            });
+        }
+        let lookup = |name: &str, role: &'static str| {
+            link_index
+                .get(name)
+                .copied()
+                .ok_or_else(|| ModelError::MissingLink {
+                    file: f(),
+                    joint: j.name.clone(),
+                    role,
+                    link: name.to_string(),
+                })
+        };
+        let p = lookup(&j.parent.link, "parent")?;
+        let c = lookup(&j.child.link, "child")?;
+        if let Some(other) = parent_joint[c] {
+            return Err(ModelError::SeveralParents {
+                file: f(),
+                link: robot.links[c].name.clone(),
+                first: robot.joints[other].name.clone(),
+                second: j.name.clone(),
+            });
+        }
+        parent_joint[c] = Some(k);
+        children[p].push(k);
+    }
+    // Root.
+    let roots: Vec<usize> = (0..robot.links.len())
+        .filter(|k| parent_joint[*k].is_none())
+        .collect();
+    let root = match roots.as_slice() {
+        [] => return Err(ModelError::NoRoot { file: f() }),
+        [r] => *r,
+        many => {
+            let names: Vec<&str> = many.iter().map(|k| robot.links[*k].name.as_str()).collect();
+            return Err(ModelError::SeveralRoots {
+                file: f(),
+                roots: names.join(", "),
+            });
+        }
+    };
+
+    // Depth-first traversal with an explicit stack. Each entry is a link still to visit
+    // with its owning body (None: the base) and the pose of the link frame in that body's
+    // frame; a link reached through a moving joint carries the new body, which gets its
+    // index when the link is visited (pre-order).
+    struct Visit {
+        link: usize,
+        owner: Owner,
+    }
+    enum Owner {
+        Existing(Option<usize>, Transform<f64>),
+        New(Box<BodySpec>),
+    }
+    let mut visited = vec![false; robot.links.len()];
+    let mut bodies: Vec<BodySpec> = Vec::new();
+    let mut stack = vec![Visit {
+        link: root,
+        owner: Owner::Existing(None, Transform::identity()),
+    }];
+    while let Some(visit) = stack.pop() {
+        let link = &robot.links[visit.link];
+        if visited[visit.link] {
+            // Unreachable for a tree whose links have one parent each; kept for safety.
+            return Err(ModelError::Cycle {
+                file: f(),
+                link: link.name.clone(),
+                joint: parent_joint[visit.link]
+                    .map(|k| robot.joints[k].name.clone())
+                    .unwrap_or_default(),
+            });
+        }
+        visited[visit.link] = true;
+        let (body, pose) = match visit.owner {
+            Owner::Existing(b, pose) => (b, pose),
+            Owner::New(spec) => {
+                bodies.push(*spec);
+                (Some(bodies.len() - 1), Transform::identity())
+            }
+        };
+        // This link's own inertia joins its owning body (the base's is irrelevant).
+        if let Some(b) = body {
+            let (m, inertia) = link_inertia(link);
+            let ic = if m > 0.0 {
+                let s = skew(&inertia.h);
+                inertia.i + s * s / m
+            } else {
+                inertia.i
+            };
+            let bad = |reason: String| ModelError::BadInertia {
+                file: f(),
+                link: link.name.clone(),
+                reason,
+            };
+            if m == 0.0 && inertia.h != Vector3::zeros() {
+                return Err(bad("zero mass with an offset centre of mass".into()));
+            }
+            check_rigid_body(m, &ic).map_err(bad)?;
+            bodies[b].inertia += pose.act_inertia(&inertia);
+            if bodies[b].body_name != link.name {
+                bodies[b].merged_links.push(link.name.clone());
+            }
+        }
+        // Children in document order: pushed in reverse so that the first pops first.
+        for &k in children[visit.link].iter().rev() {
+            let j = &robot.joints[k];
+            let c = link_index[j.child.link.as_str()];
+            let placement = pose.compose(&origin(&j.origin));
+            use urdf_rs::JointType as J;
+            let kind = match j.joint_type {
+                J::Revolute | J::Continuous => JointKind::Revolute,
+                J::Prismatic => JointKind::Prismatic,
+                _ => {
+                    stack.push(Visit {
+                        link: c,
+                        owner: Owner::Existing(body, placement),
+                    });
+                    continue;
+                }
+            };
+            let a = Vector3::from(*j.axis.xyz);
+            let norm = a.norm();
+            if norm == 0.0 {
+                return Err(ModelError::ZeroAxis {
+                    file: f(),
+                    joint: j.name.clone(),
+                });
+            }
+            let a = a / norm;
+            let axis = if a == Vector3::x() {
+                Axis::X
+            } else if a == Vector3::y() {
+                Axis::Y
+            } else if a == Vector3::z() {
+                Axis::Z
+            } else {
+                Axis::Dir(a)
+            };
+            let continuous = j.joint_type == J::Continuous;
+            let spec = BodySpec {
+                joint_name: j.name.clone(),
+                body_name: robot.links[c].name.clone(),
+                merged_links: vec![robot.links[c].name.clone()],
+                parent: body,
+                joint: Joint {
+                    kind,
+                    axis,
+                    placement,
+                },
+                inertia: Inertia::zero(),
+                limits: JointLimits {
+                    effort: j.limit.effort,
+                    lower: if continuous {
+                        f64::NEG_INFINITY
+                    } else {
+                        j.limit.lower
+                    },
+                    upper: if continuous {
+                        f64::INFINITY
+                    } else {
+                        j.limit.upper
+                    },
+                    velocity: j.limit.velocity,
+                },
+                friction: j
+                    .dynamics
+                    .as_ref()
+                    .map(|d| JointFriction {
+                        damping: d.damping,
+                        friction: d.friction,
+                    })
+                    .unwrap_or_default(),
+            };
+            stack.push(Visit {
+                link: c,
+                owner: Owner::New(Box::new(spec)),
+            });
+        }
+    }
+    // Links never reached hang on a cycle detached from the root.
+    if let Some(k) = visited.iter().position(|v| !v) {
+        return Err(ModelError::Cycle {
+            file: f(),
+            link: robot.links[k].name.clone(),
+            joint: parent_joint[k]
+                .map(|j| robot.joints[j].name.clone())
+                .unwrap_or_default(),
+        });
+    }
+    if bodies.is_empty() {
+        return Err(ModelError::NoMovingJoint { file: f() });
+    }
+    let model = Model::from_bodies(
+        robot.name.clone(),
+        file.to_string(),
+        robot.links[root].name.clone(),
+        bodies,
+    );
+    if let Some(i) = model.first_massless_joint() {
+        let links = model.merged_links(i);
+        let missing = links.iter().all(|l| !facts.links_with_inertial.contains(l));
+        let detail = if missing {
+            format!(
+                "; {} no <inertial> element, which reads as mass 0",
+                if links.len() == 1 {
+                    format!("link '{}' has", links[0])
+                } else {
+                    format!("none of its links ({}) has", links.join(", "))
+                }
+            )
+        } else {
+            String::new()
+        };
+        return Err(ModelError::SingularMass {
+            file: f(),
+            joint: model.joint_names()[i].clone(),
+            link: model.body_names()[i].clone(),
+            detail,
+        });
+    }
+    Ok(model)
+}

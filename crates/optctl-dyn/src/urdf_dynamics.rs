@@ -1,0 +1,98 @@
+//! [`Dynamics`] for a URDF model: the model and its `f64` workspace together.
+
+use crate::algorithms;
+use crate::data::Data;
+use crate::dynamics::Dynamics;
+use crate::error::ModelError;
+use crate::model::Model;
+use nalgebra::DMatrix;
+use std::path::Path;
+
+/// A URDF multibody model with its workspace, implementing [`Dynamics`] without allocating.
+#[derive(Clone, Debug)]
+pub struct UrdfDynamics {
+    model: Model<f64>,
+    data: Data<f64>,
+}
+
+impl UrdfDynamics {
+    /// Wraps a model (builds its workspace).
+    pub fn new(model: Model<f64>) -> Self {
+        let data = Data::new(&model);
+        UrdfDynamics { model, data }
+    }
+    /// Loads a URDF file.
+    pub fn from_urdf_file(path: impl AsRef<Path>) -> Result<Self, ModelError> {
+        Ok(Self::new(Model::from_urdf_file(path)?))
+    }
+    /// Loads a URDF document held in memory.
+    pub fn from_urdf_str(xml: &str) -> Result<Self, ModelError> {
+        Ok(Self::new(Model::from_urdf_str(xml)?))
+    }
+    /// The model.
+    pub fn model(&self) -> &Model<f64> {
+        &self.model
+    }
+    /// The workspace (results of the last calls).
+    pub fn data(&self) -> &Data<f64> {
+        &self.data
+    }
+    /// Model and workspace, to call the functions of [`crate::algorithms`] directly.
+    pub fn parts_mut(&mut self) -> (&Model<f64>, &mut Data<f64>) {
+        (&self.model, &mut self.data)
+    }
+    /// Potential energy `U(q)` (`G = dU/dq`).
+    pub fn potential_energy(&mut self, q: &[f64]) -> f64 {
+        algorithms::potential_energy(&self.model, &mut self.data, q)
+    }
+    /// Kinetic energy `1/2 qd' M(q) qd`.
+    pub fn kinetic_energy(&mut self, q: &[f64], qd: &[f64]) -> f64 {
+        algorithms::kinetic_energy(&self.model, &mut self.data, q, qd)
+    }
+}
+
+impl Dynamics for UrdfDynamics {
+    fn dof(&self) -> usize {
+        self.model.dof()
+    }
+    fn joint_names(&self) -> &[String] {
+        self.model.joint_names()
+    }
+    fn mass_matrix(&mut self, q: &[f64], m: &mut DMatrix<f64>) {
+        m.copy_from(algorithms::crba(&self.model, &mut self.data, q));
+    }
+    fn coriolis_matrix(&mut self, q: &[f64], qd: &[f64], c: &mut DMatrix<f64>) {
+        c.copy_from(algorithms::coriolis_matrix(
+            &self.model,
+            &mut self.data,
+            q,
+            qd,
+        ));
+    }
+    fn gravity(&mut self, q: &[f64], g: &mut [f64]) {
+        g.copy_from_slice(algorithms::gravity(&self.model, &mut self.data, q));
+    }
+    fn mass_matrix_derivative(&mut self, q: &[f64], qd: &[f64], mdot: &mut DMatrix<f64>) {
+        mdot.copy_from(algorithms::mass_matrix_derivative(
+            &self.model,
+            &mut self.data,
+            q,
+            qd,
+        ));
+    }
+    fn bias(&mut self, q: &[f64], qd: &[f64], out: &mut [f64]) {
+        out.copy_from_slice(algorithms::bias(&self.model, &mut self.data, q, qd));
+    }
+    fn inverse_dynamics(&mut self, q: &[f64], qd: &[f64], qdd: &[f64], tau: &mut [f64]) {
+        tau.copy_from_slice(algorithms::rnea(&self.model, &mut self.data, q, qd, qdd));
+    }
+    fn forward_dynamics(&mut self, q: &[f64], qd: &[f64], tau: &[f64], qdd: &mut [f64]) -> bool {
+        match algorithms::forward_dynamics(&self.model, &mut self.data, q, qd, tau) {
+            Ok(x) => {
+                qdd.copy_from_slice(x);
+                true
+            }
+            Err(_) => false,
+        }
+    }
+}
