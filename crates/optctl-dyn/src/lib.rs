@@ -16,6 +16,7 @@ pub mod joint;
 pub mod model;
 pub mod scalar;
 pub mod spatial;
+pub mod symbolic;
 pub mod two_link;
 pub mod urdf;
 mod urdf_check;
