@@ -112,7 +112,10 @@ fn generated_matrix_function_matches_evaluation() {
 #[test]
 fn generated_vector_function_without_rustfmt_skip() {
     let x = Sym::vars("x", 3);
-    let e = x[0] * x[1] / (x[2] * x[2] + 1.0) - (x[0] - x[2]).cos() * x[1].powi(-3);
+    // cos created before sin of the same argument: still one sin_cos call.
+    let c2 = x[2].cos();
+    let e =
+        x[0] * x[1] / (x[2] * x[2] + 1.0) - (x[0] - x[2]).cos() * x[1].powi(-3) + c2 * x[2].sin();
     let e2 = (x[0] * x[1] / (x[2] * x[2] + 1.0)).sin();
     let code = RustFunction::new("g")
         .input("x", &x)
@@ -122,6 +125,11 @@ fn generated_vector_function_without_rustfmt_skip() {
         .unwrap();
     assert!(!code.contains("rustfmt"));
     assert!(code.contains("pub fn g(x: &[f64; 3], out: &mut [f64; 3])"));
+    assert_eq!(code.matches("x[2].sin_cos()").count(), 1, "{code}");
+    assert_eq!(
+        code.matches("x[2].cos()").count() + code.matches("x[2].sin()").count(),
+        0
+    );
     let vals = [0.9, -1.3, 0.45];
     let want = Sym::eval_many(&[e, e2, x[1]], |n| {
         n.strip_prefix('x')

@@ -205,19 +205,22 @@ impl RustFunction {
             let mut next = 0usize;
             for &id in &program.temps {
                 if names.contains_key(&id) {
-                    continue; // the cos half of an emitted sin_cos pair
+                    continue; // the second half of an emitted sin_cos pair
                 }
                 let p = Printer {
                     arena: a,
                     style: Style::Rust,
                     names: &names,
                 };
-                if let (Node::Sin(x), Some(&c)) = (a.node(id), program.sin_cos.get(&id)) {
+                if let Some(&(s, c)) = program.sin_cos.get(&id) {
+                    let (Node::Sin(x) | Node::Cos(x)) = a.node(id) else {
+                        unreachable!("sin_cos pairs hold sin and cos nodes")
+                    };
                     let arg = p.operand(*x, super::print::Prec::Atom);
                     let (ts, tc) = (format!("t{next}"), format!("t{}", next + 1));
                     next += 2;
                     src.push_str(&format!("    let ({ts}, {tc}) = {arg}.sin_cos();\n"));
-                    names.insert(id, ts);
+                    names.insert(s, ts);
                     names.insert(c, tc);
                 } else {
                     let rhs = p.render(id).0;

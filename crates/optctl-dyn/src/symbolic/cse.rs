@@ -24,8 +24,9 @@ pub struct Program {
     pub(crate) outputs: Vec<u32>,
     /// Nodes that get a temporary, in evaluation (ascending id) order.
     pub(crate) temps: Vec<u32>,
-    /// `sin` node id -> `cos` node id of the same argument, when both are temporaries.
-    pub(crate) sin_cos: FxMap<u32, u32>,
+    /// For a `sin x` or `cos x` node whose partner of the same argument also occurs:
+    /// `(sin x id, cos x id)`; both are temporaries, computed by one `sin_cos`.
+    pub(crate) sin_cos: FxMap<u32, (u32, u32)>,
     ops: OpCounts,
 }
 
@@ -72,10 +73,11 @@ impl Program {
                 _ => {}
             }
         }
-        let mut sin_cos: FxMap<u32, u32> = FxMap::default();
+        let mut sin_cos: FxMap<u32, (u32, u32)> = FxMap::default();
         for (x, &s) in &sin_of {
             if let Some(&c) = cos_of.get(x) {
-                sin_cos.insert(s, c);
+                sin_cos.insert(s, (s, c));
+                sin_cos.insert(c, (s, c));
             }
         }
         // Use counts.
