@@ -154,6 +154,25 @@ fn generated_vector_function_without_rustfmt_skip() {
 }
 
 #[test]
+fn output_from_nalgebra_matrix() {
+    let q = Sym::vars("q", 1);
+    let (s, c) = (q[0].sin(), q[0].cos());
+    let z = Sym::constant(0.0);
+    let m = nalgebra::Matrix2x3::new(c, -s, z, s, c, Sym::constant(1.0));
+    let code = RustFunction::new("rot")
+        .input("q", &q)
+        .output_matrix("r", &m)
+        .generate()
+        .unwrap();
+    assert!(
+        code.contains("pub fn rot(q: &[f64; 1], r: &mut [[f64; 3]; 2])"),
+        "{code}"
+    );
+    assert!(code.contains("r[0][1] = -t0;"), "{code}");
+    assert!(code.contains("r[1][2] = 1.0;"), "{code}");
+}
+
+#[test]
 fn codegen_errors() {
     let x = Sym::var("x");
     let y = Sym::var("y");

@@ -101,6 +101,20 @@ impl RustFunction {
         self
     }
 
+    /// [`RustFunction::output`] from a `nalgebra` matrix (`Matrix3<Sym>`,
+    /// `DMatrix<Sym>`, ...): `name[r][c]` receives `m[(r, c)]`.
+    pub fn output_matrix<R, C, S>(self, name: &str, m: &nalgebra::Matrix<Sym, R, C, S>) -> Self
+    where
+        R: nalgebra::Dim,
+        C: nalgebra::Dim,
+        S: nalgebra::storage::Storage<Sym, R, C>,
+    {
+        let rows: Vec<Vec<Sym>> = (0..m.nrows())
+            .map(|r| (0..m.ncols()).map(|c| m[(r, c)]).collect())
+            .collect();
+        self.output(name, &rows)
+    }
+
     /// Sets the output parameter `name: &mut [f64; LEN]` receiving `values[i]`.
     pub fn output_vector(mut self, name: &str, values: &[Sym]) -> Self {
         self.output = Some((name.to_string(), Output::Vector(values.to_vec())));
@@ -248,17 +262,22 @@ impl RustFunction {
     }
 }
 
-/// Whether `s` is a plain ASCII Rust identifier other than a temporary name `t<digits>`
-/// or a keyword commonly hit.
+/// Whether `s` is a plain ASCII Rust identifier that is not a keyword, not `_` and not
+/// a temporary name `t<digits>`.
 fn is_identifier(s: &str) -> bool {
+    const KEYWORDS: [&str; 52] = [
+        "as", "break", "const", "continue", "crate", "else", "enum", "extern", "false", "fn",
+        "for", "if", "impl", "in", "let", "loop", "match", "mod", "move", "mut", "pub", "ref",
+        "return", "self", "Self", "static", "struct", "super", "trait", "true", "type", "unsafe",
+        "use", "where", "while", "async", "await", "dyn", "abstract", "become", "box", "do",
+        "final", "macro", "override", "priv", "typeof", "unsized", "virtual", "yield", "try",
+        "gen",
+    ];
     let mut chars = s.chars();
     let Some(first) = chars.next() else {
         return false;
     };
     let temp_like = s.len() > 1 && s.starts_with('t') && s[1..].chars().all(|c| c.is_ascii_digit());
-    const KEYWORDS: [&str; 12] = [
-        "fn", "let", "mut", "pub", "f64", "self", "Self", "type", "use", "mod", "in", "as",
-    ];
     (first.is_ascii_alphabetic() || first == '_')
         && chars.all(|c| c.is_ascii_alphanumeric() || c == '_')
         && !temp_like

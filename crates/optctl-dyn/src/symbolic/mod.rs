@@ -62,7 +62,10 @@ use std::ops::{Add, AddAssign, Div, DivAssign, Mul, MulAssign, Neg, Sub, SubAssi
 /// A variable without a value during [`Sym::eval`] / [`Sym::eval_many`].
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 #[error("no value for symbolic variable `{0}`")]
-pub struct UnboundVariable(pub String);
+pub struct UnboundVariable(
+    /// The variable's name.
+    pub String,
+);
 
 /// The structure of one node, for walking expressions from outside this module.
 #[derive(Debug, Clone, PartialEq)]
