@@ -1,1 +1,31 @@
-//! optctl-ctrl
+//! optctl-ctrl: the control laws of R. Johansson, "Quadratic Optimization of Motion
+//! Coordination and Control" (IEEE TAC 1990), on any model implementing
+//! [`optctl_dyn::Dynamics`]:
+//!
+//! - references: the reference model (4) and explicit trajectories (step, sine, quintic,
+//!   waypoints);
+//! - [`OptimalLaw`]: the optimal torque law (36), with the fast path (37) for T11 = t11 I;
+//! - [`AdaptiveLaw`]: the self-optimizing adaptive law (48)-(49);
+//! - [`Monitor`]: x~, z1, u (11), u*, L (16), V (28), V_X (50) and their derivatives.
+
+pub mod adaptive;
+pub mod controller;
+pub mod error;
+pub mod monitors;
+pub mod optimal;
+pub mod params;
+pub mod reference;
+pub mod reference_model;
+pub mod trajectory;
+pub mod waypoints;
+
+pub use adaptive::AdaptiveLaw;
+pub use controller::Controller;
+pub use error::CtrlError;
+pub use monitors::{Monitor, MonitorValues};
+pub use optimal::OptimalLaw;
+pub use params::select_parameters;
+pub use reference::{RefSample, Reference};
+pub use reference_model::ReferenceModel;
+pub use trajectory::Trajectory;
+pub use waypoints::Waypoints;

@@ -1,1 +1,17 @@
-//! optctl-sim
+//! optctl-sim: closed-loop simulation of the optimal (36)/(37) and adaptive (48)-(49)
+//! laws of Johansson (IEEE TAC 1990): fixed-step RK4, adaptive Dormand-Prince 5(4) with
+//! dense output, sampled-data (zero-order hold) mode, torque limits, logging and output.
+
+pub mod closed_loop;
+pub mod dopri5;
+pub mod error;
+pub mod ode;
+pub mod rk4;
+pub mod simulate;
+
+pub use closed_loop::{ClosedLoop, Plant};
+pub use dopri5::{Dopri5, StepStats, Tolerances};
+pub use error::SimError;
+pub use ode::OdeSystem;
+pub use rk4::Rk4;
+pub use simulate::{Integrator, LogRow, SimOptions, SimResult, Summary, simulate};

@@ -1,0 +1,206 @@
+//! The self-optimizing adaptive law of Johansson (1990), Theorem 3, eqs (47)-(49):
+//!
+//! - (47): `psi theta + psi0 = M (t11 qdd_r - T12 qd~) - 1/2 Mdot z1 + t11 (C qd + G)`,
+//!   with psi the columns of the paper regressor Y for the unknown parameters and psi0 the
+//!   known columns times their known values;
+//! - (48): `tau = (psi thetahat + psi0 + u*) / t11`;
+//! - (49): `thetahat' = -K_theta^-1 psi' B'T0 x~ = -K_theta^-1 psi' z1`.
+//!
+//! Needs T11 = t11 I (DESIGN.md point 6).
+
+use nalgebra::{DMatrix, DVector};
+use optctl_core::Design;
+use optctl_dyn::LinearInParameters;
+
+use crate::controller::Controller;
+use crate::error::CtrlError;
+use crate::optimal::{LawScratch, check_dof};
+use crate::params::select_parameters;
+use crate::reference::RefSample;
+
+/// The adaptive law (48)-(49) on a controller model `D`.
+pub struct AdaptiveLaw<D: LinearInParameters> {
+    model: D,
+    t11: f64,
+    t1: DMatrix<f64>,
+    t12: DMatrix<f64>,
+    gain: DMatrix<f64>,
+    unknown: Vec<usize>,
+    /// Known parameter values of the controller model, zero at unknown indices.
+    theta_known: DVector<f64>,
+    ktheta_inv: DMatrix<f64>,
+    ktheta: DMatrix<f64>,
+    s: LawScratch,
+    y: DMatrix<f64>,
+    psi: DMatrix<f64>,
+    psi0: DVector<f64>,
+    a: Vec<f64>,
+    z: Vec<f64>,
+    g: DVector<f64>,
+}
+
+impl<D: LinearInParameters> AdaptiveLaw<D> {
+    /// The law for `design` (T11 must be t11 I), unknown parameters `unknown` (names of
+    /// parameters or bodies, see [`select_parameters`]) and adaptation gain `K_theta`
+    /// (p x p, symmetric positive definite).
+    pub fn new(
+        design: &Design,
+        model: D,
+        unknown: &[String],
+        ktheta: DMatrix<f64>,
+    ) -> Result<Self, CtrlError> {
+        let n = model.dof();
+        check_dof(design, n)?;
+        let t11 = design.scalar_t11.ok_or(CtrlError::NonScalarT11)?;
+        let idx = select_parameters(unknown, model.param_names(), model.body_names())?;
+        let p = idx.len();
+        if ktheta.shape() != (p, p) {
+            return Err(CtrlError::Dimension {
+                name: "K_theta".into(),
+                expected: format!("{p} x {p} (one row per unknown parameter)"),
+                got: format!("{} x {}", ktheta.nrows(), ktheta.ncols()),
+            });
+        }
+        if let Some(index) = ktheta.iter().position(|x| !x.is_finite()) {
+            return Err(CtrlError::NonFinite {
+                name: "K_theta".into(),
+                index,
+            });
+        }
+        let asym = (&ktheta - ktheta.transpose()).amax();
+        if asym > 1e-12 * ktheta.amax().max(1.0) {
+            return Err(CtrlError::KthetaNotSpd {
+                reason: format!("asymmetry {asym:e}"),
+            });
+        }
+        let eig_min = ktheta.clone().symmetric_eigen().eigenvalues.min();
+        if !(eig_min > 0.0) {
+            return Err(CtrlError::KthetaNotSpd {
+                reason: format!("smallest eigenvalue {eig_min:e}"),
+            });
+        }
+        let ktheta_inv = ktheta
+            .clone()
+            .try_inverse()
+            .ok_or_else(|| CtrlError::KthetaNotSpd {
+                reason: "singular".into(),
+            })?;
+        let np = model.num_params();
+        let mut theta_known = DVector::from_column_slice(model.params());
+        for &i in &idx {
+            theta_known[i] = 0.0;
+        }
+        Ok(Self {
+            t11,
+            t1: design.t1(),
+            t12: design.t12.clone(),
+            gain: design.gain.clone(),
+            unknown: idx,
+            theta_known,
+            ktheta_inv,
+            ktheta,
+            s: LawScratch::new(n),
+            y: DMatrix::zeros(n, np),
+            psi: DMatrix::zeros(n, p),
+            psi0: DVector::zeros(n),
+            a: vec![0.0; n],
+            z: vec![0.0; n],
+            g: DVector::zeros(p),
+            model,
+        })
+    }
+
+    /// Indices of the unknown parameters in the model's parameter vector.
+    pub fn unknown_indices(&self) -> &[usize] {
+        &self.unknown
+    }
+
+    /// Names of the unknown parameters, in thetahat order.
+    pub fn unknown_names(&self) -> Vec<String> {
+        self.unknown
+            .iter()
+            .map(|&i| self.model.param_names()[i].clone())
+            .collect()
+    }
+
+    /// K_theta.
+    pub fn ktheta(&self) -> &DMatrix<f64> {
+        &self.ktheta
+    }
+
+    /// The controller model.
+    pub fn model(&self) -> &D {
+        &self.model
+    }
+
+    /// psi and psi0 of eq (47) at the state (after [`LawScratch::errors`]).
+    fn regress(&mut self, q: &[f64], qd: &[f64], r: &RefSample) {
+        let n = q.len();
+        for i in 0..n {
+            let mut acc = self.t11 * r.qdd[i];
+            for j in 0..n {
+                acc -= self.t12[(i, j)] * self.s.x_tilde[j];
+            }
+            self.a[i] = acc;
+            self.z[i] = self.s.z1[i];
+        }
+        self.model
+            .regressor_paper(q, qd, &self.a, &self.z, self.t11, &mut self.y);
+        self.psi0.gemv(1.0, &self.y, &self.theta_known, 0.0);
+        for (k, &j) in self.unknown.iter().enumerate() {
+            self.psi.set_column(k, &self.y.column(j));
+        }
+    }
+
+    /// tau of (48) and thetahat' of (49).
+    pub fn step(
+        &mut self,
+        q: &[f64],
+        qd: &[f64],
+        r: &RefSample,
+        thetahat: &[f64],
+        tau: &mut [f64],
+        dthetahat: &mut [f64],
+    ) {
+        self.s.errors(q, qd, r, &self.t1, &self.gain);
+        self.regress(q, qd, r);
+        let n = q.len();
+        for (i, t) in tau.iter_mut().enumerate().take(n) {
+            let mut acc = self.psi0[i] + self.s.u_star[i];
+            for (k, th) in thetahat.iter().enumerate() {
+                acc += self.psi[(i, k)] * th;
+            }
+            *t = acc / self.t11;
+        }
+        // g = psi' z1 ; thetahat' = -K_theta^-1 g.
+        self.g.gemv_tr(1.0, &self.psi, &self.s.z1, 0.0);
+        for (k, d) in dthetahat.iter_mut().enumerate() {
+            let mut acc = 0.0;
+            for l in 0..self.g.len() {
+                acc -= self.ktheta_inv[(k, l)] * self.g[l];
+            }
+            *d = acc;
+        }
+    }
+}
+
+impl<D: LinearInParameters + Send> Controller for AdaptiveLaw<D> {
+    fn dof(&self) -> usize {
+        self.model.dof()
+    }
+    fn num_adapted(&self) -> usize {
+        self.unknown.len()
+    }
+    fn control(
+        &mut self,
+        q: &[f64],
+        qd: &[f64],
+        r: &RefSample,
+        thetahat: &[f64],
+        tau: &mut [f64],
+        dthetahat: &mut [f64],
+    ) -> bool {
+        self.step(q, qd, r, thetahat, tau, dthetahat);
+        true
+    }
+}

@@ -1,0 +1,61 @@
+//! Errors of the control layer (thiserror), each naming the quantity and the reason.
+
+use thiserror::Error;
+
+/// Why a controller or reference could not be built.
+#[derive(Debug, Error)]
+pub enum CtrlError {
+    /// A matrix or vector has the wrong size.
+    #[error("{name}: expected {expected}, got {got}")]
+    Dimension {
+        name: String,
+        expected: String,
+        got: String,
+    },
+    /// The adaptive law (48) and the simplified law (37) need T11 = t11 I.
+    #[error(
+        "the adaptive law (48)-(49) needs T11 = t11 I, but this design has a non-scalar T11; \
+         with S = 0 that holds iff R = t11^2 Q11^-1: choose R proportional to the inverse of \
+         the velocity block Q11 of Q (e.g. Q11 = q I and R = r I give t11 = sqrt(q r))"
+    )]
+    NonScalarT11,
+    /// A parameter named in the unknown set does not exist in the model.
+    #[error("unknown parameter '{name}' in the unknown set{hint}")]
+    UnknownParameter { name: String, hint: String },
+    /// A parameter is listed twice in the unknown set.
+    #[error("parameter '{name}' is listed twice in the unknown set")]
+    DuplicateParameter { name: String },
+    /// The adaptation gain is not symmetric positive definite.
+    #[error("K_theta is not symmetric positive definite ({reason})")]
+    KthetaNotSpd { reason: String },
+    /// The reference model (4) is not stable.
+    #[error(
+        "reference model (4) is not stable: eigenvalue {re} {sign} {im}i of [[-K_d, -K_p], [I, 0]] \
+         has a non-negative real part"
+    )]
+    UnstableReference { re: f64, im: f64, sign: char },
+    /// A trajectory definition is invalid.
+    #[error("trajectory: {0}")]
+    Trajectory(String),
+    /// A number is NaN or infinite.
+    #[error("{name} contains a non-finite value at index {index}")]
+    NonFinite { name: String, index: usize },
+}
+
+/// Checks that `v` has length `n` and only finite entries.
+pub(crate) fn check_vec(name: &str, v: &[f64], n: usize) -> Result<(), CtrlError> {
+    if v.len() != n {
+        return Err(CtrlError::Dimension {
+            name: name.into(),
+            expected: format!("length {n}"),
+            got: format!("length {}", v.len()),
+        });
+    }
+    if let Some(index) = v.iter().position(|x| !x.is_finite()) {
+        return Err(CtrlError::NonFinite {
+            name: name.into(),
+            index,
+        });
+    }
+    Ok(())
+}

@@ -1,0 +1,233 @@
+//! The torque laws against the paper's identities: with the law applied exactly, the
+//! closed loop satisfies dV/dt = -L(x~, u*) (eq 33) for ANY Q > 0, R > 0 (general T11,
+//! law 36), and with adaptation dV_X/dt = -L(x~, u*) (eq 51) for any thetahat.
+
+use nalgebra::DMatrix;
+use optctl_core::{Design, synthesize};
+use optctl_ctrl::{AdaptiveLaw, Controller, Monitor, OptimalLaw, RefSample};
+use optctl_dyn::{CoriolisVariant, Dynamics, LinearInParameters, TwoLinkArm};
+
+/// Small deterministic generator (tests must not depend on a random seed source).
+struct Lcg(u64);
+impl Lcg {
+    fn next(&mut self) -> f64 {
+        self.0 = self
+            .0
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        ((self.0 >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+    }
+    fn spd(&mut self, n: usize, coupling: f64) -> DMatrix<f64> {
+        let a = DMatrix::from_fn(n, n, |_, _| self.next());
+        &a * a.transpose() * coupling + DMatrix::identity(n, n) * (0.5 + self.next().abs())
+    }
+}
+
+fn paper_design() -> Design {
+    synthesize(
+        &(DMatrix::identity(4, 4) * 100.0),
+        &(DMatrix::identity(2, 2) * 0.02),
+        None,
+    )
+    .unwrap()
+}
+
+struct Probe {
+    q: [f64; 2],
+    qd: [f64; 2],
+    r: RefSample,
+}
+
+fn probes(rng: &mut Lcg) -> Vec<Probe> {
+    (0..12)
+        .map(|_| Probe {
+            q: [2.0 * rng.next(), 2.0 * rng.next()],
+            qd: [2.0 * rng.next(), 2.0 * rng.next()],
+            r: RefSample {
+                q: vec![rng.next(), rng.next()],
+                qd: vec![rng.next(), rng.next()],
+                qdd: vec![rng.next(), rng.next()],
+            },
+        })
+        .collect()
+}
+
+/// Applies `tau` to the plant and returns the monitor values.
+fn closed_loop_monitor(
+    plant: &mut TwoLinkArm,
+    mon: &mut Monitor,
+    p: &Probe,
+    tau: &[f64],
+    theta_err: &[f64],
+    dth: &[f64],
+) -> optctl_ctrl::MonitorValues {
+    let mut qdd = [0.0; 2];
+    assert!(plant.forward_dynamics(&p.q, &p.qd, tau, &mut qdd));
+    let (mut m, mut mdot) = (DMatrix::zeros(2, 2), DMatrix::zeros(2, 2));
+    let mut g = [0.0; 2];
+    plant.mass_matrix(&p.q, &mut m);
+    plant.mass_matrix_derivative(&p.q, &p.qd, &mut mdot);
+    plant.gravity(&p.q, &mut g);
+    mon.evaluate(&p.q, &p.qd, &qdd, &p.r, &m, &mdot, &g, tau, theta_err, dth)
+}
+
+#[test]
+fn general_law_36_gives_dv_dt_equal_minus_l_for_general_q() {
+    let mut rng = Lcg(7);
+    for trial in 0..6 {
+        let q = rng.spd(4, 3.0);
+        let r = rng.spd(2, 0.05);
+        let design = synthesize(&q, &r, None).unwrap();
+        assert!(
+            design.scalar_t11.is_none(),
+            "trial {trial}: want a non-scalar T11"
+        );
+        for variant in [CoriolisVariant::PaperHalfMdot, CoriolisVariant::Exact] {
+            let mut law = OptimalLaw::new(&design, TwoLinkArm::paper(variant)).unwrap();
+            let mut plant = TwoLinkArm::paper(variant);
+            let mut mon = Monitor::new(&design, None);
+            for p in probes(&mut rng) {
+                let mut tau = [0.0; 2];
+                assert!(law.torque(&p.q, &p.qd, &p.r, &mut tau));
+                let mv = closed_loop_monitor(&mut plant, &mut mon, &p, &tau, &[], &[]);
+                let scale = 1.0 + mv.lagrangian_star.abs();
+                assert!(
+                    (mv.dv_dt + mv.lagrangian_star).abs() < 1e-9 * scale,
+                    "dV/dt = {} vs -L = {}",
+                    mv.dv_dt,
+                    -mv.lagrangian_star
+                );
+                // The law realizes u = u* exactly (eq 11 vs eq 23).
+                assert!((&mon.u - &mon.u_star).amax() < 1e-9 * (1.0 + mon.u_star.amax()));
+                assert!(mv.lagrangian > 0.0);
+            }
+        }
+    }
+}
+
+#[test]
+fn fast_law_37_equals_general_law_36_for_scalar_t11() {
+    let design = paper_design();
+    assert!((design.scalar_t11.unwrap() - 2f64.sqrt()).abs() < 1e-12);
+    let mut fast = OptimalLaw::new(&design, TwoLinkArm::paper(CoriolisVariant::Exact)).unwrap();
+    let mut general = OptimalLaw::new(&design, TwoLinkArm::paper(CoriolisVariant::Exact))
+        .unwrap()
+        .force_general();
+    let mut rng = Lcg(11);
+    for p in probes(&mut rng) {
+        let (mut a, mut b) = ([0.0; 2], [0.0; 2]);
+        assert!(fast.torque(&p.q, &p.qd, &p.r, &mut a));
+        assert!(general.torque(&p.q, &p.qd, &p.r, &mut b));
+        assert!(
+            (a[0] - b[0]).abs() < 1e-10 * (1.0 + a[0].abs()),
+            "{a:?} vs {b:?}"
+        );
+        assert!((a[1] - b[1]).abs() < 1e-10 * (1.0 + a[1].abs()));
+    }
+}
+
+#[test]
+fn paper_law_59_at_rest_at_the_reference() {
+    // At q~ = qd~ = 0 with q_r = 0 the law (59) reduces to gravity compensation, and for
+    // q = 0 to zero torque; at q = (pi/2, pi/2), qd = 0 it gives G - 50 q (eq 59).
+    let design = paper_design();
+    let mut law =
+        OptimalLaw::new(&design, TwoLinkArm::paper(CoriolisVariant::PaperHalfMdot)).unwrap();
+    let r = RefSample::zeros(2);
+    let h = std::f64::consts::FRAC_PI_2;
+    let mut tau = [0.0; 2];
+    assert!(law.torque(&[h, h], &[0.0, 0.0], &r, &mut tau));
+    let mut arm = TwoLinkArm::paper(CoriolisVariant::PaperHalfMdot);
+    let mut g = [0.0; 2];
+    arm.gravity(&[h, h], &mut g);
+    // (59): tau = (psi theta + psi0)/sqrt2 - 50 qd - 50 q with v1 = -T12 qd~ = 0 here,
+    // z = T12 q~ = sqrt2 q: the psi terms give t11 G / t11 = G plus -1/2 Mdot z = 0.
+    for i in 0..2 {
+        assert!((tau[i] - (g[i] - 50.0 * h)).abs() < 1e-9, "{tau:?}");
+    }
+}
+
+#[test]
+fn adaptive_law_satisfies_theorem_3_identity_for_any_estimate() {
+    let design = paper_design();
+    let ktheta = DMatrix::from_element(1, 1, 3.0);
+    for variant in [CoriolisVariant::PaperHalfMdot, CoriolisVariant::Exact] {
+        let mut law = AdaptiveLaw::new(
+            &design,
+            TwoLinkArm::paper(variant),
+            &["link2.m".into()],
+            ktheta.clone(),
+        )
+        .unwrap();
+        let mut optimal = OptimalLaw::new(&design, TwoLinkArm::paper(variant)).unwrap();
+        let mut plant = TwoLinkArm::paper(variant);
+        let theta = plant.params()[1];
+        let mut mon = Monitor::new(&design, Some(ktheta.clone()));
+        let mut rng = Lcg(3);
+        for p in probes(&mut rng) {
+            let thetahat = [1.0 + 15.0 * rng.next().abs()];
+            let (mut tau, mut dth) = ([0.0; 2], [0.0; 1]);
+            assert!(law.control(&p.q, &p.qd, &p.r, &thetahat, &mut tau, &mut dth));
+            let mv =
+                closed_loop_monitor(&mut plant, &mut mon, &p, &tau, &[thetahat[0] - theta], &dth);
+            let scale = 1.0 + mv.lagrangian_star.abs();
+            assert!(
+                (mv.dvx_dt + mv.lagrangian_star).abs() < 1e-9 * scale,
+                "{mv:?}"
+            );
+            // With the true parameter the adaptive law is the optimal law (eq 38).
+            let (mut ta, mut to) = ([0.0; 2], [0.0; 2]);
+            law.control(&p.q, &p.qd, &p.r, &[theta], &mut ta, &mut dth);
+            optimal.torque(&p.q, &p.qd, &p.r, &mut to);
+            assert!((ta[0] - to[0]).abs() < 1e-9 * (1.0 + to[0].abs()));
+            assert!((ta[1] - to[1]).abs() < 1e-9 * (1.0 + to[1].abs()));
+        }
+    }
+}
+
+#[test]
+fn adaptive_law_rejects_non_scalar_t11_and_unknown_names() {
+    let mut rng = Lcg(5);
+    let design = synthesize(&rng.spd(4, 3.0), &rng.spd(2, 0.05), None).unwrap();
+    let k = DMatrix::from_element(1, 1, 3.0);
+    let err = AdaptiveLaw::new(
+        &design,
+        TwoLinkArm::paper(CoriolisVariant::Exact),
+        &["link2.m".into()],
+        k.clone(),
+    )
+    .err()
+    .unwrap()
+    .to_string();
+    assert!(
+        err.contains("t11 I") && err.contains("R = t11^2 Q11^-1"),
+        "{err}"
+    );
+    let design = paper_design();
+    let err = AdaptiveLaw::new(
+        &design,
+        TwoLinkArm::paper(CoriolisVariant::Exact),
+        &["link2.n".into()],
+        k.clone(),
+    )
+    .err()
+    .unwrap()
+    .to_string();
+    assert!(
+        err.contains("link2.n") && err.contains("did you mean link2.m"),
+        "{err}"
+    );
+    let err = AdaptiveLaw::new(
+        &design,
+        TwoLinkArm::paper(CoriolisVariant::Exact),
+        &["link2".into()],
+        DMatrix::from_element(1, 1, -1.0),
+    )
+    .err()
+    .unwrap()
+    .to_string();
+    assert!(
+        err.contains("K_theta") && err.contains("eigenvalue"),
+        "{err}"
+    );
+}

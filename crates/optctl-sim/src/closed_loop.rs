@@ -1,0 +1,317 @@
+//! The closed loop as an ODE: plant (eq 1) + reference + control law + adaptation + cost
+//! integrals. State layout: `[q (n), qd (n), reference state (r), thetahat (p), J, J52]`
+//! where `J' = L(x~, u)` of eq (16) (actual u of eq 11, with the 1/2 factors) and
+//! `J52' = x~'Q x~ + (tau - G)'R(tau - G)` of eq (52).
+
+use nalgebra::DMatrix;
+use optctl_ctrl::{Controller, Monitor, MonitorValues, RefSample, Reference};
+use optctl_dyn::Dynamics;
+
+use crate::error::SimError;
+use crate::ode::OdeSystem;
+
+/// A plant model usable in the loop.
+pub type Plant = Box<dyn Dynamics + Send>;
+
+/// The closed loop with preallocated buffers; `deriv` allocates nothing.
+pub struct ClosedLoop {
+    plant: Plant,
+    controller: Box<dyn Controller>,
+    reference: Box<dyn Reference>,
+    monitor: Monitor,
+    theta_true: Vec<f64>,
+    torque_limit: Option<Vec<f64>>,
+    held: bool,
+    n: usize,
+    rdim: usize,
+    p: usize,
+    r: RefSample,
+    tau: Vec<f64>,
+    dth: Vec<f64>,
+    held_tau: Vec<f64>,
+    held_dth: Vec<f64>,
+    qdd: Vec<f64>,
+    m: DMatrix<f64>,
+    mdot: DMatrix<f64>,
+    g: Vec<f64>,
+    theta_err: Vec<f64>,
+    last: MonitorValues,
+    limit_hits: usize,
+    max_limit_excess: f64,
+}
+
+/// What the loop computed at its last evaluation.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Outputs<'a> {
+    /// Applied torque (after limits).
+    pub tau: &'a [f64],
+    /// The actual control variable u of eq (11).
+    pub u: &'a [f64],
+    /// Reference sample.
+    pub r: &'a RefSample,
+    /// Monitor scalars (V, V_X, L, ...).
+    pub values: MonitorValues,
+}
+
+impl ClosedLoop {
+    /// Assembles the loop. `theta_true` are the plant's true values of the adapted
+    /// parameters (length p, for V_X), `torque_limit` optional per-joint |tau| bounds.
+    pub fn new(
+        plant: Plant,
+        controller: Box<dyn Controller>,
+        reference: Box<dyn Reference>,
+        monitor: Monitor,
+        theta_true: Vec<f64>,
+        torque_limit: Option<Vec<f64>>,
+    ) -> Result<Self, SimError> {
+        let n = plant.dof();
+        let p = controller.num_adapted();
+        if controller.dof() != n || reference.dof() != n {
+            return Err(SimError::Config(format!(
+                "plant has {n} joints, controller {}, reference {}",
+                controller.dof(),
+                reference.dof()
+            )));
+        }
+        if theta_true.len() != p {
+            return Err(SimError::Config(format!(
+                "{p} adapted parameters but {} true values",
+                theta_true.len()
+            )));
+        }
+        if let Some(l) = &torque_limit
+            && (l.len() != n || l.iter().any(|x| !(*x > 0.0)))
+        {
+            return Err(SimError::Config(format!(
+                "torque limits need {n} positive values"
+            )));
+        }
+        let rdim = reference.state_dim();
+        Ok(Self {
+            plant,
+            controller,
+            reference,
+            monitor,
+            theta_true,
+            torque_limit,
+            held: false,
+            n,
+            rdim,
+            p,
+            r: RefSample::zeros(n),
+            tau: vec![0.0; n],
+            dth: vec![0.0; p],
+            held_tau: vec![0.0; n],
+            held_dth: vec![0.0; p],
+            qdd: vec![0.0; n],
+            m: DMatrix::zeros(n, n),
+            mdot: DMatrix::zeros(n, n),
+            g: vec![0.0; n],
+            theta_err: vec![0.0; p],
+            last: MonitorValues::default(),
+            limit_hits: 0,
+            max_limit_excess: 0.0,
+        })
+    }
+
+    /// Number of joints n.
+    pub fn dof(&self) -> usize {
+        self.n
+    }
+    /// Number of adapted parameters p.
+    pub fn num_adapted(&self) -> usize {
+        self.p
+    }
+    /// Offset of thetahat in the state.
+    pub fn theta_offset(&self) -> usize {
+        2 * self.n + self.rdim
+    }
+    /// Offset of J (J52 follows).
+    pub fn cost_offset(&self) -> usize {
+        2 * self.n + self.rdim + self.p
+    }
+
+    /// The initial state from q0, qd0, thetahat0 (costs start at zero).
+    pub fn initial_state(
+        &self,
+        q0: &[f64],
+        qd0: &[f64],
+        thetahat0: &[f64],
+    ) -> Result<Vec<f64>, SimError> {
+        let n = self.n;
+        if q0.len() != n || qd0.len() != n || thetahat0.len() != self.p {
+            return Err(SimError::Config(format!(
+                "initial state needs q ({n}), qd ({n}) and thetahat ({}) values; got {}, {}, {}",
+                self.p,
+                q0.len(),
+                qd0.len(),
+                thetahat0.len()
+            )));
+        }
+        let mut x = vec![0.0; self.dim()];
+        x[..n].copy_from_slice(q0);
+        x[n..2 * n].copy_from_slice(qd0);
+        self.reference
+            .initial_state(&mut x[2 * n..2 * n + self.rdim]);
+        let o = self.theta_offset();
+        x[o..o + self.p].copy_from_slice(thetahat0);
+        Ok(x)
+    }
+
+    /// Zero-order hold: evaluates the controller at (t, x) and holds tau and thetahat'
+    /// until the next call; `deriv` then uses the held values.
+    pub fn sample_controller(&mut self, t: f64, x: &[f64]) -> Result<(), SimError> {
+        self.held = false;
+        self.control(t, x)?;
+        self.held_tau.copy_from_slice(&self.tau);
+        self.held_dth.copy_from_slice(&self.dth);
+        self.held = true;
+        Ok(())
+    }
+
+    /// Back to continuous-time control.
+    pub fn release_hold(&mut self) {
+        self.held = false;
+    }
+
+    fn control(&mut self, t: f64, x: &[f64]) -> Result<(), SimError> {
+        let n = self.n;
+        let (q, rest) = x.split_at(n);
+        let qd = &rest[..n];
+        let rs = &x[2 * n..2 * n + self.rdim];
+        self.reference.sample(t, rs, &mut self.r);
+        if self.held {
+            self.tau.copy_from_slice(&self.held_tau);
+            self.dth.copy_from_slice(&self.held_dth);
+        } else {
+            let o = self.theta_offset();
+            let th = &x[o..o + self.p];
+            if !self
+                .controller
+                .control(q, qd, &self.r, th, &mut self.tau, &mut self.dth)
+            {
+                return Err(SimError::ControllerFailed { t });
+            }
+        }
+        if let Some(lim) = &self.torque_limit {
+            for i in 0..n {
+                let excess = self.tau[i].abs() - lim[i];
+                if excess > 0.0 {
+                    self.limit_hits += 1;
+                    self.max_limit_excess = self.max_limit_excess.max(excess);
+                    self.tau[i] = self.tau[i].clamp(-lim[i], lim[i]);
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// The last evaluation's outputs (after `deriv` at the state of interest).
+    pub fn outputs(&self) -> Outputs<'_> {
+        Outputs {
+            tau: &self.tau,
+            u: self.monitor.u.as_slice(),
+            r: &self.r,
+            values: self.last,
+        }
+    }
+
+    /// How often a torque was clipped to its limit, and the largest excess [N m].
+    pub fn torque_limit_report(&self) -> (usize, f64) {
+        (self.limit_hits, self.max_limit_excess)
+    }
+
+    /// Names a state component for error messages.
+    pub fn state_name(&self, i: usize, derivative: bool) -> String {
+        let n = self.n;
+        let o = self.theta_offset();
+        let c = self.cost_offset();
+        let (base, k) = if i < n {
+            (if derivative { "qd" } else { "q" }, i)
+        } else if i < 2 * n {
+            (if derivative { "qdd" } else { "qd" }, i - n)
+        } else if i < o {
+            ("reference state", i - 2 * n)
+        } else if i < c {
+            (
+                if derivative {
+                    "thetahat rate"
+                } else {
+                    "thetahat"
+                },
+                i - o,
+            )
+        } else if i == c {
+            return if derivative {
+                "L (cost rate)".into()
+            } else {
+                "J".into()
+            };
+        } else {
+            return if derivative {
+                "eq (52) integrand".into()
+            } else {
+                "J_eq52".into()
+            };
+        };
+        format!("{base}[{k}]")
+    }
+}
+
+impl OdeSystem for ClosedLoop {
+    fn dim(&self) -> usize {
+        2 * self.n + self.rdim + self.p + 2
+    }
+
+    fn deriv(&mut self, t: f64, x: &[f64], dx: &mut [f64]) -> Result<(), SimError> {
+        let n = self.n;
+        if let Some(i) = x.iter().position(|v| !v.is_finite()) {
+            return Err(SimError::NonFinite {
+                t,
+                quantity: self.state_name(i, false),
+                value: x[i],
+            });
+        }
+        self.control(t, x)?;
+        let (q, rest) = x.split_at(n);
+        let qd = &rest[..n];
+        if !self.plant.forward_dynamics(q, qd, &self.tau, &mut self.qdd) {
+            return Err(SimError::SingularInertia { t });
+        }
+        self.plant.mass_matrix(q, &mut self.m);
+        self.plant.mass_matrix_derivative(q, qd, &mut self.mdot);
+        self.plant.gravity(q, &mut self.g);
+        let o = self.theta_offset();
+        for k in 0..self.p {
+            self.theta_err[k] = x[o + k] - self.theta_true[k];
+        }
+        self.last = self.monitor.evaluate(
+            q,
+            qd,
+            &self.qdd,
+            &self.r,
+            &self.m,
+            &self.mdot,
+            &self.g,
+            &self.tau,
+            &self.theta_err,
+            &self.dth,
+        );
+        dx[..n].copy_from_slice(qd);
+        dx[n..2 * n].copy_from_slice(&self.qdd);
+        let rs = &x[2 * n..o];
+        self.reference.state_derivative(t, rs, &mut dx[2 * n..o]);
+        dx[o..o + self.p].copy_from_slice(&self.dth);
+        let c = self.cost_offset();
+        dx[c] = self.last.lagrangian;
+        dx[c + 1] = self.last.integrand_eq52;
+        if let Some(i) = dx.iter().position(|v| !v.is_finite()) {
+            return Err(SimError::NonFinite {
+                t,
+                quantity: self.state_name(i, true),
+                value: dx[i],
+            });
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,343 @@
+//! Running the closed loop: fixed-step RK4 or adaptive Dormand-Prince 5(4) with dense
+//! output sampled at a fixed log rate, optionally in sampled-data mode (controller at a
+//! fixed rate with zero-order hold). Divergence stops the run with an error naming the
+//! time and the quantity.
+
+use serde::Serialize;
+
+use crate::closed_loop::ClosedLoop;
+use crate::dopri5::{Dopri5, StepStats, Tolerances};
+use crate::error::SimError;
+use crate::ode::OdeSystem;
+use crate::rk4::Rk4;
+
+/// The integration method.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Integrator {
+    /// Classical RK4 with fixed step `h` [s].
+    Rk4 { h: f64 },
+    /// Dormand-Prince 5(4) with error control.
+    Dopri5(Tolerances),
+}
+
+/// Settings of one run.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SimOptions {
+    /// Duration [s] (the run covers [0, t_end]).
+    pub t_end: f64,
+    /// Integration method.
+    pub integrator: Integrator,
+    /// Log samples per second.
+    pub log_rate: f64,
+    /// Sampled-data mode: controller period [s] with zero-order hold.
+    pub control_period: Option<f64>,
+    /// A state entry beyond this magnitude stops the run as diverged.
+    pub blowup: f64,
+}
+
+impl Default for SimOptions {
+    fn default() -> Self {
+        Self {
+            t_end: 10.0,
+            integrator: Integrator::Dopri5(Tolerances::default()),
+            log_rate: 100.0,
+            control_period: None,
+            blowup: 1e8,
+        }
+    }
+}
+
+/// One logged sample.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct LogRow {
+    pub t: f64,
+    pub q: Vec<f64>,
+    pub qd: Vec<f64>,
+    pub q_r: Vec<f64>,
+    pub tau: Vec<f64>,
+    pub u: Vec<f64>,
+    #[serde(rename = "V")]
+    pub v: f64,
+    #[serde(rename = "V_X")]
+    pub v_x: f64,
+    #[serde(rename = "J")]
+    pub j: f64,
+    #[serde(rename = "J_eq52")]
+    pub j_eq52: f64,
+    #[serde(rename = "L")]
+    pub l: f64,
+    #[serde(rename = "L_star")]
+    pub l_star: f64,
+    #[serde(rename = "dVdt")]
+    pub dv_dt: f64,
+    #[serde(rename = "dVXdt")]
+    pub dvx_dt: f64,
+    pub thetahat: Vec<f64>,
+}
+
+/// Summary of a run (keys of `summary.json`).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Summary {
+    #[serde(rename = "V0")]
+    pub v0: f64,
+    #[serde(rename = "J_final")]
+    pub j_final: f64,
+    /// J of the eq (52) convention at the end.
+    #[serde(rename = "J_eq52_final")]
+    pub j_eq52_final: f64,
+    pub t_end: f64,
+    #[serde(rename = "max_dVdt")]
+    pub max_dv_dt: f64,
+    #[serde(rename = "max_dVXdt")]
+    pub max_dvx_dt: f64,
+    pub thetahat_final: Option<Vec<f64>>,
+    pub max_abs_tau: f64,
+    /// sqrt of the time average of |q - q_r|^2 over the log samples.
+    pub rms_tracking_error: f64,
+    /// max |dV/dt + L(x~, u*)| over the log samples (0 by eq 33 with known parameters).
+    #[serde(rename = "max_abs_dVdt_plus_L")]
+    pub max_abs_dv_dt_plus_l: f64,
+    pub steps_accepted: usize,
+    pub steps_rejected: usize,
+    pub rhs_evaluations: usize,
+    pub torque_limit_hits: usize,
+}
+
+/// A finished run.
+#[derive(Debug, Clone)]
+pub struct SimResult {
+    pub log: Vec<LogRow>,
+    pub summary: Summary,
+    pub stats: StepStats,
+}
+
+struct Logger {
+    period: f64,
+    next: usize,
+    rows: Vec<LogRow>,
+    buf: Vec<f64>,
+    dbuf: Vec<f64>,
+}
+
+impl Logger {
+    fn time(&self, k: usize) -> f64 {
+        k as f64 * self.period
+    }
+
+    fn record(&mut self, cl: &mut ClosedLoop, t: f64) -> Result<(), SimError> {
+        let n = cl.dof();
+        cl.deriv(t, &self.buf, &mut self.dbuf)?;
+        let x = &self.buf;
+        let out = cl.outputs();
+        let o = cl.theta_offset();
+        let c = cl.cost_offset();
+        self.rows.push(LogRow {
+            t,
+            q: x[..n].to_vec(),
+            qd: x[n..2 * n].to_vec(),
+            q_r: out.r.q.clone(),
+            tau: out.tau.to_vec(),
+            u: out.u.to_vec(),
+            v: out.values.v,
+            v_x: out.values.v_x,
+            j: x[c],
+            j_eq52: x[c + 1],
+            l: out.values.lagrangian,
+            l_star: out.values.lagrangian_star,
+            dv_dt: out.values.dv_dt,
+            dvx_dt: out.values.dvx_dt,
+            thetahat: x[o..o + cl.num_adapted()].to_vec(),
+        });
+        Ok(())
+    }
+}
+
+fn check_blowup(cl: &ClosedLoop, t: f64, x: &[f64], limit: f64) -> Result<(), SimError> {
+    let c = cl.cost_offset();
+    for (i, v) in x.iter().enumerate().take(c) {
+        if !v.is_finite() {
+            return Err(SimError::NonFinite {
+                t,
+                quantity: cl.state_name(i, false),
+                value: *v,
+            });
+        }
+        if v.abs() > limit {
+            return Err(SimError::BlowUp {
+                t,
+                quantity: cl.state_name(i, false),
+                value: v.abs(),
+                limit,
+            });
+        }
+    }
+    Ok(())
+}
+
+fn validate(opts: &SimOptions) -> Result<(), SimError> {
+    let bad = |m: &str| Err(SimError::Config(m.into()));
+    if !(opts.t_end > 0.0 && opts.t_end.is_finite()) {
+        return bad("duration must be a positive finite number of seconds");
+    }
+    if !(opts.log_rate > 0.0 && opts.log_rate.is_finite()) {
+        return bad("log rate must be a positive finite number of samples per second");
+    }
+    if let Some(p) = opts.control_period
+        && !(p > 0.0 && p.is_finite())
+    {
+        return bad("control period must be a positive finite number of seconds");
+    }
+    match opts.integrator {
+        Integrator::Rk4 { h } if !(h > 0.0 && h.is_finite()) => bad("RK4 step must be positive"),
+        Integrator::Dopri5(t) if !(t.rtol > 0.0 && t.atol > 0.0 && t.h_max > 0.0) => {
+            bad("rtol, atol and h_max must be positive")
+        }
+        _ => Ok(()),
+    }
+}
+
+/// Runs the loop from `x0` over [0, t_end]. `progress` is called with the current time
+/// after each accepted step (for a progress bar).
+pub fn simulate(
+    cl: &mut ClosedLoop,
+    x0: &[f64],
+    opts: &SimOptions,
+    mut progress: Option<&mut dyn FnMut(f64)>,
+) -> Result<SimResult, SimError> {
+    validate(opts)?;
+    let dim = cl.dim();
+    if x0.len() != dim {
+        return Err(SimError::Config(format!(
+            "initial state has {} entries, expected {dim}",
+            x0.len()
+        )));
+    }
+    let mut x = x0.to_vec();
+    let mut logger = Logger {
+        period: 1.0 / opts.log_rate,
+        next: 0,
+        rows: Vec::new(),
+        buf: vec![0.0; dim],
+        dbuf: vec![0.0; dim],
+    };
+    let n_logs = (opts.t_end * opts.log_rate + 1e-9).floor() as usize;
+    let mut t = 0.0;
+    let mut stats = StepStats::default();
+    // Segment boundaries: the controller samples (sampled-data mode) or the whole run.
+    let seg = opts.control_period.unwrap_or(opts.t_end);
+    let mut dopri = match opts.integrator {
+        Integrator::Dopri5(tol) => Some(Dopri5::new(dim, tol)),
+        Integrator::Rk4 { .. } => None,
+    };
+    let mut rk4 = Rk4::new(dim);
+    let mut k_seg = 0usize;
+    while t < opts.t_end - 1e-12 * opts.t_end {
+        let t_seg_end = ((k_seg + 1) as f64 * seg).min(opts.t_end);
+        k_seg += 1;
+        if opts.control_period.is_some() {
+            cl.sample_controller(t, &x)?;
+            if let Some(d) = dopri.as_mut() {
+                d.reset();
+            }
+        }
+        // Log samples that fall exactly at the segment start.
+        while logger.next <= n_logs && logger.time(logger.next) <= t + 1e-12 {
+            logger.buf.copy_from_slice(&x);
+            let tl = logger.time(logger.next);
+            logger.record(cl, tl)?;
+            logger.next += 1;
+        }
+        match (&opts.integrator, dopri.as_mut()) {
+            (Integrator::Dopri5(tol), Some(d)) => {
+                while t < t_seg_end {
+                    let t_prev = t;
+                    d.adaptive_step(cl, &mut t, &mut x, t_seg_end)?;
+                    check_blowup(cl, t, &x, opts.blowup)?;
+                    while logger.next <= n_logs && logger.time(logger.next) <= t + 1e-12 {
+                        let tl = logger.time(logger.next).max(t_prev);
+                        let mut buf = std::mem::take(&mut logger.buf);
+                        d.interpolate(tl, &mut buf);
+                        logger.buf = buf;
+                        logger.record(cl, tl)?;
+                        logger.next += 1;
+                    }
+                    if d.stats.accepted + d.stats.rejected > tol.max_steps {
+                        return Err(SimError::TooManySteps {
+                            t,
+                            steps: d.stats.accepted + d.stats.rejected,
+                        });
+                    }
+                    if let Some(p) = progress.as_mut() {
+                        p(t);
+                    }
+                }
+            }
+            (Integrator::Rk4 { h }, _) => {
+                let steps = ((t_seg_end - t) / h).ceil().max(1.0) as usize;
+                let hh = (t_seg_end - t) / steps as f64;
+                for _ in 0..steps {
+                    let t_prev = t;
+                    // RK4 has no dense output: log at the first step end at or after each
+                    // log time (exact when the log period is a multiple of h).
+                    rk4.step(cl, t, hh, &mut x)?;
+                    t += hh;
+                    stats.accepted += 1;
+                    stats.evaluations += 4;
+                    check_blowup(cl, t, &x, opts.blowup)?;
+                    while logger.next <= n_logs && logger.time(logger.next) <= t + 1e-9 * hh {
+                        let _ = t_prev;
+                        logger.buf.copy_from_slice(&x);
+                        logger.record(cl, t)?;
+                        logger.next += 1;
+                    }
+                    if let Some(p) = progress.as_mut() {
+                        p(t);
+                    }
+                }
+            }
+            _ => unreachable!("integrator state matches the method"),
+        }
+    }
+    cl.release_hold();
+    if let Some(d) = &dopri {
+        stats = d.stats;
+    }
+    let summary = summarize(cl, &logger.rows, &x, opts.t_end, stats);
+    Ok(SimResult {
+        log: logger.rows,
+        summary,
+        stats,
+    })
+}
+
+fn summarize(cl: &ClosedLoop, rows: &[LogRow], x: &[f64], t_end: f64, stats: StepStats) -> Summary {
+    let c = cl.cost_offset();
+    let o = cl.theta_offset();
+    let p = cl.num_adapted();
+    let fmax = |f: &dyn Fn(&LogRow) -> f64| rows.iter().map(f).fold(f64::NEG_INFINITY, f64::max);
+    let sq: f64 = rows
+        .iter()
+        .map(|r| {
+            r.q.iter()
+                .zip(&r.q_r)
+                .map(|(a, b)| (a - b) * (a - b))
+                .sum::<f64>()
+        })
+        .sum();
+    Summary {
+        v0: rows.first().map_or(f64::NAN, |r| r.v),
+        j_final: x[c],
+        j_eq52_final: x[c + 1],
+        t_end,
+        max_dv_dt: fmax(&|r| r.dv_dt),
+        max_dvx_dt: fmax(&|r| r.dvx_dt),
+        thetahat_final: (p > 0).then(|| x[o..o + p].to_vec()),
+        max_abs_tau: fmax(&|r| r.tau.iter().fold(0.0f64, |m, v| m.max(v.abs()))),
+        rms_tracking_error: (sq / rows.len().max(1) as f64).sqrt(),
+        max_abs_dv_dt_plus_l: fmax(&|r| (r.dv_dt + r.l_star).abs()),
+        steps_accepted: stats.accepted,
+        steps_rejected: stats.rejected,
+        rhs_evaluations: stats.evaluations,
+        torque_limit_hits: cl.torque_limit_report().0,
+    }
+}
