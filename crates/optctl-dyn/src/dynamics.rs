@@ -73,3 +73,73 @@ pub trait LinearInParameters: Dynamics {
         y: &mut DMatrix<f64>,
     );
 }
+
+/// Boxed models (e.g. chosen at run time from a scenario) are models too.
+impl<D: Dynamics + ?Sized> Dynamics for Box<D> {
+    fn dof(&self) -> usize {
+        (**self).dof()
+    }
+    fn joint_names(&self) -> &[String] {
+        (**self).joint_names()
+    }
+    fn mass_matrix(&mut self, q: &[f64], m: &mut DMatrix<f64>) {
+        (**self).mass_matrix(q, m)
+    }
+    fn coriolis_matrix(&mut self, q: &[f64], qd: &[f64], c: &mut DMatrix<f64>) {
+        (**self).coriolis_matrix(q, qd, c)
+    }
+    fn gravity(&mut self, q: &[f64], g: &mut [f64]) {
+        (**self).gravity(q, g)
+    }
+    fn mass_matrix_derivative(&mut self, q: &[f64], qd: &[f64], mdot: &mut DMatrix<f64>) {
+        (**self).mass_matrix_derivative(q, qd, mdot)
+    }
+    fn bias(&mut self, q: &[f64], qd: &[f64], out: &mut [f64]) {
+        (**self).bias(q, qd, out)
+    }
+    fn inverse_dynamics(&mut self, q: &[f64], qd: &[f64], qdd: &[f64], tau: &mut [f64]) {
+        (**self).inverse_dynamics(q, qd, qdd, tau)
+    }
+    fn forward_dynamics(&mut self, q: &[f64], qd: &[f64], tau: &[f64], qdd: &mut [f64]) -> bool {
+        (**self).forward_dynamics(q, qd, tau, qdd)
+    }
+}
+
+impl<D: LinearInParameters + ?Sized> LinearInParameters for Box<D> {
+    fn num_params(&self) -> usize {
+        (**self).num_params()
+    }
+    fn param_names(&self) -> &[String] {
+        (**self).param_names()
+    }
+    fn body_names(&self) -> &[String] {
+        (**self).body_names()
+    }
+    fn params(&self) -> &[f64] {
+        (**self).params()
+    }
+    fn regressor_standard(&mut self, q: &[f64], qd: &[f64], qdd: &[f64], y: &mut DMatrix<f64>) {
+        (**self).regressor_standard(q, qd, qdd, y)
+    }
+    fn regressor_slotine_li(
+        &mut self,
+        q: &[f64],
+        qd: &[f64],
+        v: &[f64],
+        a: &[f64],
+        y: &mut DMatrix<f64>,
+    ) {
+        (**self).regressor_slotine_li(q, qd, v, a, y)
+    }
+    fn regressor_paper(
+        &mut self,
+        q: &[f64],
+        qd: &[f64],
+        a: &[f64],
+        z: &[f64],
+        t11: f64,
+        y: &mut DMatrix<f64>,
+    ) {
+        (**self).regressor_paper(q, qd, a, z, t11, y)
+    }
+}
