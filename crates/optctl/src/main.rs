@@ -16,10 +16,16 @@ struct Cli {
 }
 
 #[derive(Subcommand)]
-enum Command {}
+enum Command {
+    /// Synthesize T0 and K (Theorem 1 generalized, eqs 22-26, or 29-32 with S) from the
+    /// weights Q, R (and S) in a TOML or JSON file.
+    Synth(cmd::synth::SynthArgs),
+}
 
 fn run(cli: Cli) -> Result<(), CliError> {
-    match cli.command {}
+    match cli.command {
+        Command::Synth(args) => cmd::synth::run(&args),
+    }
 }
 
 fn main() {

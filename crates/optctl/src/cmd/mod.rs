@@ -1,1 +1,2 @@
 //! One module per `optctl` subcommand.
+pub mod synth;
