@@ -38,15 +38,17 @@ fn not_pd(a: &DMatrix<f64>, name: &str) -> SynthError {
 }
 
 /// Smallest eigenvalue of the symmetric part (A + A')/2 (symmetric eigenvalue
-/// decomposition); NaN when it cannot be computed (empty or non-finite input).
+/// decomposition): the positivity diagnostic for Q > 0, R > 0 (eq 24), K > 0 (eq 25) and
+/// Q - S'R^-1 S > 0 (eq 30). NaN when it cannot be computed (empty or non-finite input).
 pub fn min_eigenvalue(a: &DMatrix<f64>) -> f64 {
     symmetric_eigenvalues(a)
         .and_then(|v| v.first().copied())
         .unwrap_or(f64::NAN)
 }
 
-/// Eigenvalues of the symmetric part (A + A')/2 in nondecreasing order; None when they
-/// cannot be computed (non-square, empty or non-finite input).
+/// Eigenvalues of the symmetric part (A + A')/2 in nondecreasing order (symmetric
+/// eigenvalue decomposition, as for [`min_eigenvalue`]); None when they cannot be computed
+/// (non-square, empty or non-finite input).
 pub fn symmetric_eigenvalues(a: &DMatrix<f64>) -> Option<Vec<f64>> {
     if a.nrows() != a.ncols() || a.nrows() == 0 || a.iter().any(|x| !x.is_finite()) {
         return None;
@@ -116,7 +118,9 @@ pub(crate) fn lstsq(a: &DMatrix<f64>, b: &DMatrix<f64>) -> Option<DMatrix<f64>> 
 }
 
 /// Largest real part of the eigenvalues of a general square matrix (the spectral
-/// abscissa; negative iff A is Hurwitz); None when it cannot be computed.
+/// abscissa; negative iff A is Hurwitz), by faer's nonsymmetric eigenvalue solver (real
+/// Schur form). Used to check that A - Q11^-1 K = -T11^-1 T12, the sliding-surface
+/// dynamics of eq (12), is stable. None when it cannot be computed.
 pub fn spectral_abscissa(a: &DMatrix<f64>) -> Option<f64> {
     if a.nrows() != a.ncols() || a.nrows() == 0 || a.iter().any(|x| !x.is_finite()) {
         return None;

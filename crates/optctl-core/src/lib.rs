@@ -11,6 +11,8 @@
 //! Matrices are nalgebra `DMatrix<f64>`; the factorizations run on faer. Nothing here
 //! panics on user data: bad input is a [`SynthError`].
 
+#![warn(missing_docs)]
+
 pub mod care;
 mod dense;
 pub mod error;

@@ -3,8 +3,8 @@
 //!
 //! This is the inner solve of each Newton-Kleinman step of [`crate::care`]. The linear
 //! system has n^2 unknowns, so the cost is O(n^6): negligible for the joint counts of
-//! manipulators (n <= 12 takes well under a millisecond per solve) and still practical
-//! up to n of about 30. Synthesis is offline, so this simplicity is preferred over a
+//! manipulators (n <= 12 takes well under a millisecond per solve) and still well under a
+//! second at n = 30. Synthesis is offline, so this simplicity is preferred over a
 //! Bartels-Stewart solve.
 
 use nalgebra::DMatrix;

@@ -91,3 +91,22 @@ fn t11_is_scalar_iff_r_is_proportional_to_inverse_q11() {
     assert_eq!(d.scalar_t11, None);
     assert!(d.residual < 1e-12 * q.norm(), "residual {}", d.residual);
 }
+
+#[test]
+fn scalar_factor_with_a_scalar_cross_weight() {
+    // Paper weights with S = [0.4 I, 0.1 I]: R1 = t11 Q1^-T still, T11 = (sqrt(2) - 0.4) I.
+    let (q, r) = paper();
+    let mut s = DMatrix::<f64>::zeros(2, 4);
+    for i in 0..2 {
+        s[(i, i)] = 0.4;
+        s[(i, i + 2)] = 0.1;
+    }
+    let d = synthesize(&q, &r, Some(&s)).expect("Q - S'R^-1 S = 100 I - 8.5 blocks > 0");
+    assert_eq!(d.r1_choice, R1Choice::ScaledInverseQ1);
+    let s2 = 2.0_f64.sqrt();
+    let t = d.scalar_t11.expect("S1 is a multiple of I");
+    assert!((t - (s2 - 0.4)).abs() < 1e-12, "t11 = {t}");
+    assert!((&d.t12 - DMatrix::<f64>::identity(2, 2) * (s2 - 0.1)).amax() < 1e-12);
+    assert!((&d.k - DMatrix::<f64>::identity(2, 2) * 100.0).amax() < 1e-12);
+    assert!(d.residual < 1e-12, "residual of (32) {}", d.residual);
+}
