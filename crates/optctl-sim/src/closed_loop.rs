@@ -1,7 +1,8 @@
 //! The closed loop as an ODE: plant (eq 1) + reference + control law + adaptation + cost
-//! integrals. State layout: `[q (n), qd (n), reference state (r), thetahat (p), J, J52]`
-//! where `J' = L(x~, u)` of eq (16) (actual u of eq 11, with the 1/2 factors) and
-//! `J52' = x~'Q x~ + (tau - G)'R(tau - G)` of eq (52).
+//! integrals. State layout: `[q (n), qd (n), reference state (r), thetahat (p), J, J52,
+//! J*]` where `J' = L(x~, u)` of eq (16) (actual u of eq 11, with the 1/2 factors),
+//! `J52' = x~'Q x~ + (tau - G)'R(tau - G)` of eq (52) and `J*' = L(x~, u*)`, the integrand
+//! of the bound (46).
 
 use nalgebra::DMatrix;
 use optctl_ctrl::{Controller, Monitor, MonitorValues, RefSample, Reference};
@@ -126,7 +127,7 @@ impl ClosedLoop {
     pub fn theta_offset(&self) -> usize {
         2 * self.n + self.rdim
     }
-    /// Offset of J (J52 follows).
+    /// Offset of J (J52 and J* follow).
     pub fn cost_offset(&self) -> usize {
         2 * self.n + self.rdim + self.p
     }
@@ -260,7 +261,7 @@ impl ClosedLoop {
 
 impl OdeSystem for ClosedLoop {
     fn dim(&self) -> usize {
-        2 * self.n + self.rdim + self.p + 2
+        2 * self.n + self.rdim + self.p + 3
     }
 
     fn deriv(&mut self, t: f64, x: &[f64], dx: &mut [f64]) -> Result<(), SimError> {
@@ -305,6 +306,7 @@ impl OdeSystem for ClosedLoop {
         let c = self.cost_offset();
         dx[c] = self.last.lagrangian;
         dx[c + 1] = self.last.integrand_eq52;
+        dx[c + 2] = self.last.lagrangian_star;
         if let Some(i) = dx.iter().position(|v| !v.is_finite()) {
             return Err(SimError::NonFinite {
                 t,

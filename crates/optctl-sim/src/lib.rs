@@ -6,7 +6,10 @@ pub mod closed_loop;
 pub mod dopri5;
 pub mod error;
 pub mod ode;
+pub mod output;
+pub mod plot;
 pub mod rk4;
+pub mod scenario;
 pub mod simulate;
 
 pub use closed_loop::{ClosedLoop, Plant};
@@ -14,4 +17,5 @@ pub use dopri5::{Dopri5, StepStats, Tolerances};
 pub use error::SimError;
 pub use ode::OdeSystem;
 pub use rk4::Rk4;
+pub use scenario::{PAPER_FIG3, PAPER_FIG4, Prepared, Scenario};
 pub use simulate::{Integrator, LogRow, SimOptions, SimResult, Summary, simulate};

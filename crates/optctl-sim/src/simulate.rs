@@ -64,6 +64,9 @@ pub struct LogRow {
     pub j: f64,
     #[serde(rename = "J_eq52")]
     pub j_eq52: f64,
+    /// Integral of L(x~, u*) (left side of the bound (46)).
+    #[serde(rename = "J_star")]
+    pub j_star: f64,
     #[serde(rename = "L")]
     pub l: f64,
     #[serde(rename = "L_star")]
@@ -85,6 +88,9 @@ pub struct Summary {
     /// J of the eq (52) convention at the end.
     #[serde(rename = "J_eq52_final")]
     pub j_eq52_final: f64,
+    /// Integral of L(x~, u*) at the end (bound (46): at most V_X(0)).
+    #[serde(rename = "J_star_final")]
+    pub j_star_final: f64,
     pub t_end: f64,
     #[serde(rename = "max_dVdt")]
     pub max_dv_dt: f64,
@@ -142,6 +148,7 @@ impl Logger {
             v_x: out.values.v_x,
             j: x[c],
             j_eq52: x[c + 1],
+            j_star: x[c + 2],
             l: out.values.lagrangian,
             l_star: out.values.lagrangian_star,
             dv_dt: out.values.dv_dt,
@@ -328,6 +335,7 @@ fn summarize(cl: &ClosedLoop, rows: &[LogRow], x: &[f64], t_end: f64, stats: Ste
         v0: rows.first().map_or(f64::NAN, |r| r.v),
         j_final: x[c],
         j_eq52_final: x[c + 1],
+        j_star_final: x[c + 2],
         t_end,
         max_dv_dt: fmax(&|r| r.dv_dt),
         max_dvx_dt: fmax(&|r| r.dvx_dt),

@@ -17,14 +17,22 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
+    /// The rigid-body terms tau, M, C, G and Mdot of eq (1) of a URDF robot at the states
+    /// of a JSON file.
+    Dynamics(cmd::dynamics::DynamicsArgs),
     /// Synthesize T0 and K (Theorem 1 generalized, eqs 22-26, or 29-32 with S) from the
     /// weights Q, R (and S) in a TOML or JSON file.
     Synth(cmd::synth::SynthArgs),
+    /// Simulate a closed-loop scenario (the paper's Fig. 3 when no file is given) and write
+    /// trajectory.csv, summary.json and plots into --out.
+    Simulate(cmd::simulate::SimulateArgs),
 }
 
 fn run(cli: Cli) -> Result<(), CliError> {
     match cli.command {
+        Command::Dynamics(args) => cmd::dynamics::run(&args),
         Command::Synth(args) => cmd::synth::run(&args),
+        Command::Simulate(args) => cmd::simulate::run(&args),
     }
 }
 

@@ -1,2 +1,4 @@
 //! One module per `optctl` subcommand.
+pub mod dynamics;
+pub mod simulate;
 pub mod synth;
