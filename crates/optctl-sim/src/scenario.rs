@@ -266,7 +266,7 @@ fn suggest_key(msg: &str) -> String {
         return String::new();
     };
     let key = &rest[..end];
-    let candidates: Vec<&str> = rest[end..].split('`').skip(1).step_by(2).collect();
+    let candidates: Vec<&str> = rest[end..].split('`').skip(2).step_by(2).collect();
     let best = candidates.iter().min_by_key(|c| edit_distance(key, c));
     match best {
         Some(b) if edit_distance(key, b) <= 3 => format!(" (did you mean `{b}`?)"),

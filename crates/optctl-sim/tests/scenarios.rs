@@ -1,0 +1,151 @@
+//! Scenario files end to end: the Panda adaptive scenario (Theorem 3 on a 7-DoF URDF),
+//! sampled-data mode, torque limits and scenario errors.
+
+use std::path::Path;
+
+use optctl_sim::{PAPER_FIG3, Scenario, SimResult, simulate};
+
+fn fixtures() -> &'static Path {
+    Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../../fixtures"))
+}
+
+fn run(mut s: Scenario, duration: f64) -> SimResult {
+    s.duration = duration;
+    let mut p = s.prepare(fixtures(), "test").unwrap();
+    simulate(&mut p.closed_loop, &p.x0, &p.options, None).unwrap()
+}
+
+#[test]
+fn panda_adaptive_tracking_obeys_theorem_3() {
+    let s = Scenario::from_file(&fixtures().join("panda-sine-payload.toml")).unwrap();
+    let r = run(s, 3.0);
+    let log = &r.log;
+    let vx0 = log[0].v_x;
+    // V_X (50) never increases and dV_X/dt = -L(x~, u*) <= 0 (eq 51).
+    assert!(
+        log.windows(2).all(|w| w[1].v_x <= w[0].v_x + 1e-9 * vx0),
+        "V_X increased"
+    );
+    assert!(
+        r.summary.max_dvx_dt <= 1e-9 * vx0,
+        "max dV_X/dt {}",
+        r.summary.max_dvx_dt
+    );
+    let e51 = log
+        .iter()
+        .map(|row| (row.dvx_dt + row.l_star).abs())
+        .fold(0.0, f64::max);
+    assert!(e51 < 1e-6 * vx0, "dV_X/dt + L = {e51}");
+    // Tracking error shrinks: the last second's error is far below the first's.
+    let err = |row: &optctl_sim::LogRow| {
+        row.q
+            .iter()
+            .zip(&row.q_r)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max)
+    };
+    let early = log
+        .iter()
+        .filter(|row| row.t <= 0.5)
+        .map(err)
+        .fold(0.0, f64::max);
+    let late = log
+        .iter()
+        .filter(|row| row.t >= 2.0)
+        .map(err)
+        .fold(0.0, f64::max);
+    assert!(
+        late < 0.2 * early,
+        "tracking error early {early}, late {late}"
+    );
+    // The bound (46): the integral of L(x~, u*) stays below V_X(0).
+    assert!(r.summary.j_star_final <= vx0);
+}
+
+#[test]
+fn sampled_data_mode_approaches_continuous_control() {
+    let cont = run(Scenario::parse(PAPER_FIG3, "fig3").unwrap(), 2.0);
+    let mut s = Scenario::parse(PAPER_FIG3, "fig3").unwrap();
+    let mut dev = Vec::new();
+    for rate in [200.0, 2000.0] {
+        s.integrator.control_rate = Some(rate);
+        let zoh = run(s.clone(), 2.0);
+        let d = cont
+            .log
+            .iter()
+            .zip(&zoh.log)
+            .map(|(a, b)| (a.q[0] - b.q[0]).abs().max((a.q[1] - b.q[1]).abs()))
+            .fold(0.0, f64::max);
+        dev.push(d);
+    }
+    // Zero-order hold error is first order in the period.
+    assert!(
+        dev[0] > 3.0 * dev[1] && dev[1] < 1e-3,
+        "deviation at 200 Hz {}, 2 kHz {}",
+        dev[0],
+        dev[1]
+    );
+}
+
+#[test]
+fn torque_limits_clip_and_are_counted() {
+    let text = std::fs::read_to_string(fixtures().join("panda-sine-payload.toml")).unwrap();
+    let mut s = Scenario::parse(&text, "panda").unwrap();
+    s.controller.law = None;
+    s.controller.unknown.clear();
+    s.controller.k_theta = None;
+    s.integrator.torque_limits = true;
+    // Start far from the reference so the law asks for more than the Panda's 12 N m wrist limit.
+    s.initial.q[6] += 1.5;
+    s.duration = 0.5;
+    let mut p = s.prepare(fixtures(), "panda").unwrap();
+    let r = simulate(&mut p.closed_loop, &p.x0, &p.options, None).unwrap();
+    let (hits, excess) = p.closed_loop.torque_limit_report();
+    assert!(hits > 0 && excess > 0.0, "no clipping: {hits}, {excess}");
+    assert!(
+        r.log.iter().all(|row| row.tau[6].abs() <= 12.0 + 1e-12),
+        "limit exceeded"
+    );
+    assert_eq!(r.summary.torque_limit_hits, hits);
+}
+
+#[test]
+fn scenario_errors_name_the_key() {
+    let bad = PAPER_FIG3.replace("log_rate", "log_rat");
+    let e = Scenario::parse(&bad, "f.toml").unwrap_err().to_string();
+    assert!(
+        e.contains("f.toml") && e.contains("log_rat") && e.contains("did you mean `log_rate`"),
+        "{e}"
+    );
+    let bad = PAPER_FIG3.replace(
+        "law = \"optimal\"",
+        "law = \"adaptive\"\nunknown = [\"link2.mass\"]\nk_theta = 3.0",
+    );
+    let s = Scenario::parse(&bad, "f.toml").unwrap();
+    let e = s.prepare(fixtures(), "f.toml").err().unwrap().to_string();
+    assert!(
+        e.contains("link2.mass") && e.contains("did you mean"),
+        "{e}"
+    );
+    let bad = PAPER_FIG3
+        .replace("R = 0.02", "R = [[0.02, 0.0], [0.0, 0.05]]")
+        .replace(
+            "law = \"optimal\"",
+            "law = \"adaptive\"\nunknown = [\"link2.m\"]\nk_theta = 3.0",
+        );
+    let e = Scenario::parse(&bad, "f.toml")
+        .unwrap()
+        .prepare(fixtures(), "f.toml")
+        .err()
+        .unwrap()
+        .to_string();
+    assert!(e.contains("t11 I") && e.contains("R = t11^2 Q11^-1"), "{e}");
+    let bad = PAPER_FIG3.replace("q = [1.5707963267948966, 1.5707963267948966]", "q = [1.0]");
+    let e = Scenario::parse(&bad, "f.toml")
+        .unwrap()
+        .prepare(fixtures(), "f.toml")
+        .err()
+        .unwrap()
+        .to_string();
+    assert!(e.contains("initial.q") && e.contains("2 joints"), "{e}");
+}
