@@ -1,0 +1,113 @@
+//! `optctl simulate`: the embedded Fig. 3 default, the output files and keys, and exit codes.
+
+use std::process::Command;
+
+fn optctl() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_optctl"))
+}
+
+#[test]
+fn default_run_is_the_papers_fig3_and_writes_every_output() {
+    let dir = std::env::temp_dir().join(format!("optctl-sim-{}", std::process::id()));
+    let out = optctl()
+        .args(["simulate", "--out"])
+        .arg(&dir)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+    for key in [
+        "V0",
+        "J_final",
+        "t_end",
+        "max_dVdt",
+        "max_dVXdt",
+        "thetahat_final",
+        "max_abs_tau",
+        "rms_tracking_error",
+    ] {
+        assert!(summary.get(key).is_some(), "summary.json lacks {key}");
+    }
+    let v0 = summary["V0"].as_f64().unwrap();
+    let j = summary["J_final"].as_f64().unwrap();
+    assert!((j - v0).abs() < 1e-6 * v0, "J(10) = {j}, V0 = {v0}");
+    assert!(summary["thetahat_final"].is_null());
+    assert!(summary["max_dVdt"].as_f64().unwrap() < 0.0);
+    let csv = std::fs::read_to_string(dir.join("trajectory.csv")).unwrap();
+    let head = csv.lines().next().unwrap();
+    for col in ["t", "q1", "qd2", "q_r1", "tau2", "u1", "V", "V_X", "J"] {
+        assert!(
+            head.split(',').any(|c| c == col),
+            "no column {col} in {head}"
+        );
+    }
+    assert_eq!(csv.lines().count(), 1 + 1001);
+    assert!(std::fs::metadata(dir.join("plots.svg")).unwrap().len() > 10_000);
+    assert!(
+        std::fs::read(dir.join("plots.png"))
+            .unwrap()
+            .starts_with(b"\x89PNG")
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn adaptive_scenario_reports_thetahat() {
+    let dir = std::env::temp_dir().join(format!("optctl-sim4-{}", std::process::id()));
+    let fig4 = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../fixtures/paper-fig4.toml"
+    );
+    let out = optctl()
+        .args(["simulate", fig4, "--out"])
+        .arg(&dir)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+    let th = summary["thetahat_final"].as_array().unwrap();
+    assert_eq!(th.len(), 1);
+    assert!(summary["max_dVXdt"].as_f64().unwrap() <= 0.0);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn bad_scenarios_exit_2_with_the_reason() {
+    let dir = std::env::temp_dir().join(format!("optctl-simbad-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let bad = dir.join("bad.toml");
+    std::fs::write(&bad, "duration = 1.0\nlog_rat = 3\n").unwrap();
+    let out = optctl()
+        .args(["simulate"])
+        .arg(&bad)
+        .arg("--out")
+        .arg(dir.join("o"))
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("bad.toml")
+            && err.contains("log_rat")
+            && err.contains("did you mean `log_rate`"),
+        "{err}"
+    );
+    assert!(!err.contains("panicked"));
+    let out = optctl()
+        .args(["simulate", "/nonexistent/x.toml", "--out"])
+        .arg(dir.join("o"))
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let _ = std::fs::remove_dir_all(&dir);
+}
