@@ -49,7 +49,11 @@ pub struct Data<T: Scalar = f64> {
     pub ydot: Vec<crate::algorithms::mdot::InertiaRate<T>>,
     /// Cholesky factor workspace of `forward_dynamics`.
     pub chol: DMatrix<T>,
-    /// Scratch joint vector (e.g. the dual configuration of `mass_matrix_derivative`).
+    /// `sin q_i` (revolute joints; from the last kinematics pass).
+    pub sin: Vec<T>,
+    /// `cos q_i`.
+    pub cos: Vec<T>,
+    /// Scratch joint vector.
     pub qbuf: Vec<T>,
 }
 
@@ -76,6 +80,8 @@ impl<T: Scalar> Data<T> {
             mdot: DMatrix::zeros(n, n),
             ydot: vec![crate::algorithms::mdot::InertiaRate::zero(); n],
             chol: DMatrix::zeros(n, n),
+            sin: vec![T::zero(); n],
+            cos: vec![T::zero(); n],
             qbuf: vec![T::zero(); n],
         }
     }

@@ -9,7 +9,7 @@
 //! `S = (0, axis)` (prismatic), so the joint twist is `vJ = S qd`.
 
 use crate::scalar::Scalar;
-use crate::spatial::{Force, Motion, Transform, mat_vec};
+use crate::spatial::{Force, Inertia, Motion, Transform, mat_vec};
 use nalgebra::{Matrix3, Vector3};
 
 /// Revolute or prismatic.
@@ -143,15 +143,22 @@ impl<T: Scalar> Joint<T> {
     /// `pXi(q) = placement * XJ(q)`: the pose of the body frame in the parent body frame.
     #[inline(always)]
     pub fn transform(&self, q: T) -> Transform<T> {
+        let (s, c) = match self.kind {
+            JointKind::Revolute => crate::trig::sin_cos(q),
+            JointKind::Prismatic => (T::zero(), T::one()),
+        };
+        self.transform_sc(q, s, c)
+    }
+
+    /// [`Joint::transform`] given `sin q` and `cos q` (used by revolute joints only).
+    #[inline(always)]
+    pub fn transform_sc(&self, q: T, s: T, c: T) -> Transform<T> {
         let p = &self.placement;
         match self.kind {
-            JointKind::Revolute => {
-                let (s, c) = (q.sin(), q.cos());
-                Transform {
-                    rot: self.axis.rotate_after(&p.rot, s, c),
-                    trans: p.trans,
-                }
-            }
+            JointKind::Revolute => Transform {
+                rot: self.axis.rotate_after(&p.rot, s, c),
+                trans: p.trans,
+            },
             JointKind::Prismatic => {
                 let d = self.axis.rotated_by(&p.rot) * q;
                 Transform {
@@ -186,6 +193,21 @@ impl<T: Scalar> Joint<T> {
             JointKind::Prismatic => Motion {
                 ang: Vector3::zeros(),
                 lin: self.axis.cross_from(&v.ang, s),
+            },
+        }
+    }
+    /// `I S`: a body-frame inertia times the motion subspace, `(I a, a x h)` (revolute) or
+    /// `(h x a, m a)` (prismatic).
+    #[inline(always)]
+    pub fn inertia_times_subspace(&self, inertia: &Inertia<T>) -> Force<T> {
+        match self.kind {
+            JointKind::Revolute => Force {
+                ang: self.axis.rotated_by(&inertia.i),
+                lin: -self.axis.cross_from(&inertia.h, T::one()),
+            },
+            JointKind::Prismatic => Force {
+                ang: self.axis.cross_from(&inertia.h, T::one()),
+                lin: self.axis.scaled(inertia.mass),
             },
         }
     }

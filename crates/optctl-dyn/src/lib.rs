@@ -17,6 +17,7 @@ pub mod model;
 pub mod scalar;
 pub mod spatial;
 pub mod symbolic;
+pub mod trig;
 pub mod two_link;
 pub mod urdf;
 mod urdf_check;

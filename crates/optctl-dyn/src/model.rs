@@ -379,19 +379,19 @@ pub fn check_rigid_body(mass: f64, ic: &Matrix3<f64>) -> Result<(), String> {
     let trace = l[0] + l[1] + l[2];
     if mass > 0.0 && l[0] <= 0.0 {
         return Err(format!(
-            "inertia tensor is not positive definite (principal moments {:e}, {:e}, {:e})",
+            "inertia tensor is not positive definite (principal moments {:.4e}, {:.4e}, {:.4e})",
             l[0], l[1], l[2]
         ));
     }
     if l[0] < -1e-12 * trace.abs() {
         return Err(format!(
-            "inertia tensor is not positive semidefinite (principal moments {:e}, {:e}, {:e})",
+            "inertia tensor is not positive semidefinite (principal moments {:.4e}, {:.4e}, {:.4e})",
             l[0], l[1], l[2]
         ));
     }
     if l[0] + l[1] < l[2] - TRIANGLE_TOL * trace {
         return Err(format!(
-            "principal moments {:e}, {:e}, {:e} violate the triangle inequality (I1 + I2 >= I3)",
+            "principal moments {:.4e}, {:.4e}, {:.4e} violate the triangle inequality (I1 + I2 >= I3)",
             l[0], l[1], l[2]
         ));
     }

@@ -56,16 +56,34 @@ pub fn mat_mul<T: Scalar>(a: &Matrix3<T>, b: &Matrix3<T>) -> Matrix3<T> {
 }
 
 /// `R S R'` for a symmetric `S`; the result is exactly symmetric.
+///
+/// With `S = s33 1 + U + U'`, `U` upper triangular with half the diagonal of `S - s33 1`
+/// and a zero last row, `R U R' = r1 w1' + r2 w2'` where `r_k` are the first two columns of
+/// `R` and `w_k = R u_k` (`u_k` the rows of `U`), so
+/// `R S R' = s33 1 + r1 w1' + w1 r1' + r2 w2' + w2 r2'` (33 products instead of 45).
 #[inline(always)]
 pub fn rotate_symmetric<T: Scalar>(r: &Matrix3<T>, s: &Matrix3<T>) -> Matrix3<T> {
-    // A = R S (rows of A), then only the upper triangle of A R'.
-    let a = mat_mul(r, s);
-    let xx = a.m11 * r.m11 + a.m12 * r.m12 + a.m13 * r.m13;
-    let xy = a.m11 * r.m21 + a.m12 * r.m22 + a.m13 * r.m23;
-    let xz = a.m11 * r.m31 + a.m12 * r.m32 + a.m13 * r.m33;
-    let yy = a.m21 * r.m21 + a.m22 * r.m22 + a.m23 * r.m23;
-    let yz = a.m21 * r.m31 + a.m22 * r.m32 + a.m23 * r.m33;
-    let zz = a.m31 * r.m31 + a.m32 * r.m32 + a.m33 * r.m33;
+    let half = T::from_f64(0.5);
+    let s33 = s.m33;
+    let u1 = Vector3::new((s.m11 - s33) * half, s.m12, s.m13);
+    let u2 = Vector3::new(T::zero(), (s.m22 - s33) * half, s.m23);
+    let w1 = mat_vec(r, &u1);
+    let w2 = Vector3::new(
+        r.m12 * u2.y + r.m13 * u2.z,
+        r.m22 * u2.y + r.m23 * u2.z,
+        r.m32 * u2.y + r.m33 * u2.z,
+    );
+    let (a1, a2) = (
+        Vector3::new(r.m11, r.m21, r.m31),
+        Vector3::new(r.m12, r.m22, r.m32),
+    );
+    let d = |i: usize| {
+        let x = a1[i] * w1[i] + a2[i] * w2[i];
+        x + x + s33
+    };
+    let o = |i: usize, j: usize| a1[i] * w1[j] + w1[i] * a1[j] + (a2[i] * w2[j] + w2[i] * a2[j]);
+    let (xx, yy, zz) = (d(0), d(1), d(2));
+    let (xy, xz, yz) = (o(0, 1), o(0, 2), o(1, 2));
     Matrix3::new(xx, xy, xz, xy, yy, yz, xz, yz, zz)
 }
 
@@ -464,6 +482,14 @@ mod tests {
         let ry = rpy_to_matrix([0.0, 0.2, 0.0]);
         let rz = rpy_to_matrix([0.0, 0.0, 0.3]);
         assert!((r - rz * ry * rx).norm() < 1e-15);
+    }
+
+    #[test]
+    fn symmetric_rotation_matches_the_product() {
+        let r = rpy_to_matrix([0.3, -0.7, 1.1]);
+        let s = Matrix3::new(0.3, 0.01, -0.02, 0.01, 0.25, 0.03, -0.02, 0.03, 0.2);
+        let direct = r * s * r.transpose();
+        assert!((rotate_symmetric(&r, &s) - direct).norm() < 1e-15);
     }
 
     #[test]

@@ -1,7 +1,7 @@
 //! Kinetic and potential energy.
 
 use super::check_len;
-use super::kinematics::forward_kinematics;
+use super::kinematics::{forward_kinematics, joint_sin_cos, joint_transform};
 use crate::data::Data;
 use crate::model::Model;
 use crate::scalar::Scalar;
@@ -25,10 +25,11 @@ pub fn kinetic_energy<T: Scalar>(model: &Model<T>, data: &mut Data<T>, q: &[T], 
     let n = model.dof();
     check_len("q", q, n);
     check_len("qd", qd, n);
+    joint_sin_cos(model, data, q);
     let mut e = T::zero();
     for i in 0..n {
         let joint = &model.joints[i];
-        let x = joint.transform(q[i]);
+        let x = joint_transform(model, data, q, i);
         let v = match model.parents[i] {
             Some(p) => x.inv_act_motion(&data.v[p]) + joint.motion(qd[i]),
             None => joint.motion(qd[i]),

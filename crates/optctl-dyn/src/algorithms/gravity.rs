@@ -1,6 +1,7 @@
 //! Generalized gravity.
 
 use super::check_len;
+use super::kinematics::{joint_sin_cos, joint_transform};
 use crate::data::Data;
 use crate::model::Model;
 use crate::scalar::Scalar;
@@ -13,9 +14,10 @@ use crate::spatial::{Force, cross, mat_tr_vec};
 pub fn gravity<'a, T: Scalar>(model: &Model<T>, data: &'a mut Data<T>, q: &[T]) -> &'a [T] {
     let n = model.dof();
     check_len("q", q, n);
+    joint_sin_cos(model, data, q);
     let a0 = -model.gravity;
     for i in 0..n {
-        let x = model.joints[i].transform(q[i]);
+        let x = joint_transform(model, data, q, i);
         let ap = match model.parents[i] {
             Some(p) => data.a[p].lin,
             None => a0,

@@ -1,6 +1,7 @@
 //! Inverse dynamics by the recursive Newton-Euler algorithm.
 
 use super::check_len;
+use super::kinematics::{joint_sin_cos, joint_transform};
 use crate::data::Data;
 use crate::model::Model;
 use crate::scalar::Scalar;
@@ -37,13 +38,14 @@ pub(crate) fn rnea_impl<T: Scalar>(
     let n = model.dof();
     check_len("q", q, n);
     check_len("qd", qd, n);
+    joint_sin_cos(model, data, q);
     let a0 = Motion {
         ang: nalgebra::Vector3::zeros(),
         lin: -model.gravity,
     };
     for i in 0..n {
         let joint = &model.joints[i];
-        let x = joint.transform(q[i]);
+        let x = joint_transform(model, data, q, i);
         let vj = joint.motion(qd[i]);
         let (v, mut a) = match model.parents[i] {
             Some(p) => {
