@@ -78,7 +78,9 @@ pub fn sin_cos_into<T: Scalar>(q: &[T], sin: &mut [T], cos: &mut [T]) {
 /// The kernel, valid for `|x| < 2^19`.
 #[inline(always)]
 fn kernel(x: f64) -> (f64, f64) {
-    let k = (x * std::f64::consts::FRAC_2_PI + ROUND) - ROUND;
+    // kr = 1.5 2^52 + k exactly, so k mod 4 is in the low mantissa bits of kr.
+    let kr = x * std::f64::consts::FRAC_2_PI + ROUND;
+    let k = kr - ROUND;
     let r = ((x - k * PIO2_1) - k * PIO2_2) - k * PIO2_3;
     let z = r * r;
     const S: [f64; 7] = [
@@ -110,7 +112,7 @@ fn kernel(x: f64) -> (f64, f64) {
     let s = r + r * z * ps;
     let c = 1.0 - 0.5 * z + z2 * pc;
     // Quadrant k mod 4: (s, c), (c, -s), (-s, -c), (-c, s), without branches.
-    let k = k as i64;
+    let k = kr.to_bits();
     let (a, b) = if k & 1 == 0 { (s, c) } else { (c, s) };
     let a = if k & 2 == 0 { a } else { -a };
     let b = if (k + 1) & 2 == 0 { b } else { -b };

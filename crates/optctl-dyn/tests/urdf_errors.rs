@@ -260,12 +260,13 @@ fn missing_inertial_on_a_leaf_is_singular() {
 
 #[test]
 fn missing_inertial_on_an_inner_link_is_fine() {
+    // (The second joint slides, so it does not repeat the first one's motion.)
     let xml = robot(
         &(link("a")
             + r#"<link name="b"/>"#
             + &link("c")
             + &joint("j1", "revolute", "a", "b", "")
-            + &joint("j2", "revolute", "b", "c", "")),
+            + &joint("j2", "prismatic", "b", "c", "")),
     );
     assert_eq!(Model::from_urdf_str(&xml).unwrap().dof(), 2);
 }
