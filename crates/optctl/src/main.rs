@@ -26,6 +26,9 @@ enum Command {
     /// Simulate a closed-loop scenario (the paper's Fig. 3 when no file is given) and write
     /// trajectory.csv, summary.json and plots into --out.
     Simulate(cmd::simulate::SimulateArgs),
+    /// Time the dynamics, regressors and control laws on a URDF robot (median ns per
+    /// call) and, with --scenario, the paper's Fig. 3 closed loop.
+    Bench(cmd::bench::BenchArgs),
 }
 
 fn run(cli: Cli) -> Result<(), CliError> {
@@ -33,6 +36,7 @@ fn run(cli: Cli) -> Result<(), CliError> {
         Command::Dynamics(args) => cmd::dynamics::run(&args),
         Command::Synth(args) => cmd::synth::run(&args),
         Command::Simulate(args) => cmd::simulate::run(&args),
+        Command::Bench(args) => cmd::bench::run(&args),
     }
 }
 

@@ -1,0 +1,519 @@
+//! `optctl bench [URDF] [--json] [--samples N] [--scenario] [--runs N]`: timings of the
+//! rigid-body algorithms, the regressors and the control laws on a URDF robot (median ns
+//! per call over batches), and the wall time of the paper's Fig. 3 closed loop.
+//!
+//! Method (the same as the Pinocchio harness in `docs/performance.md`): 1000 seeded random
+//! states (q uniform within the joint limits, or [-pi, pi] without finite limits; qd, qdd
+//! uniform in [-2, 2]) are cycled; each algorithm is timed in batches of 1000 calls, the
+//! batches of the different algorithms interleaved so that slow phases of a noisy machine
+//! hit all of them alike, after a warm-up. Reported: the median over batches of the mean
+//! ns per call (and the minimum).
+
+use std::hint::black_box;
+use std::io::Write as _;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use clap::Args;
+use nalgebra::DMatrix;
+use optctl_core::synthesize;
+use optctl_ctrl::{AdaptiveLaw, Controller, OptimalLaw, RefSample};
+use optctl_dyn::algorithms::{
+    coriolis_matrix, crba, forward_dynamics, gravity, mass_matrix_derivative, rnea,
+};
+use optctl_dyn::regressor::{regressor_paper, regressor_slotine_li, regressor_standard};
+use optctl_dyn::{LinearInParameters, UrdfDynamics};
+use optctl_sim::{Integrator, PAPER_FIG3, Scenario, simulate};
+use serde_json::{Map, Value, json};
+
+use crate::cmd::simulate::classify;
+use crate::error::CliError;
+
+/// Arguments of `optctl bench`.
+#[derive(Args, Debug)]
+pub struct BenchArgs {
+    /// URDF file of the robot to time (fixed base). Optional with --scenario.
+    #[arg(required_unless_present = "scenario")]
+    pub urdf: Option<PathBuf>,
+    /// Print `{"robot", "dof", "samples", "ns_per_call": {name: ns}}` (and, with
+    /// --scenario, `"scenario": {...}`) as JSON.
+    #[arg(long)]
+    pub json: bool,
+    /// Timed calls per algorithm (in batches of up to 1000).
+    #[arg(long, default_value_t = 100_000)]
+    pub samples: usize,
+    /// Also time the paper's Fig. 3 closed loop (10 s, Dormand-Prince at rtol 1e-9):
+    /// parse, prepare and simulate, wall time.
+    #[arg(long)]
+    pub scenario: bool,
+    /// Runs of the closed loop (the median is reported).
+    #[arg(long, default_value_t = 7)]
+    pub runs: usize,
+}
+
+/// Number of distinct random states cycled through.
+const NSTATES: usize = 1000;
+/// Calls per timed batch.
+const BATCH: usize = 1000;
+/// Warm-up calls per algorithm (at most the number of samples).
+const WARMUP: usize = 10_000;
+
+/// The timed algorithms, in output order.
+pub const NAMES: [&str; 11] = [
+    "rnea",
+    "crba",
+    "coriolis",
+    "gravity",
+    "mdot",
+    "forward_dynamics",
+    "regressor",
+    "regressor_slotine_li",
+    "psi",
+    "optimal_step",
+    "adaptive_step",
+];
+
+/// A deterministic generator (SplitMix64), so every run times the same states.
+struct Rng(u64);
+
+impl Rng {
+    fn next_u64(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+    /// Uniform in [lo, hi).
+    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
+        let u = (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64;
+        lo + (hi - lo) * u
+    }
+    fn vector(&mut self, n: usize, lo: f64, hi: f64) -> Vec<f64> {
+        (0..n).map(|_| self.uniform(lo, hi)).collect()
+    }
+}
+
+/// The random inputs, one entry per state.
+struct States {
+    q: Vec<Vec<f64>>,
+    qd: Vec<Vec<f64>>,
+    qdd: Vec<Vec<f64>>,
+    /// `rnea(q, qd, qdd)`, the input of forward dynamics.
+    tau: Vec<Vec<f64>>,
+    /// A second velocity and acceleration (Slotine-Li `v, a`; paper `a, z`).
+    v: Vec<Vec<f64>>,
+    a: Vec<Vec<f64>>,
+    /// Reference samples of the control laws.
+    r: Vec<RefSample>,
+}
+
+fn states(dynamics: &mut UrdfDynamics) -> States {
+    let n = dynamics.model().dof();
+    let bounds: Vec<(f64, f64)> = dynamics
+        .model()
+        .all_limits()
+        .iter()
+        .map(|l| {
+            let ok = l.lower.is_finite()
+                && l.upper.is_finite()
+                && l.lower.abs() < 1e10
+                && l.upper.abs() < 1e10
+                && l.upper > l.lower;
+            if ok {
+                (l.lower, l.upper)
+            } else {
+                (-std::f64::consts::PI, std::f64::consts::PI)
+            }
+        })
+        .collect();
+    let mut rng = Rng(12345);
+    let mut s = States {
+        q: Vec::new(),
+        qd: Vec::new(),
+        qdd: Vec::new(),
+        tau: Vec::new(),
+        v: Vec::new(),
+        a: Vec::new(),
+        r: Vec::new(),
+    };
+    for _ in 0..NSTATES {
+        let q: Vec<f64> = bounds.iter().map(|&(lo, hi)| rng.uniform(lo, hi)).collect();
+        let qd = rng.vector(n, -2.0, 2.0);
+        let qdd = rng.vector(n, -2.0, 2.0);
+        let (model, data) = dynamics.parts_mut();
+        let tau = rnea(model, data, &q, &qd, &qdd).to_vec();
+        let r = RefSample {
+            q: q.iter().map(|x| x + rng.uniform(-0.5, 0.5)).collect(),
+            qd: rng.vector(n, -2.0, 2.0),
+            qdd: rng.vector(n, -2.0, 2.0),
+        };
+        s.v.push(rng.vector(n, -2.0, 2.0));
+        s.a.push(rng.vector(n, -2.0, 2.0));
+        s.q.push(q);
+        s.qd.push(qd);
+        s.qdd.push(qdd);
+        s.tau.push(tau);
+        s.r.push(r);
+    }
+    s
+}
+
+/// Runs `len` calls of one algorithm on the states `k, k + 1, ...` (cyclic).
+trait Batch {
+    fn run(&mut self, k: &mut usize, len: usize);
+}
+
+/// An algorithm as a closure of the state index; the loop over a batch is monomorphic, so
+/// the only dynamic dispatch is once per batch.
+struct Alg<F: FnMut(usize)>(F);
+
+impl<F: FnMut(usize)> Batch for Alg<F> {
+    #[inline(never)]
+    fn run(&mut self, k: &mut usize, len: usize) {
+        let mut kk = *k;
+        for _ in 0..len {
+            (self.0)(kk);
+            kk += 1;
+            if kk == NSTATES {
+                kk = 0;
+            }
+        }
+        *k = kk;
+    }
+}
+
+/// Median and minimum over batches of the mean ns per call.
+#[derive(Debug, Clone, Copy)]
+struct Stat {
+    median: f64,
+    min: f64,
+}
+
+fn median(v: &mut [f64]) -> f64 {
+    v.sort_by(f64::total_cmp);
+    let m = v.len();
+    if m == 0 {
+        f64::NAN
+    } else if m % 2 == 1 {
+        v[m / 2]
+    } else {
+        0.5 * (v[m / 2 - 1] + v[m / 2])
+    }
+}
+
+/// Times the algorithms with interleaved batches: batch b runs algorithm 0, 1, ... in turn.
+fn time_interleaved(algs: &mut [Box<dyn Batch + '_>], samples: usize) -> Vec<Stat> {
+    let batch = samples.clamp(1, BATCH);
+    let nbatch = samples.div_ceil(batch).max(1);
+    let warm = samples.clamp(1, WARMUP);
+    let mut k = vec![0usize; algs.len()];
+    for (a, alg) in algs.iter_mut().enumerate() {
+        alg.run(&mut k[a], warm);
+    }
+    let mut per_call = vec![Vec::with_capacity(nbatch); algs.len()];
+    for _ in 0..nbatch {
+        for (a, alg) in algs.iter_mut().enumerate() {
+            let t0 = Instant::now();
+            alg.run(&mut k[a], batch);
+            let dt = t0.elapsed();
+            per_call[a].push(dt.as_secs_f64() * 1e9 / batch as f64);
+        }
+    }
+    per_call
+        .into_iter()
+        .map(|mut v| Stat {
+            min: v.iter().copied().fold(f64::INFINITY, f64::min),
+            median: median(&mut v),
+        })
+        .collect()
+}
+
+/// The weights of the law steps on an n-joint robot: `Q = diag(10 I, 1000 I)`,
+/// `R = 0.1 I` (so `T11 = I`, the scalar case the adaptive law needs).
+pub fn bench_weights(n: usize) -> (DMatrix<f64>, DMatrix<f64>) {
+    let q = DMatrix::from_fn(2 * n, 2 * n, |i, j| match (i == j, i < n) {
+        (true, true) => 10.0,
+        (true, false) => 1000.0,
+        _ => 0.0,
+    });
+    (q, DMatrix::identity(n, n) * 0.1)
+}
+
+/// The robot timings: names of [`NAMES`] with their statistics.
+fn bench_robot(urdf: &Path, samples: usize) -> Result<(UrdfDynamics, Vec<Stat>), CliError> {
+    let mut dynamics = UrdfDynamics::from_urdf_file(urdf)
+        .map_err(|e| CliError::input(format!("{}: {e}", urdf.display())))?;
+    let n = dynamics.model().dof();
+    if n == 0 {
+        return Err(CliError::input(format!(
+            "{}: the robot has no moving joints",
+            urdf.display()
+        )));
+    }
+    let st = states(&mut dynamics);
+    let st = &st;
+    let (wq, wr) = bench_weights(n);
+    let design = synthesize(&wq, &wr, None)
+        .map_err(|e| CliError::run(format!("synthesis of the benchmark weights: {e}")))?;
+    let optimal = OptimalLaw::new(&design, dynamics.clone())
+        .map_err(|e| CliError::run(format!("optimal law: {e}")))?;
+    let last = dynamics
+        .body_names()
+        .last()
+        .cloned()
+        .ok_or_else(|| CliError::input("the robot has no bodies"))?;
+    let adaptive = AdaptiveLaw::new(
+        &design,
+        dynamics.clone(),
+        std::slice::from_ref(&last),
+        DMatrix::identity(10, 10),
+    )
+    .map_err(|e| CliError::run(format!("adaptive law: {e}")))?;
+    let np = dynamics.num_params();
+    let thetahat: Vec<f64> = dynamics.params()[np - 10..].to_vec();
+    let t11 = design.scalar_t11.unwrap_or(1.0);
+
+    let d = || dynamics.clone();
+    let mut algs: Vec<Box<dyn Batch + '_>> = Vec::with_capacity(NAMES.len());
+    {
+        let mut m = d();
+        algs.push(Box::new(Alg(move |k| {
+            let (model, data) = m.parts_mut();
+            black_box(rnea(model, data, &st.q[k], &st.qd[k], &st.qdd[k]));
+        })));
+    }
+    {
+        let mut m = d();
+        algs.push(Box::new(Alg(move |k| {
+            let (model, data) = m.parts_mut();
+            black_box(crba(model, data, &st.q[k]));
+        })));
+    }
+    {
+        let mut m = d();
+        algs.push(Box::new(Alg(move |k| {
+            let (model, data) = m.parts_mut();
+            black_box(coriolis_matrix(model, data, &st.q[k], &st.qd[k]));
+        })));
+    }
+    {
+        let mut m = d();
+        algs.push(Box::new(Alg(move |k| {
+            let (model, data) = m.parts_mut();
+            black_box(gravity(model, data, &st.q[k]));
+        })));
+    }
+    {
+        let mut m = d();
+        algs.push(Box::new(Alg(move |k| {
+            let (model, data) = m.parts_mut();
+            black_box(mass_matrix_derivative(model, data, &st.q[k], &st.qd[k]));
+        })));
+    }
+    {
+        let mut m = d();
+        algs.push(Box::new(Alg(move |k| {
+            let (model, data) = m.parts_mut();
+            let _ = black_box(forward_dynamics(
+                model, data, &st.q[k], &st.qd[k], &st.tau[k],
+            ));
+        })));
+    }
+    {
+        let mut m = d();
+        let mut y = DMatrix::zeros(n, np);
+        algs.push(Box::new(Alg(move |k| {
+            let (model, data) = m.parts_mut();
+            regressor_standard(model, data, &st.q[k], &st.qd[k], &st.qdd[k], &mut y);
+            black_box(&y);
+        })));
+    }
+    {
+        let mut m = d();
+        let mut y = DMatrix::zeros(n, np);
+        algs.push(Box::new(Alg(move |k| {
+            let (model, data) = m.parts_mut();
+            regressor_slotine_li(model, data, &st.q[k], &st.qd[k], &st.v[k], &st.a[k], &mut y);
+            black_box(&y);
+        })));
+    }
+    {
+        let mut m = d();
+        let mut y = DMatrix::zeros(n, np);
+        algs.push(Box::new(Alg(move |k| {
+            let (model, data) = m.parts_mut();
+            regressor_paper(
+                model, data, &st.q[k], &st.qd[k], &st.a[k], &st.v[k], t11, &mut y,
+            );
+            black_box(&y);
+        })));
+    }
+    {
+        let mut law = optimal;
+        let mut tau = vec![0.0; n];
+        algs.push(Box::new(Alg(move |k| {
+            black_box(law.torque(&st.q[k], &st.qd[k], &st.r[k], &mut tau));
+            black_box(&tau);
+        })));
+    }
+    {
+        let mut law = adaptive;
+        let mut tau = vec![0.0; n];
+        let mut dth = vec![0.0; 10];
+        algs.push(Box::new(Alg(move |k| {
+            black_box(Controller::control(
+                &mut law, &st.q[k], &st.qd[k], &st.r[k], &thetahat, &mut tau, &mut dth,
+            ));
+            black_box((&tau, &dth));
+        })));
+    }
+    let stats = time_interleaved(&mut algs, samples);
+    drop(algs);
+    Ok((dynamics, stats))
+}
+
+/// One run of the Fig. 3 closed loop: (total, simulate only) wall time [s] and the summary.
+fn scenario_once() -> Result<(f64, f64, optctl_sim::Summary), CliError> {
+    const FILE: &str = "<embedded paper-fig3.toml>";
+    let t0 = Instant::now();
+    let scenario = Scenario::parse(PAPER_FIG3, FILE).map_err(classify)?;
+    let mut prep = scenario.prepare(Path::new("."), FILE).map_err(classify)?;
+    prep.options.t_end = 10.0;
+    match &mut prep.options.integrator {
+        Integrator::Dopri5(tol) => tol.rtol = 1e-9,
+        Integrator::Rk4 { .. } => {
+            return Err(CliError::run(
+                "the embedded Fig. 3 scenario no longer uses Dormand-Prince",
+            ));
+        }
+    }
+    let t1 = Instant::now();
+    let result =
+        simulate(&mut prep.closed_loop, &prep.x0, &prep.options, None).map_err(classify)?;
+    let t2 = Instant::now();
+    black_box(&result.log);
+    Ok((
+        (t2 - t0).as_secs_f64(),
+        (t2 - t1).as_secs_f64(),
+        result.summary,
+    ))
+}
+
+/// The closed-loop timing as JSON (times in ms).
+fn bench_scenario(runs: usize) -> Result<Value, CliError> {
+    if runs == 0 {
+        return Err(CliError::input("--runs must be at least 1"));
+    }
+    scenario_once()?; // warm-up
+    let mut total = Vec::with_capacity(runs);
+    let mut sim = Vec::with_capacity(runs);
+    let mut summary = None;
+    for _ in 0..runs {
+        let (a, b, s) = scenario_once()?;
+        total.push(a * 1e3);
+        sim.push(b * 1e3);
+        summary = Some(s);
+    }
+    let s = summary.expect("at least one run");
+    let min = |v: &[f64]| v.iter().copied().fold(f64::INFINITY, f64::min);
+    let (tmin, smin) = (min(&total), min(&sim));
+    Ok(json!({
+        "name": "paper-fig3",
+        "t_end": 10.0,
+        "rtol": 1e-9,
+        "runs": runs,
+        "wall_ms": median(&mut total),
+        "wall_ms_min": tmin,
+        "simulate_ms": median(&mut sim),
+        "simulate_ms_min": smin,
+        "steps_accepted": s.steps_accepted,
+        "steps_rejected": s.steps_rejected,
+        "rhs_evaluations": s.rhs_evaluations,
+        "J_over_V0": s.j_final / s.v0,
+    }))
+}
+
+fn build_info() -> Value {
+    json!({
+        "debug_assertions": cfg!(debug_assertions),
+        "avx2": cfg!(target_feature = "avx2"),
+        "fma": cfg!(target_feature = "fma"),
+        "avx512f": cfg!(target_feature = "avx512f"),
+    })
+}
+
+/// Runs `optctl bench`.
+pub fn run(args: &BenchArgs) -> Result<(), CliError> {
+    if args.samples == 0 {
+        return Err(CliError::input("--samples must be at least 1"));
+    }
+    let mut out = Map::new();
+    let mut text = String::new();
+    if let Some(urdf) = &args.urdf {
+        let (dynamics, stats) = bench_robot(urdf, args.samples)?;
+        let model = dynamics.model();
+        let batch = args.samples.clamp(1, BATCH);
+        let nbatch = args.samples.div_ceil(batch);
+        let mut ns = Map::new();
+        let mut ns_min = Map::new();
+        text.push_str(&format!(
+            "robot {} ({} joints): {} calls each, {nbatch} batches of {batch}, {NSTATES} states\n",
+            model.name(),
+            model.dof(),
+            nbatch * batch,
+        ));
+        text.push_str(&format!(
+            "{:<22} {:>12} {:>12}\n",
+            "", "median ns", "min ns"
+        ));
+        for (name, s) in NAMES.iter().zip(&stats) {
+            ns.insert((*name).into(), json!(s.median));
+            ns_min.insert((*name).into(), json!(s.min));
+            text.push_str(&format!("{name:<22} {:>12.1} {:>12.1}\n", s.median, s.min));
+        }
+        out.insert("robot".into(), json!(model.name()));
+        out.insert("dof".into(), json!(model.dof()));
+        out.insert("samples".into(), json!(nbatch * batch));
+        out.insert("ns_per_call".into(), Value::Object(ns));
+        out.insert("min_ns_per_call".into(), Value::Object(ns_min));
+        out.insert("batch".into(), json!(batch));
+        out.insert("states".into(), json!(NSTATES));
+    }
+    if args.scenario {
+        let s = bench_scenario(args.runs)?;
+        if !text.is_empty() {
+            text.push('\n');
+        }
+        text.push_str(&format!(
+            "paper-fig3 closed loop, 10 s, rtol 1e-9, {} runs: wall {:.3} ms median \
+             ({:.3} min; simulate {:.3} ms), {} steps, {} rhs evaluations\n",
+            args.runs,
+            s["wall_ms"].as_f64().unwrap_or(f64::NAN),
+            s["wall_ms_min"].as_f64().unwrap_or(f64::NAN),
+            s["simulate_ms"].as_f64().unwrap_or(f64::NAN),
+            s["steps_accepted"],
+            s["rhs_evaluations"],
+        ));
+        out.insert("scenario".into(), s);
+    }
+    out.insert("build".into(), build_info());
+    let text = if args.json {
+        let mut t = serde_json::to_string_pretty(&Value::Object(out))
+            .map_err(|e| CliError::run(format!("cannot write JSON: {e}")))?;
+        t.push('\n');
+        t
+    } else {
+        text
+    };
+    let mut stdout = std::io::stdout().lock();
+    match stdout
+        .write_all(text.as_bytes())
+        .and_then(|()| stdout.flush())
+    {
+        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => {
+            Err(CliError::run(format!("cannot write the output: {e}")))
+        }
+        _ => Ok(()),
+    }
+}

@@ -1,0 +1,113 @@
+//! `optctl bench` run as a process with few samples: the JSON keys, the text table, the
+//! closed-loop timing, and bad input (exit code 2). Timings themselves are not checked.
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+const NAMES: [&str; 11] = [
+    "rnea",
+    "crba",
+    "coriolis",
+    "gravity",
+    "mdot",
+    "forward_dynamics",
+    "regressor",
+    "regressor_slotine_li",
+    "psi",
+    "optimal_step",
+    "adaptive_step",
+];
+
+fn repo(path: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../..")
+        .join(path)
+}
+
+fn optctl(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_optctl"))
+        .args(args)
+        .output()
+        .expect("run optctl")
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+#[test]
+fn json_has_every_timed_path() {
+    for (urdf, robot, dof) in [
+        ("fixtures/panda_arm.urdf", "panda", 7),
+        ("fixtures/ur5_robot.urdf", "ur5", 6),
+    ] {
+        let path = repo(urdf);
+        let o = optctl(&["bench", path.to_str().unwrap(), "--json", "--samples", "50"]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("JSON");
+        assert_eq!(v["robot"], robot);
+        assert_eq!(v["dof"], dof);
+        assert_eq!(v["samples"], 50);
+        let ns = v["ns_per_call"].as_object().expect("ns_per_call object");
+        let mut keys: Vec<&str> = ns.keys().map(String::as_str).collect();
+        keys.sort_unstable();
+        let mut want = NAMES.to_vec();
+        want.sort_unstable();
+        assert_eq!(keys, want);
+        for (name, x) in ns {
+            let x = x.as_f64().unwrap_or(f64::NAN);
+            assert!(x.is_finite() && x > 0.0, "{name}: {x}");
+        }
+    }
+}
+
+#[test]
+fn text_table_and_scenario() {
+    let path = repo("fixtures/panda_arm.urdf");
+    let o = optctl(&[
+        "bench",
+        path.to_str().unwrap(),
+        "--samples",
+        "20",
+        "--scenario",
+        "--runs",
+        "1",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = String::from_utf8_lossy(&o.stdout);
+    for name in NAMES {
+        assert!(
+            text.lines().any(|l| l.starts_with(name)),
+            "{name} missing:\n{text}"
+        );
+    }
+    assert!(text.contains("paper-fig3 closed loop"), "{text}");
+
+    let o = optctl(&["bench", "--scenario", "--runs", "1", "--json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("JSON");
+    let s = &v["scenario"];
+    assert_eq!(s["t_end"], 10.0);
+    assert_eq!(s["rtol"], 1e-9);
+    assert!(s["wall_ms"].as_f64().is_some_and(|x| x > 0.0), "{s}");
+    assert!(s["steps_accepted"].as_u64().is_some_and(|x| x > 0), "{s}");
+    // Known parameters: J(t_end) = V0 (eq 27) up to the integration error.
+    let ratio = s["J_over_V0"].as_f64().expect("J/V0");
+    assert!((ratio - 1.0).abs() < 1e-3, "J/V0 = {ratio}");
+}
+
+#[test]
+fn bad_input_exits_with_2() {
+    let o = optctl(&["bench", "no/such/robot.urdf", "--samples", "10"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("robot.urdf"), "{}", stderr(&o));
+
+    let path = repo("fixtures/panda_arm.urdf");
+    let o = optctl(&["bench", path.to_str().unwrap(), "--samples", "0"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("--samples"), "{}", stderr(&o));
+
+    // Neither a robot nor --scenario: clap's usage error, also exit code 2.
+    let o = optctl(&["bench"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+}
