@@ -9,6 +9,25 @@
 //! A `Model<T>` is built once (from a URDF, see [`crate::urdf`]) as `Model<f64>` and can be
 //! cast to any [`Scalar`] (`Model::cast`), e.g. dual numbers or a symbolic type, whose
 //! inertial parameters can then be replaced by [`Model::set_params`].
+//!
+//! ```
+//! use optctl_dyn::Model;
+//!
+//! let urdf = concat!(env!("CARGO_MANIFEST_DIR"), "/../../fixtures/panda_arm.urdf");
+//! let model = Model::from_urdf_file(urdf)?;
+//! assert_eq!(model.dof(), 7);
+//! // theta: 10 parameters per body, [m, m cx, m cy, m cz, Ixx, Ixy, Iyy, Ixz, Iyz, Izz].
+//! let mut theta = model.params();
+//! assert_eq!(model.param_names()[60], "panda_link7.m");
+//! // A 1 kg point payload at the last body's origin adds 1 to its mass.
+//! theta[60] += 1.0;
+//! let loaded = model.with_params(&theta)?;
+//! assert_eq!(loaded.inertia(6).mass, model.inertia(6).mass + 1.0);
+//! // Non-physical parameters are refused.
+//! theta[60] = -1.0;
+//! assert!(model.with_params(&theta).is_err());
+//! # Ok::<(), optctl_dyn::ModelError>(())
+//! ```
 
 use crate::error::ModelError;
 use crate::joint::{Joint, JointKind};

@@ -423,3 +423,41 @@ fn changed_parameters() {
     let e = m.with_params(&zero).unwrap_err();
     assert!(e.to_string().contains("moves no mass"), "{e}");
 }
+
+mod mutations {
+    use optctl_dyn::Model;
+    use proptest::prelude::*;
+
+    const BASE: &str = include_str!("../../../fixtures/urdf-extra/serial_prismatic.urdf");
+
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 256, ..ProptestConfig::default() })]
+
+        /// Random edits of a valid URDF give a model or an error, never a panic.
+        #[test]
+        fn mutated_urdf_never_panics(
+            edits in proptest::collection::vec((any::<usize>(), 0usize..4, any::<char>()), 1..6)
+        ) {
+            let mut text: Vec<char> = BASE.chars().collect();
+            for (pos, kind, ch) in edits {
+                let p = pos % (text.len() + 1);
+                match kind {
+                    0 => text.insert(p, ch),
+                    1 if p < text.len() => { text.remove(p); }
+                    2 if p < text.len() => text[p] = ch,
+                    _ => {
+                        // Duplicate a chunk (elements, attributes, numbers).
+                        let end = (p + 40).min(text.len());
+                        let chunk: Vec<char> = text[p..end].to_vec();
+                        for (k, c) in chunk.into_iter().enumerate() {
+                            text.insert(end + k, c);
+                        }
+                    }
+                }
+            }
+            let text: String = text.into_iter().collect();
+            let result = std::panic::catch_unwind(|| Model::from_urdf_str(&text).map(|m| m.dof()));
+            prop_assert!(result.is_ok(), "panicked on:\n{text}");
+        }
+    }
+}

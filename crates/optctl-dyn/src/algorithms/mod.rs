@@ -4,6 +4,36 @@
 //! writes its result into the workspace and returns a reference to it; none allocates.
 //!
 //! Slices have length `model.dof()`; a wrong length is a programming error and panics.
+//!
+//! ```
+//! use optctl_dyn::algorithms::{
+//!     coriolis_matrix, crba, forward_dynamics, gravity, mass_matrix_derivative, rnea,
+//! };
+//! use optctl_dyn::{Data, Dual, Model};
+//!
+//! let urdf = concat!(env!("CARGO_MANIFEST_DIR"), "/../../fixtures/ur5_robot.urdf");
+//! let model = Model::from_urdf_file(urdf)?; // immutable, built once
+//! let mut data = Data::new(&model); // the workspace: no call below allocates
+//! let (q, qd, qdd) = ([0.1, -0.4, 1.2, 0.3, -0.7, 0.5], [0.5; 6], [0.2; 6]);
+//!
+//! let tau = rnea(&model, &mut data, &q, &qd, &qdd).to_vec(); // M qdd + C qd + G
+//! let m = crba(&model, &mut data, &q).clone(); // M(q)
+//! let c = coriolis_matrix(&model, &mut data, &q, &qd).clone(); // C(q, qd)
+//! let g = gravity(&model, &mut data, &q).to_vec(); // G(q)
+//! let mdot = mass_matrix_derivative(&model, &mut data, &q, &qd).clone(); // Mdot(q, qd)
+//! assert!((&mdot - &c - c.transpose()).amax() < 1e-12);
+//! let qdd_back = forward_dynamics(&model, &mut data, &q, &qd, &tau).expect("M > 0");
+//! assert!(qdd_back.iter().zip(&qdd).all(|(a, b)| (a - b).abs() < 1e-9));
+//!
+//! // The same code over dual numbers: the CRBA at q + eps qd gives M + eps Mdot.
+//! let dual: Model<Dual> = model.cast();
+//! let mut ddata = Data::new(&dual);
+//! let qe: Vec<Dual> = q.iter().zip(&qd).map(|(a, b)| Dual::new(*a, *b)).collect();
+//! let md = crba(&dual, &mut ddata, &qe).map(|x| x.du);
+//! assert!((md - mdot).amax() < 1e-12);
+//! # let _ = (m, g);
+//! # Ok::<(), optctl_dyn::ModelError>(())
+//! ```
 
 // Index loops over bodies read like the recursions they implement.
 #![allow(clippy::needless_range_loop)]
