@@ -164,6 +164,30 @@ pub enum ModelError {
         /// Extra information, e.g. a missing `<inertial>`.
         detail: String,
     },
+    /// `M(q)` is singular although every joint moves mass: the motion of a joint repeats
+    /// that of joints nearer the root (e.g. two coaxial joints with only massless links
+    /// between them).
+    #[error(
+        "{file}: joint '{joint}' adds no motion of its own to the joints nearer the root{detail}: M(q) would be singular"
+    )]
+    DependentJoint {
+        /// Source file.
+        file: String,
+        /// The joint whose motion is not independent.
+        joint: String,
+        /// Extra information, e.g. the massless links in between.
+        detail: String,
+    },
+    /// Numbers so large that the rigid-body terms overflow (are not finite).
+    #[error("{file}: {element}: {reason}")]
+    Overflow {
+        /// Source file.
+        file: String,
+        /// The link or joint concerned.
+        element: String,
+        /// What overflows.
+        reason: String,
+    },
     /// The tree has no revolute, continuous or prismatic joint.
     #[error("{file}: the robot has no moving (revolute, continuous or prismatic) joint")]
     NoMovingJoint {

@@ -13,7 +13,13 @@
 //! - Inertial data are checked per link ([`crate::model::check_rigid_body`]), and a joint
 //!   that moves no mass (e.g. a leaf link without `<inertial>`) is an error since `M(q)`
 //!   would be singular.
+//! - The rigid-body terms are evaluated once at a generic state: a joint whose motion
+//!   repeats that of joints nearer the root (`M(q)` singular everywhere, e.g. coaxial joints
+//!   with only massless links between them) and numbers so large that the terms overflow
+//!   are errors too.
 
+use crate::algorithms::{coriolis_matrix, crba, gravity, mass_matrix_derivative, rnea};
+use crate::data::Data;
 use crate::error::ModelError;
 use crate::joint::{Axis, Joint, JointKind};
 use crate::model::{BodySpec, JointFriction, JointLimits, Model, check_rigid_body};
@@ -213,6 +219,21 @@ fn build(robot: &urdf_rs::Robot, facts: &RawFacts, file: &str) -> Result<Model<f
         // This link's own inertia joins its owning body (the base's is irrelevant).
         if let Some(b) = body {
             let (m, inertia) = link_inertia(link);
+            if !(m.is_finite()
+                && inertia
+                    .h
+                    .iter()
+                    .chain(inertia.i.iter())
+                    .all(|x| x.is_finite()))
+            {
+                return Err(ModelError::Overflow {
+                    file: f(),
+                    element: format!("link '{}' <inertial>", link.name),
+                    reason: "the inertial data overflow (mass times the squared centre-of-mass \
+                             offset is not finite)"
+                        .into(),
+                });
+            }
             let ic = if m > 0.0 {
                 let s = skew(&inertia.h);
                 inertia.i + s * s / m
@@ -251,14 +272,17 @@ fn build(robot: &urdf_rs::Robot, facts: &RawFacts, file: &str) -> Result<Model<f
                 }
             };
             let a = Vector3::from(*j.axis.xyz);
-            let norm = a.norm();
-            if norm == 0.0 {
+            // Scaled first: the squared norm of a huge axis overflows, of a tiny one
+            // underflows.
+            let scale = a.amax();
+            if scale == 0.0 {
                 return Err(ModelError::ZeroAxis {
                     file: f(),
                     joint: j.name.clone(),
                 });
             }
-            let a = a / norm;
+            let a = a / scale;
+            let a = a / a.norm();
             let axis = if a == Vector3::x() {
                 Axis::X
             } else if a == Vector3::y() {
@@ -350,5 +374,98 @@ fn build(robot: &urdf_rs::Robot, facts: &RawFacts, file: &str) -> Result<Model<f
             detail,
         });
     }
+    check_test_configuration(&model, file)?;
     Ok(model)
+}
+
+/// Smallest accepted pivot of the Cholesky factorization of `M(q)` (in joint order)
+/// relative to the diagonal entry it comes from: below it, the joint's motion repeats
+/// that of joints nearer the root to rounding.
+const DEPENDENT_PIVOT: f64 = 1e-12;
+
+/// The rigid-body terms at one generic state must be finite and `M(q)` numerically
+/// positive definite. This catches what the per-link checks cannot: a joint whose motion
+/// repeats that of joints nearer the root (e.g. two coaxial joints with only massless links
+/// between them makes `M` singular at every configuration), and numbers so large that the
+/// dynamics overflow.
+fn check_test_configuration(model: &Model<f64>, file: &str) -> Result<(), ModelError> {
+    let n = model.dof();
+    let names = model.joint_names();
+    let q: Vec<f64> = (0..n).map(|i| 0.8 * (1.7 * i as f64 + 0.5).sin()).collect();
+    let overflow = |i: usize, what: &str| ModelError::Overflow {
+        file: file.to_string(),
+        element: format!("joint '{}'", names[i]),
+        reason: format!(
+            "{what} is not finite at a test configuration: the origins, masses or inertias \
+             are too large"
+        ),
+    };
+    let mut data = Data::new(model);
+    if let Some(i) = gravity(model, &mut data, &q)
+        .iter()
+        .position(|x| !x.is_finite())
+    {
+        return Err(overflow(i, "the gravity torque"));
+    }
+    let qd: Vec<f64> = (0..n).map(|i| (0.9 * i as f64 + 0.3).cos()).collect();
+    if let Some(i) = rnea(model, &mut data, &q, &qd, &qd)
+        .iter()
+        .position(|x| !x.is_finite())
+    {
+        return Err(overflow(i, "the inverse dynamics torque"));
+    }
+    if let Some(k) = coriolis_matrix(model, &mut data, &q, &qd)
+        .iter()
+        .position(|x| !x.is_finite())
+    {
+        return Err(overflow(k % n, "the Coriolis matrix C(q, qd)"));
+    }
+    if let Some(k) = mass_matrix_derivative(model, &mut data, &q, &qd)
+        .iter()
+        .position(|x| !x.is_finite())
+    {
+        return Err(overflow(k % n, "the inertia matrix derivative Mdot(q, qd)"));
+    }
+    let m = crba(model, &mut data, &q).clone();
+    if let Some(k) = m.iter().position(|x| !x.is_finite()) {
+        return Err(overflow(k % n, "the inertia matrix M(q)"));
+    }
+    let mut l = m.clone();
+    for k in 0..n {
+        let mut d = l[(k, k)];
+        for j in 0..k {
+            d -= l[(k, j)] * l[(k, j)];
+        }
+        if !(d > DEPENDENT_PIVOT * m[(k, k)]) {
+            let theta = model.params();
+            let mut massless = Vec::new();
+            let mut a = model.parents()[k];
+            while let Some(b) = a {
+                if theta[10 * b..10 * b + 10].iter().all(|x| *x == 0.0) {
+                    massless.extend(model.merged_links(b).iter().cloned());
+                }
+                a = model.parents()[b];
+            }
+            let detail = if massless.is_empty() {
+                String::new()
+            } else {
+                format!(" (massless links in between: {})", massless.join(", "))
+            };
+            return Err(ModelError::DependentJoint {
+                file: file.to_string(),
+                joint: names[k].clone(),
+                detail,
+            });
+        }
+        let d = d.sqrt();
+        l[(k, k)] = d;
+        for i in k + 1..n {
+            let mut s = l[(i, k)];
+            for j in 0..k {
+                s -= l[(i, j)] * l[(k, j)];
+            }
+            l[(i, k)] = s / d;
+        }
+    }
+    Ok(())
 }
