@@ -6,9 +6,12 @@
 //!   waypoints);
 //! - [`OptimalLaw`]: the optimal torque law (36), with the fast path (37) for T11 = t11 I;
 //! - [`AdaptiveLaw`]: the self-optimizing adaptive law (48)-(49);
-//! - [`Monitor`]: x~, z1, u (11), u*, L (16), V (28), V_X (50) and their derivatives.
+//! - [`Monitor`]: x~, z1, u (11), u*, L (16), V (28), V_X (50) and their derivatives;
+//! - [`baselines`]: PD + gravity compensation, computed torque + LQR and the Slotine-Li
+//!   adaptive law, tunable from the same design for comparison.
 
 pub mod adaptive;
+pub mod baselines;
 pub mod controller;
 pub mod error;
 pub mod monitors;
@@ -20,6 +23,7 @@ pub mod trajectory;
 pub mod waypoints;
 
 pub use adaptive::AdaptiveLaw;
+pub use baselines::{ComputedTorqueLqr, PdGravity, SlotineLi};
 pub use controller::Controller;
 pub use error::CtrlError;
 pub use monitors::{Monitor, MonitorValues};

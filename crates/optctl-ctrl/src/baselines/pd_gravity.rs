@@ -1,0 +1,141 @@
+//! PD control with gravity compensation (Takegaki & Arimoto 1981),
+//!
+//! ```text
+//! tau = G(q) - K_p q~ - K_d qd~,                                   (PD + G)
+//! tau = M(q) qdd_r + C(q, qd) qd_r + G(q) - K_p q~ - K_d qd~,      (PD+, Paden & Panja 1988)
+//! ```
+//!
+//! with `q~ = q - q_r`, `qd~ = qd - qd_r`. PD + G regulates to a constant reference; the
+//! feedforward of PD+ makes it a tracking law. For a reference at rest
+//! (`qd_r = qdd_r = 0`) both are the same law. The default is PD+ (feedforward on).
+
+use nalgebra::{DMatrix, DVector};
+use optctl_core::Design;
+use optctl_dyn::Dynamics;
+
+use crate::baselines::{check_matrix, linearized_gains};
+use crate::controller::Controller;
+use crate::error::CtrlError;
+use crate::reference::RefSample;
+
+/// PD + gravity compensation (optionally PD+ with model feedforward) on a controller
+/// model `D`.
+pub struct PdGravity<D: Dynamics> {
+    model: D,
+    kp: DMatrix<f64>,
+    kd: DMatrix<f64>,
+    feedforward: bool,
+    m: DMatrix<f64>,
+    c: DMatrix<f64>,
+    g: Vec<f64>,
+    e: DVector<f64>,
+    ed: DVector<f64>,
+    acc: DVector<f64>,
+    vel: DVector<f64>,
+    out: DVector<f64>,
+}
+
+impl<D: Dynamics> PdGravity<D> {
+    /// The law with gains `K_p`, `K_d` (n x n, finite) on `model`, with feedforward.
+    pub fn new(model: D, kp: DMatrix<f64>, kd: DMatrix<f64>) -> Result<Self, CtrlError> {
+        let n = model.dof();
+        check_matrix("K_p", &kp, n, n)?;
+        check_matrix("K_d", &kd, n, n)?;
+        Ok(Self {
+            model,
+            kp,
+            kd,
+            feedforward: true,
+            m: DMatrix::zeros(n, n),
+            c: DMatrix::zeros(n, n),
+            g: vec![0.0; n],
+            e: DVector::zeros(n),
+            ed: DVector::zeros(n),
+            acc: DVector::zeros(n),
+            vel: DVector::zeros(n),
+            out: DVector::zeros(n),
+        })
+    }
+
+    /// The law with the stiffness and damping of the paper's law (36) for `design`,
+    /// linearized about rest at `q0` on `model` ([`linearized_gains`]): the two laws then
+    /// have the same linearization there and differ only in their nonlinear terms.
+    pub fn matched(design: &Design, mut model: D, q0: &[f64]) -> Result<Self, CtrlError> {
+        let n = model.dof();
+        crate::optimal::check_dof(design, n)?;
+        crate::error::check_vec("q0", q0, n)?;
+        let mut m0 = DMatrix::zeros(n, n);
+        model.mass_matrix(q0, &mut m0);
+        let gains = linearized_gains(design, &m0)?;
+        Self::new(model, gains.kp, gains.kd)
+    }
+
+    /// With `false`, the plain PD + G law (no `M qdd_r + C qd_r`).
+    pub fn with_feedforward(mut self, on: bool) -> Self {
+        self.feedforward = on;
+        self
+    }
+
+    /// K_p.
+    pub fn kp(&self) -> &DMatrix<f64> {
+        &self.kp
+    }
+
+    /// K_d.
+    pub fn kd(&self) -> &DMatrix<f64> {
+        &self.kd
+    }
+
+    /// Whether the feedforward `M qdd_r + C qd_r` is applied.
+    pub fn feedforward(&self) -> bool {
+        self.feedforward
+    }
+
+    /// The controller model.
+    pub fn model(&self) -> &D {
+        &self.model
+    }
+
+    /// The torque at the state.
+    pub fn torque(&mut self, q: &[f64], qd: &[f64], r: &RefSample, tau: &mut [f64]) {
+        let n = q.len();
+        for i in 0..n {
+            self.e[i] = q[i] - r.q[i];
+            self.ed[i] = qd[i] - r.qd[i];
+        }
+        self.model.gravity(q, &mut self.g);
+        self.out.gemv(-1.0, &self.kp, &self.e, 0.0);
+        self.out.gemv(-1.0, &self.kd, &self.ed, 1.0);
+        if self.feedforward {
+            self.model.mass_matrix(q, &mut self.m);
+            self.model.coriolis_matrix(q, qd, &mut self.c);
+            for i in 0..n {
+                self.acc[i] = r.qdd[i];
+                self.vel[i] = r.qd[i];
+            }
+            self.out.gemv(1.0, &self.m, &self.acc, 1.0);
+            self.out.gemv(1.0, &self.c, &self.vel, 1.0);
+        }
+        for i in 0..n {
+            tau[i] = self.out[i] + self.g[i];
+        }
+    }
+}
+
+impl<D: Dynamics + Send> Controller for PdGravity<D> {
+    fn dof(&self) -> usize {
+        self.model.dof()
+    }
+    fn control(
+        &mut self,
+        q: &[f64],
+        qd: &[f64],
+        r: &RefSample,
+        _thetahat: &[f64],
+        tau: &mut [f64],
+        _dthetahat: &mut [f64],
+    ) -> bool {
+        self.torque(q, qd, r, tau);
+        true
+    }
+}
