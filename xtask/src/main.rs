@@ -1,8 +1,8 @@
 //! `cargo xtask verify [--check]`.
 //!
-//! - `verify`: runs the paper's example, writes docs/figures/fig3.{svg,png},
-//!   docs/figures/fig4.{svg,png}, target/verify/verify.json and docs/verify.md, prints the
-//!   claims table.
+//! - `verify`: runs the paper's example and the baselines (`xtask::baselines`), writes
+//!   docs/figures/fig3.{svg,png}, docs/figures/fig4.{svg,png}, target/verify/verify.json
+//!   and docs/verify.md, prints the claims table.
 //! - `verify --check`: the same computation, writes only target/verify/verify.json and
 //!   compares the snapshots with the committed ones (for CI).
 //!
@@ -12,7 +12,7 @@
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use xtask::{claims, figures, report, runs, snapshots};
+use xtask::{baselines, claims, figures, report, runs, snapshots};
 
 fn root() -> PathBuf {
     // xtask/ is one level below the workspace root.
@@ -28,11 +28,15 @@ fn verify(check: bool) -> Result<bool, String> {
     let claims = claims::check(&runs);
     let out = root.join("target/verify");
     std::fs::create_dir_all(&out).map_err(|e| format!("{}: {e}", out.display()))?;
-    let json = report::verify_json(&runs, &claims);
+    let baselines = baselines::run(&root)?;
+    let mut json = report::verify_json(&runs, &claims);
+    if let Some(m) = json.as_object_mut() {
+        m.insert("baselines".into(), baselines::json(&baselines));
+    }
     let jpath = out.join("verify.json");
     let text = serde_json::to_string_pretty(&json).map_err(|e| e.to_string())?;
     std::fs::write(&jpath, text + "\n").map_err(|e| format!("{}: {e}", jpath.display()))?;
-    let baselines: Option<String> = None;
+    let baselines = Some(baselines::markdown(&baselines));
     if !check {
         figures::write(&root.join("docs/figures"), &runs).map_err(|e| e.to_string())?;
         let md = report::verify_md(&runs, &claims, baselines.as_deref());
