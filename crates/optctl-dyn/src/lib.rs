@@ -8,12 +8,14 @@
 //! [`Scalar`]; [`UrdfDynamics`] packages both behind the [`Dynamics`] trait.
 
 pub mod algorithms;
+pub mod base_params;
 pub mod data;
 pub mod dual;
 pub mod dynamics;
 pub mod error;
 pub mod joint;
 pub mod model;
+pub mod regressor;
 pub mod scalar;
 pub mod spatial;
 pub mod symbolic;
@@ -22,12 +24,15 @@ pub mod two_link;
 pub mod urdf;
 mod urdf_check;
 pub mod urdf_dynamics;
+mod urdf_regressor;
 
+pub use base_params::{BaseParamOptions, BaseParameters};
 pub use data::Data;
 pub use dual::Dual;
 pub use dynamics::{Dynamics, LinearInParameters};
 pub use error::ModelError;
 pub use model::{JointFriction, JointLimits, Model};
+pub use regressor::{ParamPartition, RegressorKind};
 pub use scalar::Scalar;
 pub use two_link::{CoriolisVariant, TwoLinkArm, TwoLinkParams};
 pub use urdf_dynamics::UrdfDynamics;

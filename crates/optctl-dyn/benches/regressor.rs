@@ -1,0 +1,155 @@
+//! Timing of the regressors (standard, Slotine-Li, the paper's eq 47) on the Panda and
+//! UR5 URDFs beside the RNEA, and of the generated straight-line code for the Panda
+//! (benches/generated/, written by `optctl codegen`), over 1000 random states visited in
+//! turn as in benches/dynamics.rs.
+//!
+//!     cargo bench -p optctl-dyn --bench regressor
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use nalgebra::DMatrix;
+use optctl_dyn::algorithms::rnea;
+use optctl_dyn::regressor::{regressor_paper, regressor_slotine_li, regressor_standard};
+use optctl_dyn::{Data, Model};
+use std::hint::black_box;
+use std::path::PathBuf;
+use std::time::Duration;
+
+mod generated {
+    include!("generated/panda_standard.rs");
+    include!("generated/panda_slotine_li.rs");
+    include!("generated/panda_paper.rs");
+}
+
+const NSTATES: usize = 1000;
+
+/// q (within the joint limits), qd, qdd, and the second pair of vectors (v, a or a, z).
+struct States {
+    q: Vec<Vec<f64>>,
+    qd: Vec<Vec<f64>>,
+    qdd: Vec<Vec<f64>>,
+    w: Vec<Vec<f64>>,
+}
+
+fn states(model: &Model) -> States {
+    let mut s: u64 = 12345;
+    let mut uniform = |lo: f64, hi: f64| {
+        s = s
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        lo + (hi - lo) * ((s >> 11) as f64 / (1u64 << 53) as f64)
+    };
+    let n = model.dof();
+    let mut out = States {
+        q: vec![],
+        qd: vec![],
+        qdd: vec![],
+        w: vec![],
+    };
+    for _ in 0..NSTATES {
+        out.q.push(
+            (0..n)
+                .map(|i| {
+                    let l = model.limits(i);
+                    if l.lower.is_finite() && l.upper.is_finite() && l.upper > l.lower {
+                        uniform(l.lower, l.upper)
+                    } else {
+                        uniform(-std::f64::consts::PI, std::f64::consts::PI)
+                    }
+                })
+                .collect(),
+        );
+        out.qd.push((0..n).map(|_| uniform(-2.0, 2.0)).collect());
+        out.qdd.push((0..n).map(|_| uniform(-2.0, 2.0)).collect());
+        out.w.push((0..n).map(|_| uniform(-2.0, 2.0)).collect());
+    }
+    out
+}
+
+fn bench_robot(c: &mut Criterion, label: &str, urdf: &str, with_generated: bool) {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../..")
+        .join(urdf);
+    let model = Model::from_urdf_file(&path).expect("fixture URDF loads");
+    let st = states(&model);
+    let n = model.dof();
+    let mut data = Data::new(&model);
+    let mut y = DMatrix::zeros(n, 10 * n);
+    let t11 = std::f64::consts::SQRT_2;
+    let mut g = c.benchmark_group(label);
+    g.warm_up_time(Duration::from_millis(500))
+        .measurement_time(Duration::from_secs(2))
+        .sample_size(50);
+    macro_rules! bench {
+        ($name:literal, |$k:ident| $body:expr) => {
+            let mut $k = 0usize;
+            g.bench_function($name, |b| {
+                b.iter(|| {
+                    $k = if $k + 1 == NSTATES { 0 } else { $k + 1 };
+                    black_box($body);
+                })
+            });
+        };
+    }
+    bench!("rnea", |k| rnea(
+        &model, &mut data, &st.q[k], &st.qd[k], &st.qdd[k]
+    )[0]);
+    bench!("regressor_standard", |k| {
+        regressor_standard(&model, &mut data, &st.q[k], &st.qd[k], &st.qdd[k], &mut y);
+        y[(0, 0)]
+    });
+    bench!("regressor_slotine_li", |k| {
+        regressor_slotine_li(
+            &model, &mut data, &st.q[k], &st.qd[k], &st.w[k], &st.qdd[k], &mut y,
+        );
+        y[(0, 0)]
+    });
+    bench!("regressor_paper", |k| {
+        regressor_paper(
+            &model, &mut data, &st.q[k], &st.qd[k], &st.qdd[k], &st.w[k], t11, &mut y,
+        );
+        y[(0, 0)]
+    });
+    if with_generated {
+        let arr = |v: &[f64]| -> [f64; 7] { v.try_into().expect("7 joints") };
+        let mut out = Box::new([[0.0f64; 70]; 7]);
+        bench!("generated_standard", |k| {
+            generated::regressor_standard(
+                &arr(&st.q[k]),
+                &arr(&st.qd[k]),
+                &arr(&st.qdd[k]),
+                &mut out,
+            );
+            out[0][0]
+        });
+        bench!("generated_slotine_li", |k| {
+            generated::regressor_slotine_li(
+                &arr(&st.q[k]),
+                &arr(&st.qd[k]),
+                &arr(&st.w[k]),
+                &arr(&st.qdd[k]),
+                &mut out,
+            );
+            out[0][0]
+        });
+        bench!("generated_paper", |k| {
+            generated::regressor_paper(
+                &arr(&st.q[k]),
+                &arr(&st.qd[k]),
+                &arr(&st.qdd[k]),
+                &arr(&st.w[k]),
+                &[t11],
+                &mut out,
+            );
+            out[0][0]
+        });
+    }
+    g.finish();
+}
+
+fn benches(c: &mut Criterion) {
+    bench_robot(c, "panda", "fixtures/panda_arm.urdf", true);
+    bench_robot(c, "ur5", "fixtures/ur5_robot.urdf", false);
+}
+
+criterion_group!(regressor, benches);
+criterion_main!(regressor);

@@ -1,0 +1,402 @@
+//! One recursive pass for every regressor kind: `Y theta = M a + C(q, qd) w + 1/2 Mdot u
+//! + c G` with the Christoffel-consistent `C` (or `C = 1/2 Mdot`, the paper's example).
+//!
+//! # Derivation (root frame, as in `coriolis_matrix` and `mass_matrix_derivative`)
+//!
+//! With `J_i = 0Xi S_i`, `dJ_i = v_i x J_i`, body Jacobians `J_k = [J_i]_{i <= k}`,
+//! root-frame inertias `Y_k` and twists `v_k`:
+//! - `M a = sum_k J_k' Y_k J_k a`, `G = sum_k J_k' Y_k a_g` with `a_g = (0, -g)`;
+//! - `C(q, qd) w = sum_k J_k' (Y_k dJ_k w + B(Y_k, v_k) J_k w)` with
+//!   `B x = 1/2 [v x* (Y x) - Y (v x x) + x x* (Y v)]` (the factor of `coriolis_matrix`);
+//! - `Mdot u = sum_k [dJ_k' Y_k J_k u + J_k' (Ydot_k J_k u + Y_k dJ_k u)]` with
+//!   `Ydot = v x* Y - Y v x` (the formula of `mass_matrix_derivative`).
+//!
+//! Every term is covariant, so each body contributes, in its own frame, the force
+//! `f_k = I_k b_k + v_k x* I_k g_k + W_k x* I_k (v_k / 2)` plus, for the `Mdot u` term,
+//! `1/2 dJ_i' I_k U_k` on each ancestor `i`; `I_k` holds the body's ten parameters, so
+//! `f_k = Y_b(k) theta_k` ([`BodyRegressor`]). Body-frame recursions (parent `p`):
+//! `v_k = kXp v_p + S_k qd_k`, `W_k = kXp W_p + S_k w_k`, `U_k = kXp U_p + S_k u_k`,
+//! `b'_k = kXp b'_p + S_k a_k + v_k x S_k (w_k + u_k / 2)` from `b'_0 = c a_g`, and
+//! `b_k = b'_k - 1/2 v_k x (W_k + U_k)`, `g_k = (W_k + U_k) / 2` (`w = lambda qd` folds
+//! into `g_k = lambda v_k + U_k / 2` and drops the third term).
+//!
+//! Row `i`, block `k` (`i` an ancestor of `k` or `k` itself) is then
+//! `s_ik' Y_b(k) + 1/2 d_ik' I_k U_k` with `s_ik = kXi S_i` and `d_ik = kXi (v_i x S_i)`,
+//! obtained by walking from `k` to the root and composing the parent transforms. One
+//! forward pass, no per-column work and no allocation.
+
+use super::body::{BodyRegressor, inertia_pairing};
+use crate::algorithms::check_len;
+use crate::data::Data;
+use crate::joint::{Joint, JointKind};
+use crate::model::Model;
+use crate::scalar::Scalar;
+use crate::spatial::{Motion, Transform, cross, mat_mul, mat_tr_vec, mat_vec};
+use crate::two_link::CoriolisVariant;
+use nalgebra::{DMatrix, Vector3};
+
+// Spatial arithmetic written out component by component for the hot loop.
+
+#[inline(always)]
+fn vadd<T: Scalar>(a: &Vector3<T>, b: &Vector3<T>) -> Vector3<T> {
+    Vector3::new(a.x + b.x, a.y + b.y, a.z + b.z)
+}
+
+#[inline(always)]
+fn vsub<T: Scalar>(a: &Vector3<T>, b: &Vector3<T>) -> Vector3<T> {
+    Vector3::new(a.x - b.x, a.y - b.y, a.z - b.z)
+}
+
+#[inline(always)]
+fn vscale<T: Scalar>(a: &Vector3<T>, s: T) -> Vector3<T> {
+    Vector3::new(a.x * s, a.y * s, a.z * s)
+}
+
+#[inline(always)]
+fn madd<T: Scalar>(a: &Motion<T>, b: &Motion<T>) -> Motion<T> {
+    Motion {
+        ang: vadd(&a.ang, &b.ang),
+        lin: vadd(&a.lin, &b.lin),
+    }
+}
+
+#[inline(always)]
+fn msub<T: Scalar>(a: &Motion<T>, b: &Motion<T>) -> Motion<T> {
+    Motion {
+        ang: vsub(&a.ang, &b.ang),
+        lin: vsub(&a.lin, &b.lin),
+    }
+}
+
+#[inline(always)]
+fn mscale<T: Scalar>(a: &Motion<T>, s: T) -> Motion<T> {
+    Motion {
+        ang: vscale(&a.ang, s),
+        lin: vscale(&a.lin, s),
+    }
+}
+
+/// `a x b` on motions (Featherstone eq 2.31).
+#[inline(always)]
+fn mcross<T: Scalar>(a: &Motion<T>, b: &Motion<T>) -> Motion<T> {
+    Motion {
+        ang: cross(&a.ang, &b.ang),
+        lin: vadd(&cross(&a.ang, &b.lin), &cross(&a.lin, &b.ang)),
+    }
+}
+
+/// `X.inv_act_motion(m)`: a motion from the coordinates of the frame `X` is given in to
+/// those of the frame it places.
+#[inline(always)]
+fn inv_act<T: Scalar>(x: &Transform<T>, m: &Motion<T>) -> Motion<T> {
+    Motion {
+        ang: mat_tr_vec(&x.rot, &m.ang),
+        lin: mat_tr_vec(&x.rot, &vsub(&m.lin, &cross(&x.trans, &m.ang))),
+    }
+}
+
+/// `a * b` for poses.
+#[inline(always)]
+fn compose<T: Scalar>(a: &Transform<T>, b: &Transform<T>) -> Transform<T> {
+    Transform {
+        rot: mat_mul(&a.rot, &b.rot),
+        trans: vadd(&mat_vec(&a.rot, &b.trans), &a.trans),
+    }
+}
+
+/// The arguments of one regressor evaluation (besides `q`, `qd`), by kind.
+#[derive(Clone, Copy, Debug)]
+pub enum RegressorInput<'a, T: Scalar> {
+    /// Standard: `M qdd + C qd + G = Y theta`.
+    Standard {
+        /// Joint accelerations.
+        qdd: &'a [T],
+    },
+    /// Slotine-Li: `M a + C(q, qd) v + G = Y theta`.
+    SlotineLi {
+        /// Reference velocity `v`.
+        v: &'a [T],
+        /// Reference acceleration `a`.
+        a: &'a [T],
+    },
+    /// The paper's eq (47): `M a - 1/2 Mdot z + t11 (C qd + G) = Y theta`, with
+    /// `a = t11 qdd_r - T12 qd~` and `z = B' T0 x~`.
+    Paper {
+        /// `a = t11 qdd_r - T12 qd~`.
+        a: &'a [T],
+        /// `z = B' T0 x~ = T11 qd~ + T12 q~`.
+        z: &'a [T],
+        /// The scalar `t11` of `T11 = t11 I`.
+        t11: T,
+    },
+}
+
+/// How the velocity-dependent terms enter: `C(q, qd) qd`, `C(q, qd) (lambda qd) + 1/2
+/// Mdot u` with `u_k = uq qd_k + uc uvec_k`, or `C(q, qd) w` for a free vector `w`.
+#[derive(Clone, Copy)]
+enum Velocity<'a, T: Scalar> {
+    /// `C(q, qd) qd` (the standard regressor).
+    Qd,
+    Scaled {
+        lambda: T,
+        mdot: MdotArg<'a, T>,
+    },
+    Free(&'a [T]),
+}
+
+#[derive(Clone, Copy)]
+struct MdotArg<'a, T: Scalar> {
+    uq: T,
+    uvec: Option<(&'a [T], T)>,
+}
+
+impl<T: Scalar> MdotArg<'_, T> {
+    #[inline(always)]
+    fn at(&self, qd: &[T], k: usize) -> T {
+        match self.uvec {
+            Some((u, c)) => qd[k] * self.uq + u[k] * c,
+            None => qd[k] * self.uq,
+        }
+    }
+}
+
+/// `pose.inv_act_motion(S)` for a joint's motion subspace `S` given in the frame `pose`
+/// is taken from: the joint axis seen from another body (`R' a`, and `-R' (t x a)` for a
+/// revolute joint).
+#[inline(always)]
+fn subspace_seen_from<T: Scalar>(joint: &Joint<T>, pose: &Transform<T>) -> Motion<T> {
+    let r = &pose.rot;
+    let ax = &joint.axis;
+    let ra = Vector3::new(
+        ax.dot(&Vector3::new(r.m11, r.m21, r.m31)),
+        ax.dot(&Vector3::new(r.m12, r.m22, r.m32)),
+        ax.dot(&Vector3::new(r.m13, r.m23, r.m33)),
+    );
+    match joint.kind {
+        JointKind::Revolute => {
+            // -R' (t x a)
+            let c = mat_tr_vec(r, &ax.cross_from(&pose.trans, T::one()));
+            Motion {
+                ang: ra,
+                lin: Vector3::new(-c.x, -c.y, -c.z),
+            }
+        }
+        JointKind::Prismatic => Motion {
+            ang: Vector3::zeros(),
+            lin: ra,
+        },
+    }
+}
+
+/// Writes one 1 x 10 block of the column-major `n x 10 n` matrix `y` (row `i`, block
+/// `k`).
+#[inline(always)]
+fn put<T: Scalar>(y: &mut [T], n: usize, i: usize, k: usize, row: &[T; 10]) {
+    let block = &mut y[10 * k * n + i..];
+    for (p, v) in row.iter().enumerate() {
+        block[p * n] = *v;
+    }
+}
+
+#[inline(always)]
+fn add_half<T: Scalar>(row: &mut [T; 10], extra: &[T; 10]) {
+    let half = T::from_f64(0.5);
+    for (r, e) in row.iter_mut().zip(extra) {
+        *r += *e * half;
+    }
+}
+
+/// The joint-torque regressor of every kind (see [`RegressorInput`]) in one forward pass,
+/// for `C` the Christoffel-consistent Coriolis matrix ([`CoriolisVariant::Exact`]) or, to
+/// reproduce the paper's example model as printed, `C = 1/2 Mdot`
+/// ([`CoriolisVariant::PaperHalfMdot`]). Writes the `n x 10 n` matrix `y` (entries of
+/// bodies outside the subtree of a joint are zero). The derivation is in the module
+/// documentation.
+///
+/// Overwrites `data.li_x`, `data.v`, `data.a`, `data.j` and `data.dj`. Panics if a slice
+/// length differs from `model.dof()` or `y` is not `n x 10 n` (programming errors).
+pub fn regressor<T: Scalar>(
+    model: &Model<T>,
+    data: &mut Data<T>,
+    q: &[T],
+    qd: &[T],
+    input: RegressorInput<'_, T>,
+    coriolis: CoriolisVariant,
+    y: &mut DMatrix<T>,
+) {
+    let n = model.dof();
+    check_len("q", q, n);
+    check_len("qd", qd, n);
+    assert!(
+        y.nrows() == n && y.ncols() == 10 * n,
+        "regressor output is {} x {}, the model needs {n} x {}",
+        y.nrows(),
+        y.ncols(),
+        10 * n
+    );
+    let (one, zero) = (T::one(), T::zero());
+    let exact = coriolis == CoriolisVariant::Exact;
+    let (acc, vel, c) = match input {
+        RegressorInput::Standard { qdd } => {
+            check_len("qdd", qdd, n);
+            let vel = if exact {
+                Velocity::Qd
+            } else {
+                Velocity::Scaled {
+                    lambda: zero,
+                    mdot: MdotArg {
+                        uq: one,
+                        uvec: None,
+                    },
+                }
+            };
+            (qdd, vel, one)
+        }
+        RegressorInput::SlotineLi { v, a } => {
+            check_len("v", v, n);
+            check_len("a", a, n);
+            let vel = if exact {
+                Velocity::Free(v)
+            } else {
+                Velocity::Scaled {
+                    lambda: zero,
+                    mdot: MdotArg {
+                        uq: zero,
+                        uvec: Some((v, one)),
+                    },
+                }
+            };
+            (a, vel, one)
+        }
+        RegressorInput::Paper { a, z, t11 } => {
+            check_len("a", a, n);
+            check_len("z", z, n);
+            // Exact: t11 C qd - 1/2 Mdot z. Paper's model: 1/2 Mdot (t11 qd - z).
+            let (lambda, uq) = if exact { (t11, zero) } else { (zero, t11) };
+            let vel = Velocity::Scaled {
+                lambda,
+                mdot: MdotArg {
+                    uq,
+                    uvec: Some((z, -one)),
+                },
+            };
+            (a, vel, t11)
+        }
+    };
+    run(model, data, q, qd, acc, vel, c, y);
+}
+
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn run<T: Scalar>(
+    model: &Model<T>,
+    data: &mut Data<T>,
+    q: &[T],
+    qd: &[T],
+    acc: &[T],
+    vel: Velocity<'_, T>,
+    c: T,
+    y: &mut DMatrix<T>,
+) {
+    let n = model.dof();
+    let (zero, one, half) = (T::zero(), T::one(), T::from_f64(0.5));
+    let out = y.as_mut_slice();
+    out.fill(zero);
+    let g = &model.gravity;
+    let a0 = Motion {
+        ang: Vector3::zeros(),
+        lin: Vector3::new(-(g.x * c), -(g.y * c), -(g.z * c)),
+    };
+    let has_u = matches!(vel, Velocity::Scaled { .. });
+    let has_second = has_u || matches!(vel, Velocity::Free(_));
+    for k in 0..n {
+        let joint = &model.joints[k];
+        let x = joint.transform(q[k]);
+        let parent = model.parents[k];
+        let vk = match parent {
+            Some(p) => madd(&inv_act(&x, &data.v[p]), &joint.motion(qd[k])),
+            None => joint.motion(qd[k]),
+        };
+        // Second velocity-like twist (W or U) and the joint rate multiplying dJ_k.
+        let (second_rate, rate) = match vel {
+            Velocity::Qd => (zero, qd[k]),
+            Velocity::Free(w) => (w[k], w[k]),
+            Velocity::Scaled { lambda, mdot } => {
+                let uk = mdot.at(qd, k);
+                (uk, qd[k] * lambda + uk * half)
+            }
+        };
+        let second = if has_second {
+            match parent {
+                Some(p) => madd(&inv_act(&x, &data.j[p]), &joint.motion(second_rate)),
+                None => joint.motion(second_rate),
+            }
+        } else {
+            Motion::zero()
+        };
+        let bp = madd(
+            &madd(
+                &match parent {
+                    Some(p) => inv_act(&x, &data.a[p]),
+                    None => inv_act(&x, &a0),
+                },
+                &joint.motion(acc[k]),
+            ),
+            &joint.cross_motion(&vk, rate),
+        );
+        let yb = match vel {
+            Velocity::Qd => {
+                // I b' + v x* I v
+                let mut yb = BodyRegressor::inertia_times(&bp);
+                yb.add_cross_self(&vk);
+                yb
+            }
+            Velocity::Free(_) => {
+                // I (b' - 1/2 v x W) + v x* I (W/2) + W x* I (v/2)
+                let b = msub(&bp, &mscale(&mcross(&vk, &second), half));
+                let mut yb = BodyRegressor::inertia_times(&b);
+                yb.add_cross(&vk, &mscale(&second, half));
+                yb.add_cross(&second, &mscale(&vk, half));
+                yb
+            }
+            Velocity::Scaled { lambda, .. } => {
+                // I (b' - 1/2 v x U) + v x* I (lambda v + U/2)
+                let b = msub(&bp, &mscale(&mcross(&vk, &second), half));
+                let mut yb = BodyRegressor::inertia_times(&b);
+                yb.add_cross(&vk, &madd(&mscale(&vk, lambda), &mscale(&second, half)));
+                yb
+            }
+        };
+        data.li_x[k] = x;
+        data.v[k] = vk;
+        data.a[k] = bp;
+        data.j[k] = second;
+        // Diagonal block: s_kk = S_k, d_kk = v_k x S_k.
+        let mut row = yb.project_own(joint);
+        if has_u {
+            let dk = joint.cross_motion(&vk, one);
+            data.dj[k] = dk;
+            add_half(&mut row, &inertia_pairing(&dk, &second));
+        }
+        put(out, n, k, k, &row);
+        // Ancestors: pose of body k in body i, composed on the way to the root.
+        let Some(mut i) = parent else { continue };
+        let mut pose = x;
+        loop {
+            let s = subspace_seen_from(&model.joints[i], &pose);
+            let mut row = yb.project(&s);
+            if has_u {
+                let d = inv_act(&pose, &data.dj[i]);
+                add_half(&mut row, &inertia_pairing(&d, &second));
+            }
+            put(out, n, i, k, &row);
+            match model.parents[i] {
+                Some(p) => {
+                    pose = compose(&data.li_x[i], &pose);
+                    i = p;
+                }
+                None => break,
+            }
+        }
+    }
+}
