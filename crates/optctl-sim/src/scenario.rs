@@ -17,7 +17,7 @@ use serde::Deserialize;
 use crate::closed_loop::ClosedLoop;
 use crate::dopri5::Tolerances;
 use crate::error::SimError;
-use crate::simulate::{Integrator, SimOptions};
+use crate::simulate::{Integrator, SimOptions, num, validate};
 
 /// The paper's Fig. 3 example (known parameters, law 59), embedded.
 pub const PAPER_FIG3: &str = include_str!("../../../fixtures/paper-fig3.toml");
@@ -508,9 +508,9 @@ fn build_reference(
         "waypoints" => {
             let rel = need(&spec.file, "file", kind, file)?;
             let path = base.join(&rel);
-            let text = std::fs::read_to_string(&path).map_err(|source| SimError::Io {
-                path: path.display().to_string(),
-                source,
+            let text = std::fs::read_to_string(&path).map_err(|e| SimError::Scenario {
+                file: file.into(),
+                reason: format!("reference.file: cannot read {}: {e}", path.display()),
             })?;
             let w = Waypoints::from_csv(&text, &path.display().to_string()).map_err(wrap)?;
             if w_dof(&w) != n {
@@ -765,6 +765,29 @@ impl Scenario {
             control_period,
             blowup: 1e8,
         };
+        validate(&options).map_err(|e| bad(e.to_string()))?;
+        // Settings that would exhaust the step budget before the run could finish.
+        let budget = it.max_steps.unwrap_or(Tolerances::default().max_steps) as f64;
+        let least_steps = [
+            match options.integrator {
+                Integrator::Rk4 { h } => ("integrator.h", Some(h)),
+                Integrator::Dopri5(t) => ("integrator.h_max", Some(t.h_max)),
+            },
+            ("integrator.control_rate", control_period),
+        ];
+        for (key, step) in least_steps {
+            if let Some(step) = step
+                && !(self.duration / step <= budget)
+            {
+                return Err(bad(format!(
+                    "{key}: at least {} steps for duration {} s, more than the step budget \
+                     max_steps = {}",
+                    num(self.duration / step),
+                    num(self.duration),
+                    num(budget)
+                )));
+            }
+        }
         Ok(Prepared {
             name: self.name.clone(),
             closed_loop: cl,

@@ -181,13 +181,54 @@ fn check_blowup(cl: &ClosedLoop, t: f64, x: &[f64], limit: f64) -> Result<(), Si
     Ok(())
 }
 
-fn validate(opts: &SimOptions) -> Result<(), SimError> {
+/// Most log samples one run may keep in memory ([`SimOptions::t_end`] times
+/// [`SimOptions::log_rate`]).
+pub const MAX_LOG_SAMPLES: f64 = 1e6;
+
+/// Most fixed RK4 steps one run may take (`t_end / h`).
+pub const MAX_RK4_STEPS: f64 = 1e9;
+
+/// `x` for messages: plain for ordinary magnitudes, in exponent notation otherwise.
+pub(crate) fn num(x: f64) -> String {
+    if x != 0.0 && !(1e-3..1e6).contains(&x.abs()) {
+        format!("{x:.3e}")
+    } else {
+        format!("{x}")
+    }
+}
+
+/// Checks the settings of a run: positive finite durations, rates and steps, and a
+/// bounded number of log samples and RK4 steps (so that a run neither exhausts memory nor
+/// runs for ever).
+pub fn validate(opts: &SimOptions) -> Result<(), SimError> {
     let bad = |m: &str| Err(SimError::Config(m.into()));
     if !(opts.t_end > 0.0 && opts.t_end.is_finite()) {
         return bad("duration must be a positive finite number of seconds");
     }
     if !(opts.log_rate > 0.0 && opts.log_rate.is_finite()) {
         return bad("log rate must be a positive finite number of samples per second");
+    }
+    let logs = opts.t_end * opts.log_rate;
+    if !(logs <= MAX_LOG_SAMPLES) {
+        return Err(SimError::Config(format!(
+            "duration {} s times log rate {} /s = {} log samples, more than the limit \
+             {MAX_LOG_SAMPLES:e}; lower the log rate or the duration",
+            num(opts.t_end),
+            num(opts.log_rate),
+            num(logs)
+        )));
+    }
+    if let Integrator::Rk4 { h } = opts.integrator
+        && h > 0.0
+        && !(opts.t_end / h <= MAX_RK4_STEPS)
+    {
+        return Err(SimError::Config(format!(
+            "RK4 step h = {} s needs {} steps for {} s, more than the limit \
+             {MAX_RK4_STEPS:e}; raise h",
+            num(h),
+            num(opts.t_end / h),
+            num(opts.t_end)
+        )));
     }
     if let Some(p) = opts.control_period
         && !(p > 0.0 && p.is_finite())

@@ -78,7 +78,12 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
     if let Some(b) = &bar {
         b.finish_and_clear();
     }
-    let result = result.map_err(classify)?;
+    // Run failures (divergence, step size) name the scenario they come from.
+    let result = result.map_err(|e| {
+        let mut err = classify(e);
+        err.message = format!("{file}: {}", err.message);
+        err
+    })?;
     write_run(
         &args.out,
         &prep.name,
