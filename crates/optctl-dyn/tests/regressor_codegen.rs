@@ -6,6 +6,7 @@ use nalgebra::DMatrix;
 use optctl_dyn::regressor::{
     RegressorKind, regressor_paper, regressor_slotine_li, regressor_standard, symbolic_regressor,
 };
+use optctl_dyn::symbolic::with_fresh_arena;
 use optctl_dyn::{CoriolisVariant, Data, Model};
 use std::path::PathBuf;
 use std::process::Command;
@@ -141,8 +142,11 @@ fn generated_code_compiles_and_matches_the_numeric_regressor() {
 fn committed_panda_code_is_current_and_matches() {
     let model = Model::from_urdf_file(root().join("fixtures/panda_arm.urdf")).unwrap();
     for kind in RegressorKind::ALL {
-        let s = symbolic_regressor(&model, kind, CoriolisVariant::Exact);
-        let code = s.rust_function(&fn_name(kind)).generate().unwrap();
+        // In a fresh arena, as `optctl codegen` does: the text depends on node order.
+        let code = with_fresh_arena(|| {
+            let s = symbolic_regressor(&model, kind, CoriolisVariant::Exact);
+            s.rust_function(&fn_name(kind)).generate().unwrap()
+        });
         let path = root().join(format!(
             "crates/optctl-dyn/benches/generated/panda_{}.rs",
             kind.as_str().replace('-', "_")

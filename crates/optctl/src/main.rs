@@ -29,6 +29,13 @@ enum Command {
     /// Time the dynamics, regressors and control laws on a URDF robot (median ns per
     /// call) and, with --scenario, the paper's Fig. 3 closed loop.
     Bench(cmd::bench::BenchArgs),
+    /// The regressor Y (standard, Slotine-Li or the paper's eq 47, with psi/psi0 for
+    /// --unknown) of a URDF robot or the paper's arm, at the states of a JSON file
+    /// (--states) or as closed-form expressions (--symbolic).
+    Regressor(cmd::regressor::RegressorArgs),
+    /// Write the regressor of a URDF robot or the paper's arm as a dependency-free Rust
+    /// function of straight-line code.
+    Codegen(cmd::codegen::CodegenArgs),
 }
 
 fn run(cli: Cli) -> Result<(), CliError> {
@@ -37,6 +44,8 @@ fn run(cli: Cli) -> Result<(), CliError> {
         Command::Synth(args) => cmd::synth::run(&args),
         Command::Simulate(args) => cmd::simulate::run(&args),
         Command::Bench(args) => cmd::bench::run(&args),
+        Command::Regressor(args) => cmd::regressor::run(&args),
+        Command::Codegen(args) => cmd::codegen::run(&args),
     }
 }
 

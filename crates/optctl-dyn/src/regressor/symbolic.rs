@@ -258,7 +258,9 @@ impl SymbolicRegressor {
     }
 
     /// A generated function `name(q, qd, <kind inputs>, y)` writing `y[i][j]` (see
-    /// [`RustFunction`]), documented with the identity it computes.
+    /// [`RustFunction`]), documented with the identity it computes. The operand order of
+    /// the text follows node creation in the arena, so build the regressor inside
+    /// [`crate::symbolic::with_fresh_arena`] for a file that depends only on the model.
     pub fn rust_function(&self, name: &str) -> RustFunction {
         let args: Vec<&str> = self.inputs.iter().map(|(n, _)| n.as_str()).collect();
         let variant = match self.coriolis {

@@ -1,5 +1,7 @@
 //! One module per `optctl` subcommand.
 pub mod bench;
+pub mod codegen;
 pub mod dynamics;
+pub mod regressor;
 pub mod simulate;
 pub mod synth;
