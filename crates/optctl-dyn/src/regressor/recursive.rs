@@ -21,9 +21,12 @@
 //! into `g_k = lambda v_k + U_k / 2` and drops the third term).
 //!
 //! Row `i`, block `k` (`i` an ancestor of `k` or `k` itself) is then
-//! `s_ik' Y_b(k) + 1/2 d_ik' I_k U_k` with `s_ik = kXi S_i` and `d_ik = kXi (v_i x S_i)`,
-//! obtained by walking from `k` to the root and composing the parent transforms. One
-//! forward pass, no per-column work and no allocation.
+//! `s_ik' Y_b(k) + 1/2 d_ik' I_k U_k` with `s_ik = kXi S_i` and `d_ik = kXi (v_i x S_i)
+//! = (kXi v_i) x s_ik`. The axes `s_ip` of the ancestors of the parent `p` are kept from
+//! the previous body and carried into body `k` by one transform each (recomputed from the
+//! parent transforms only where a body is not its parent's first child), and `kXi v_i`
+//! is `v_k` minus the joint velocities below `i`. One forward pass, no per-column work
+//! and no allocation.
 
 use super::body::{BodyRegressor, inertia_pairing};
 use crate::algorithms::check_len;
@@ -375,25 +378,41 @@ fn run<T: Scalar>(
         let mut row = yb.project_own(joint);
         if has_u {
             let dk = joint.cross_motion(&vk, one);
-            data.dj[k] = dk;
             add_half(&mut row, &inertia_pairing(&dk, &second));
         }
         put(out, n, k, k, &row);
-        // Ancestors: pose of body k in body i, composed on the way to the root.
-        let Some(mut i) = parent else { continue };
-        let mut pose = x;
+        let Some(p) = parent else { continue };
+        // data.dj[i] holds s_ip = pXi S_i for the strict ancestors i of the body processed
+        // last; after the first child of p that body is no longer p: recompute them by
+        // composing the parent transforms from p to the root.
+        if p + 1 != k {
+            let mut pose = data.li_x[p];
+            let mut a = model.parents[p];
+            while let Some(i) = a {
+                data.dj[i] = subspace_seen_from(&model.joints[i], &pose);
+                a = model.parents[i];
+                if a.is_some() {
+                    pose = compose(&data.li_x[i], &pose);
+                }
+            }
+        }
+        // Ancestors i of k, from p to the root: s_ik = kXp s_ip, and d_ik = w_i x s_ik with
+        // w_i = kXi v_i = v_k - sum of s_jk qd_j over the joints j below i.
+        let mut w = msub(&vk, &joint.motion(qd[k]));
+        let mut i = p;
+        let mut s = subspace_seen_from(&model.joints[p], &x);
         loop {
-            let s = subspace_seen_from(&model.joints[i], &pose);
+            data.dj[i] = s;
             let mut row = yb.project(&s);
             if has_u {
-                let d = inv_act(&pose, &data.dj[i]);
-                add_half(&mut row, &inertia_pairing(&d, &second));
+                add_half(&mut row, &inertia_pairing(&mcross(&w, &s), &second));
+                w = msub(&w, &mscale(&s, qd[i]));
             }
             put(out, n, i, k, &row);
             match model.parents[i] {
-                Some(p) => {
-                    pose = compose(&data.li_x[i], &pose);
-                    i = p;
+                Some(a) => {
+                    i = a;
+                    s = inv_act(&x, &data.dj[i]);
                 }
                 None => break,
             }
