@@ -21,11 +21,17 @@ pub struct CliError {
 impl CliError {
     /// Bad input (exit code 2).
     pub fn input(message: impl Into<String>) -> Self {
-        Self { failure: Failure::BadInput, message: message.into() }
+        Self {
+            failure: Failure::BadInput,
+            message: message.into(),
+        }
     }
     /// A failed run (exit code 1).
     pub fn run(message: impl Into<String>) -> Self {
-        Self { failure: Failure::RunFailed, message: message.into() }
+        Self {
+            failure: Failure::RunFailed,
+            message: message.into(),
+        }
     }
     /// The process exit code for this error.
     pub fn exit_code(&self) -> i32 {
