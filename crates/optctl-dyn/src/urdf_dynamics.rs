@@ -13,13 +13,17 @@ use std::path::Path;
 pub struct UrdfDynamics {
     model: Model<f64>,
     data: Data<f64>,
+    /// The model's inertial parameters (layout of [`Model::params`]), kept so
+    /// `LinearInParameters::params` can lend them.
+    theta: Vec<f64>,
 }
 
 impl UrdfDynamics {
     /// Wraps a model (builds its workspace).
     pub fn new(model: Model<f64>) -> Self {
         let data = Data::new(&model);
-        UrdfDynamics { model, data }
+        let theta = model.params();
+        UrdfDynamics { model, data, theta }
     }
     /// Loads a URDF file.
     pub fn from_urdf_file(path: impl AsRef<Path>) -> Result<Self, ModelError> {
@@ -28,6 +32,10 @@ impl UrdfDynamics {
     /// Loads a URDF document held in memory.
     pub fn from_urdf_str(xml: &str) -> Result<Self, ModelError> {
         Ok(Self::new(Model::from_urdf_str(xml)?))
+    }
+    /// The model's inertial parameters theta (layout of [`Model::params`]).
+    pub fn params(&self) -> &[f64] {
+        &self.theta
     }
     /// The model.
     pub fn model(&self) -> &Model<f64> {

@@ -5,29 +5,6 @@ use crate::dynamics::LinearInParameters;
 use crate::regressor::{regressor_paper, regressor_slotine_li, regressor_standard};
 use crate::urdf_dynamics::UrdfDynamics;
 use nalgebra::DMatrix;
-use std::sync::Mutex;
-
-/// Parameter vectors handed out by [`LinearInParameters::params`], one per distinct
-/// vector (bitwise), kept for the life of the process. `UrdfDynamics` stores its inertias
-/// as spatial inertias, not as the ten-parameter vector the trait lends out, so the vector
-/// is built once per distinct model and shared.
-static PARAMS: Mutex<Vec<&'static [f64]>> = Mutex::new(Vec::new());
-
-fn shared_params(theta: Vec<f64>) -> &'static [f64] {
-    let mut table = PARAMS.lock().unwrap_or_else(|e| e.into_inner());
-    let same = |p: &&'static [f64]| {
-        p.len() == theta.len()
-            && p.iter()
-                .zip(&theta)
-                .all(|(a, b)| a.to_bits() == b.to_bits())
-    };
-    if let Some(p) = table.iter().find(|p| same(p)) {
-        return p;
-    }
-    let p: &'static [f64] = Box::leak(theta.into_boxed_slice());
-    table.push(p);
-    p
-}
 
 impl LinearInParameters for UrdfDynamics {
     fn num_params(&self) -> usize {
@@ -41,7 +18,7 @@ impl LinearInParameters for UrdfDynamics {
     }
     /// The model's parameters (layout of [`crate::Model::params`]).
     fn params(&self) -> &[f64] {
-        shared_params(self.model().params())
+        UrdfDynamics::params(self)
     }
     fn regressor_standard(&mut self, q: &[f64], qd: &[f64], qdd: &[f64], y: &mut DMatrix<f64>) {
         let (model, data) = self.parts_mut();
