@@ -30,6 +30,19 @@ pub enum SynthError {
         /// The entry.
         value: f64,
     },
+    /// The design is not finite although the weights are: Q and R are too large or too small
+    /// in magnitude for double precision.
+    #[error(
+        "{what} is not finite: the weights are too large or too small in magnitude (largest |entry| of Q {q_max:e}, of R {r_max:e}); rescale Q and R"
+    )]
+    NonFiniteDesign {
+        /// The quantity that is not finite (T11, T12, K, the gain or the residual).
+        what: String,
+        /// Largest |entry| of Q.
+        q_max: f64,
+        /// Largest |entry| of R.
+        r_max: f64,
+    },
     /// A weight that must be symmetric (Q = Q', R = R' of eq 24) is not, within the tolerance.
     #[error(
         "{matrix} is not symmetric: max |a_ij - a_ji| = {max_asymmetry:.3e} exceeds the tolerance {tolerance:.3e} (1e-10 times the largest |entry|)"

@@ -51,6 +51,7 @@ pub fn synthesize_literal(q: &DMatrix<f64>, r: &DMatrix<f64>) -> Result<Design, 
     t1.view_mut((0, n), (n, n)).copy_from(&t12);
     let gain = &r_inv * t1;
     let residual = residual_22(&w.q, &w.r, None, &t11, &t12, &k);
+    crate::synthesis::check_finite_design(&w.q, &w.r, &t11, &t12, &k, &gain, residual)?;
     let scalar_t11 = exact_scalar_multiple_of_identity(&t11);
     Ok(Design {
         n,

@@ -70,5 +70,19 @@ pub fn residual_22(
     t12: &DMatrix<f64>,
     k: &DMatrix<f64>,
 ) -> f64 {
-    residual_matrix(q, r, s, t11, t12, k).map_or(f64::NAN, |m| m.norm())
+    residual_matrix(q, r, s, t11, t12, k).map_or(f64::NAN, |m| scaled_norm(&m))
+}
+
+/// Frobenius norm without overflow or underflow of the squares: `s |m / s|` with
+/// `s = max |m_ij|`.
+pub(crate) fn scaled_norm(m: &DMatrix<f64>) -> f64 {
+    let s = m.amax();
+    if s == 0.0 || !s.is_finite() {
+        return if m.iter().all(|x| x.is_finite()) {
+            0.0
+        } else {
+            f64::NAN
+        };
+    }
+    s * (m / s).norm()
 }

@@ -298,7 +298,7 @@ pub fn synthesize(
             (r1, R1Choice::Cholesky, t11, t12)
         }
     };
-    let t11_scale = t11.norm();
+    let t11_scale = crate::residual::scaled_norm(&t11);
     if let Some(s) = &s {
         t11 -= s.view((0, 0), (n, n));
         t12 -= s.view((0, n), (n, n));
@@ -314,6 +314,7 @@ pub fn synthesize(
     }
     let gain = &r_inv * w;
     let residual = residual_22(&q, &r, s.as_ref(), &t11, &t12, &k);
+    check_finite_design(&q, &r, &t11, &t12, &k, &gain, residual)?;
     let scalar_t11 = exact_scalar_multiple_of_identity(&t11);
 
     Ok(Design {
@@ -335,4 +336,35 @@ pub fn synthesize(
         method: Method::GeneralCare,
         care: Some(care),
     })
+}
+
+/// A design from finite weights can still overflow (e.g. entries near 1e300): every
+/// output must be finite, else [`SynthError::NonFiniteDesign`].
+pub(crate) fn check_finite_design(
+    q: &DMatrix<f64>,
+    r: &DMatrix<f64>,
+    t11: &DMatrix<f64>,
+    t12: &DMatrix<f64>,
+    k: &DMatrix<f64>,
+    gain: &DMatrix<f64>,
+    residual: f64,
+) -> Result<(), SynthError> {
+    let what = [
+        ("T11", t11),
+        ("T12", t12),
+        ("K", k),
+        ("the gain R^-1 B'T0", gain),
+    ]
+    .into_iter()
+    .find(|(_, m)| m.iter().any(|x| !x.is_finite()))
+    .map(|(name, _)| name.to_string())
+    .or_else(|| (!residual.is_finite()).then(|| "the residual of eq (22)".to_string()));
+    match what {
+        Some(what) => Err(SynthError::NonFiniteDesign {
+            what,
+            q_max: q.amax(),
+            r_max: r.amax(),
+        }),
+        None => Ok(()),
+    }
 }
