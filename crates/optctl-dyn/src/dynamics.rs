@@ -33,6 +33,41 @@ pub trait Dynamics {
     /// Forward dynamics `qdd = M^-1 (tau - C qd - G)`. Returns false (and leaves `qdd`
     /// unspecified) when `M(q)` is numerically not positive definite.
     fn forward_dynamics(&mut self, q: &[f64], qd: &[f64], tau: &[f64], qdd: &mut [f64]) -> bool;
+    /// `tau = M(q) a + C(q, qd) qd + G(q) - 1/2 Mdot(q, qd) z` by a direct O(n) algorithm,
+    /// without forming `M` or `Mdot` (the torque of the laws (37) and (48) of Johansson
+    /// 1990, up to `u*`, with `a` and `z` scaled by `1/t11`). Returns false, leaving `tau`
+    /// unspecified, when the model has no such algorithm (the default); callers then
+    /// compose the torque from the matrices.
+    fn inverse_dynamics_mdot(
+        &mut self,
+        q: &[f64],
+        qd: &[f64],
+        a: &[f64],
+        z: &[f64],
+        tau: &mut [f64],
+    ) -> bool {
+        let _ = (q, qd, a, z, tau);
+        false
+    }
+    /// [`Dynamics::inverse_dynamics_mdot`] and, into `y` (`n x cols.len()`), the columns
+    /// `cols` of its regressor in the parameter layout of [`LinearInParameters`]:
+    /// `tau = Y(q, qd, a, z) theta`, so that `t11 Y(q, qd, a / t11, z / t11)` is the paper
+    /// regressor of eq (47). Returns false, leaving `tau` and `y` unspecified, when the
+    /// model has no such algorithm (the default).
+    #[allow(clippy::too_many_arguments)]
+    fn inverse_dynamics_mdot_columns(
+        &mut self,
+        q: &[f64],
+        qd: &[f64],
+        a: &[f64],
+        z: &[f64],
+        cols: &[usize],
+        tau: &mut [f64],
+        y: &mut DMatrix<f64>,
+    ) -> bool {
+        let _ = (q, qd, a, z, cols, tau, y);
+        false
+    }
 }
 
 /// Dynamics that are linear in a vector of physical parameters `theta`.
@@ -102,6 +137,28 @@ impl<D: Dynamics + ?Sized> Dynamics for Box<D> {
     }
     fn forward_dynamics(&mut self, q: &[f64], qd: &[f64], tau: &[f64], qdd: &mut [f64]) -> bool {
         (**self).forward_dynamics(q, qd, tau, qdd)
+    }
+    fn inverse_dynamics_mdot(
+        &mut self,
+        q: &[f64],
+        qd: &[f64],
+        a: &[f64],
+        z: &[f64],
+        tau: &mut [f64],
+    ) -> bool {
+        (**self).inverse_dynamics_mdot(q, qd, a, z, tau)
+    }
+    fn inverse_dynamics_mdot_columns(
+        &mut self,
+        q: &[f64],
+        qd: &[f64],
+        a: &[f64],
+        z: &[f64],
+        cols: &[usize],
+        tau: &mut [f64],
+        y: &mut DMatrix<f64>,
+    ) -> bool {
+        (**self).inverse_dynamics_mdot_columns(q, qd, a, z, cols, tau, y)
     }
 }
 

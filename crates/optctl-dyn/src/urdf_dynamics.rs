@@ -103,4 +103,80 @@ impl Dynamics for UrdfDynamics {
             Err(_) => false,
         }
     }
+    fn inverse_dynamics_mdot(
+        &mut self,
+        q: &[f64],
+        qd: &[f64],
+        a: &[f64],
+        z: &[f64],
+        tau: &mut [f64],
+    ) -> bool {
+        tau.copy_from_slice(algorithms::rnea_mdot(
+            &self.model,
+            &mut self.data,
+            q,
+            qd,
+            a,
+            z,
+        ));
+        true
+    }
+    fn inverse_dynamics_mdot_columns(
+        &mut self,
+        q: &[f64],
+        qd: &[f64],
+        a: &[f64],
+        z: &[f64],
+        cols: &[usize],
+        tau: &mut [f64],
+        y: &mut DMatrix<f64>,
+    ) -> bool {
+        let n = self.model.dof();
+        assert!(
+            y.nrows() == n && y.ncols() == cols.len(),
+            "regressor columns are {} x {}, expected {n} x {}",
+            y.nrows(),
+            y.ncols(),
+            cols.len()
+        );
+        assert!(
+            cols.iter().all(|&c| c < 10 * n),
+            "parameter index out of range (the model has {} parameters)",
+            10 * n
+        );
+        tau.copy_from_slice(algorithms::rnea_mdot(
+            &self.model,
+            &mut self.data,
+            q,
+            qd,
+            a,
+            z,
+        ));
+        y.fill(0.0);
+        let ys = y.as_mut_slice();
+        // Parameters are ten per body: column c belongs to body c / 10. Each body once, at
+        // its first column; its ten columns in order (a whole body) are copied as a block.
+        for j in 0..cols.len() {
+            let k = cols[j] / 10;
+            if cols[..j].iter().any(|&c| c / 10 == k) {
+                continue;
+            }
+            let block = cols.len() >= j + 10 && (0..10).all(|c| cols[j + c] == 10 * k + c);
+            algorithms::rnea_mdot_body_regressor(&self.model, &self.data, k, |i, row| {
+                let mut rest = j;
+                if block {
+                    for (c, v) in row.iter().enumerate() {
+                        ys[(j + c) * n + i] = *v;
+                    }
+                    rest = j + 10;
+                }
+                for (jj, &c) in cols.iter().enumerate().skip(rest) {
+                    if c / 10 == k {
+                        ys[jj * n + i] = row[c % 10];
+                    }
+                }
+            });
+        }
+        true
+    }
 }

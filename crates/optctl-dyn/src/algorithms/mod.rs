@@ -45,6 +45,7 @@ pub mod energy;
 pub mod forward;
 pub mod gravity;
 pub mod kinematics;
+pub mod law;
 pub mod mdot;
 pub mod rnea;
 
@@ -55,6 +56,7 @@ pub use energy::{kinetic_energy, potential_energy};
 pub use forward::{NotPositiveDefinite, forward_dynamics};
 pub use gravity::gravity;
 pub use kinematics::forward_kinematics;
+pub use law::{rnea_mdot, rnea_mdot_body_regressor};
 pub use mdot::mass_matrix_derivative;
 pub use rnea::rnea;
 
