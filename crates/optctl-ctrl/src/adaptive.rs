@@ -22,12 +22,15 @@ use crate::reference::RefSample;
 pub struct AdaptiveLaw<D: LinearInParameters> {
     model: D,
     t11: f64,
-    t1: DMatrix<f64>,
+    /// T1' and gain' (see [`LawScratch::errors`]).
+    t1_tr: DMatrix<f64>,
     t12: DMatrix<f64>,
-    gain: DMatrix<f64>,
+    gain_tr: DMatrix<f64>,
     unknown: Vec<usize>,
     /// Known parameter values of the controller model, zero at unknown indices.
     theta_known: DVector<f64>,
+    /// The controller model's own values of the unknown parameters.
+    theta_model_unknown: Vec<f64>,
     ktheta_inv: DMatrix<f64>,
     ktheta: DMatrix<f64>,
     s: LawScratch,
@@ -37,6 +40,8 @@ pub struct AdaptiveLaw<D: LinearInParameters> {
     a: Vec<f64>,
     z: Vec<f64>,
     g: DVector<f64>,
+    /// Torque of the direct algorithm ([`optctl_dyn::Dynamics::inverse_dynamics_mdot_columns`]).
+    tau_model: Vec<f64>,
 }
 
 impl<D: LinearInParameters> AdaptiveLaw<D> {
@@ -87,16 +92,18 @@ impl<D: LinearInParameters> AdaptiveLaw<D> {
             })?;
         let np = model.num_params();
         let mut theta_known = DVector::from_column_slice(model.params());
+        let theta_model_unknown = idx.iter().map(|&i| theta_known[i]).collect();
         for &i in &idx {
             theta_known[i] = 0.0;
         }
         Ok(Self {
             t11,
-            t1: design.t1(),
+            t1_tr: design.t1().transpose(),
             t12: design.t12.clone(),
-            gain: design.gain.clone(),
+            gain_tr: design.gain.transpose(),
             unknown: idx,
             theta_known,
+            theta_model_unknown,
             ktheta_inv,
             ktheta,
             s: LawScratch::new(n),
@@ -106,6 +113,7 @@ impl<D: LinearInParameters> AdaptiveLaw<D> {
             a: vec![0.0; n],
             z: vec![0.0; n],
             g: DVector::zeros(p),
+            tau_model: vec![0.0; n],
             model,
         })
     }
@@ -144,6 +152,36 @@ impl<D: LinearInParameters> AdaptiveLaw<D> {
             self.a[i] = acc;
             self.z[i] = self.s.z1[i];
         }
+        // Direct algorithm when the model has one: Y theta = t11 Yd(a/t11, z/t11) theta with
+        // Yd theta = tau_model, so psi = t11 Yd[:, unknown] and
+        // psi0 = t11 (tau_model - Yd[:, unknown] theta_model[unknown]).
+        let (t11, inv) = (self.t11, 1.0 / self.t11);
+        for i in 0..n {
+            self.s.a[i] = self.a[i] * inv;
+            self.s.z[i] = self.z[i] * inv;
+        }
+        if self.model.inverse_dynamics_mdot_columns(
+            q,
+            qd,
+            &self.s.a,
+            &self.s.z,
+            &self.unknown,
+            &mut self.tau_model,
+            &mut self.psi,
+        ) {
+            let psi = self.psi.as_mut_slice();
+            for i in 0..n {
+                let mut acc = self.tau_model[i];
+                for (y, th) in psi[i..].iter().step_by(n).zip(&self.theta_model_unknown) {
+                    acc -= y * th;
+                }
+                self.psi0[i] = t11 * acc;
+            }
+            if t11 != 1.0 {
+                psi.iter_mut().for_each(|y| *y *= t11);
+            }
+            return;
+        }
         self.model
             .regressor_paper(q, qd, &self.a, &self.z, self.t11, &mut self.y);
         self.psi0.gemv(1.0, &self.y, &self.theta_known, 0.0);
@@ -162,13 +200,14 @@ impl<D: LinearInParameters> AdaptiveLaw<D> {
         tau: &mut [f64],
         dthetahat: &mut [f64],
     ) {
-        self.s.errors(q, qd, r, &self.t1, &self.gain);
+        self.s.errors(q, qd, r, &self.t1_tr, &self.gain_tr);
         self.regress(q, qd, r);
         let n = q.len();
+        let psi = self.psi.as_slice();
         for (i, t) in tau.iter_mut().enumerate().take(n) {
             let mut acc = self.psi0[i] + self.s.u_star[i];
-            for (k, th) in thetahat.iter().enumerate() {
-                acc += self.psi[(i, k)] * th;
+            for (y, th) in psi[i..].iter().step_by(n).zip(thetahat) {
+                acc += y * th;
             }
             *t = acc / self.t11;
         }

@@ -29,6 +29,9 @@ pub(crate) struct LawScratch {
     pub w: DVector<f64>,
     pub v: DVector<f64>,
     pub bias: Vec<f64>,
+    /// Inputs of the direct torque algorithm ([`Dynamics::inverse_dynamics_mdot`]).
+    pub a: Vec<f64>,
+    pub z: Vec<f64>,
 }
 
 impl LawScratch {
@@ -42,25 +45,39 @@ impl LawScratch {
             w: DVector::zeros(n),
             v: DVector::zeros(n),
             bias: vec![0.0; n],
+            a: vec![0.0; n],
+            z: vec![0.0; n],
         }
     }
 
-    /// x~ = (qd - qd_r, q - q_r), z1 = T1 x~, u* = -gain x~.
+    /// x~ = (qd - qd_r, q - q_r), z1 = T1 x~, u* = -gain x~, given the transposes `t1_tr`
+    /// = T1' and `gain_tr` = gain' (2n x n: their columns are the rows, contiguous).
     pub fn errors(
         &mut self,
         q: &[f64],
         qd: &[f64],
         r: &RefSample,
-        t1: &DMatrix<f64>,
-        gain: &DMatrix<f64>,
+        t1_tr: &DMatrix<f64>,
+        gain_tr: &DMatrix<f64>,
     ) {
         let n = q.len();
         for i in 0..n {
             self.x_tilde[i] = qd[i] - r.qd[i];
             self.x_tilde[n + i] = q[i] - r.q[i];
         }
-        self.z1.gemv(1.0, t1, &self.x_tilde, 0.0);
-        self.u_star.gemv(-1.0, gain, &self.x_tilde, 0.0);
+        // Each entry summed over the columns in order, as `gemv` does (the same bits).
+        let x = self.x_tilde.as_slice();
+        for i in 0..n {
+            let (a, g) = (t1_tr.column(i), gain_tr.column(i));
+            let (a, g) = (a.as_slice(), g.as_slice());
+            let (mut zi, mut ui) = (a[0] * x[0], -g[0] * x[0]);
+            for j in 1..x.len().min(a.len()).min(g.len()) {
+                zi += a[j] * x[j];
+                ui += -g[j] * x[j];
+            }
+            self.z1[i] = zi;
+            self.u_star[i] = ui;
+        }
     }
 }
 
@@ -79,9 +96,12 @@ pub(crate) fn check_dof(design: &Design, dof: usize) -> Result<(), CtrlError> {
 /// The optimal law (36)/(37) on a controller model `D`.
 pub struct OptimalLaw<D: Dynamics> {
     model: D,
-    t1: DMatrix<f64>,
+    /// T1' and gain' (their columns are the rows of T1 and gain).
+    t1_tr: DMatrix<f64>,
     t12: DMatrix<f64>,
-    gain: DMatrix<f64>,
+    /// T12'.
+    t12_tr: DMatrix<f64>,
+    gain_tr: DMatrix<f64>,
     /// Some(t11) selects the fast path (37).
     t11: Option<f64>,
     /// T11^-1 for the general law (36).
@@ -107,9 +127,10 @@ impl<D: Dynamics> OptimalLaw<D> {
             })?;
         Ok(Self {
             model,
-            t1: design.t1(),
+            t1_tr: design.t1().transpose(),
             t12: design.t12.clone(),
-            gain: design.gain.clone(),
+            t12_tr: design.t12.transpose(),
+            gain_tr: design.gain.transpose(),
             t11: design.scalar_t11,
             t11_inv,
             s: LawScratch::new(n),
@@ -133,7 +154,28 @@ impl<D: Dynamics> OptimalLaw<D> {
     pub fn torque(&mut self, q: &[f64], qd: &[f64], r: &RefSample, tau: &mut [f64]) -> bool {
         let n = q.len();
         let s = &mut self.s;
-        s.errors(q, qd, r, &self.t1, &self.gain);
+        s.errors(q, qd, r, &self.t1_tr, &self.gain_tr);
+        if let Some(t11) = self.t11 {
+            // (37) as tau = M a + C qd + G - 1/2 Mdot z + u*/t11 with a = qdd_r - T12 qd~/t11
+            // and z = z1/t11, in one pass when the model has the direct algorithm.
+            let inv = 1.0 / t11;
+            let xt = &s.x_tilde.as_slice()[..n];
+            for i in 0..n {
+                let row = self.t12_tr.column(i);
+                let mut acc = 0.0;
+                for (t, x) in row.as_slice().iter().zip(xt) {
+                    acc += t * x;
+                }
+                s.a[i] = r.qdd[i] - acc * inv;
+                s.z[i] = s.z1[i] * inv;
+            }
+            if self.model.inverse_dynamics_mdot(q, qd, &s.a, &s.z, tau) {
+                for i in 0..n {
+                    tau[i] += s.u_star[i] * inv;
+                }
+                return true;
+            }
+        }
         self.model.mass_matrix(q, &mut s.m);
         self.model.mass_matrix_derivative(q, qd, &mut s.mdot);
         self.model.bias(q, qd, &mut s.bias);
@@ -195,5 +237,45 @@ impl<D: Dynamics + Send> Controller for OptimalLaw<D> {
         _dthetahat: &mut [f64],
     ) -> bool {
         self.torque(q, qd, r, tau)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The written-out products are bit for bit those of `gemv`.
+    #[test]
+    fn errors_match_gemv_bitwise() {
+        let mut seed = 0x1234_5678_9abc_def1u64;
+        let mut rnd = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64 * 20.0 - 10.0
+        };
+        for n in [1, 2, 3, 7, 12] {
+            let t1 = DMatrix::from_fn(n, 2 * n, |_, _| rnd());
+            let gain = DMatrix::from_fn(n, 2 * n, |_, _| rnd());
+            let mut s = LawScratch::new(n);
+            for _ in 0..20 {
+                let q: Vec<f64> = (0..n).map(|_| rnd()).collect();
+                let qd: Vec<f64> = (0..n).map(|_| rnd()).collect();
+                let r = RefSample {
+                    q: (0..n).map(|_| rnd()).collect(),
+                    qd: (0..n).map(|_| rnd()).collect(),
+                    qdd: vec![0.0; n],
+                };
+                s.errors(&q, &qd, &r, &t1.transpose(), &gain.transpose());
+                let mut z1 = DVector::zeros(n);
+                let mut u = DVector::zeros(n);
+                z1.gemv(1.0, &t1, &s.x_tilde, 0.0);
+                u.gemv(-1.0, &gain, &s.x_tilde, 0.0);
+                for i in 0..n {
+                    assert_eq!(s.z1[i].to_bits(), z1[i].to_bits());
+                    assert_eq!(s.u_star[i].to_bits(), u[i].to_bits());
+                }
+            }
+        }
     }
 }
