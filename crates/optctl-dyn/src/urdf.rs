@@ -430,14 +430,28 @@ fn check_test_configuration(model: &Model<f64>, file: &str) -> Result<(), ModelE
     if let Some(k) = m.iter().position(|x| !x.is_finite()) {
         return Err(overflow(k % n, "the inertia matrix M(q)"));
     }
-    let mut l = m.clone();
-    for k in 0..n {
-        let mut d = l[(k, k)];
-        for j in 0..k {
-            d -= l[(k, j)] * l[(k, j)];
+    // Bodies with mass (their rotational inertia is then positive definite) make M
+    // positive definite whatever the joints; only zero-mass bodies can make it singular.
+    let theta = model.params();
+    if (0..n).all(|b| theta[10 * b] > 0.0) {
+        return Ok(());
+    }
+    let independent = |k: usize, pivot: f64| pivot > DEPENDENT_PIVOT * m[(k, k)];
+    if let Some(ch) = m.clone().cholesky() {
+        let l = ch.l_dirty();
+        if (0..n).all(|k| independent(k, l[(k, k)] * l[(k, k)])) {
+            return Ok(());
         }
-        if !(d > DEPENDENT_PIVOT * m[(k, k)]) {
-            let theta = model.params();
+    }
+    // Find the first failing pivot: M = U'U column by column (U upper triangular, so the
+    // inner loops run down columns).
+    let mut u = m.clone();
+    for k in 0..n {
+        let mut d = u[(k, k)];
+        for j in 0..k {
+            d -= u[(j, k)] * u[(j, k)];
+        }
+        if !independent(k, d) {
             let mut massless = Vec::new();
             let mut a = model.parents()[k];
             while let Some(b) = a {
@@ -458,13 +472,13 @@ fn check_test_configuration(model: &Model<f64>, file: &str) -> Result<(), ModelE
             });
         }
         let d = d.sqrt();
-        l[(k, k)] = d;
+        u[(k, k)] = d;
         for i in k + 1..n {
-            let mut s = l[(i, k)];
+            let mut s = u[(k, i)];
             for j in 0..k {
-                s -= l[(i, j)] * l[(k, j)];
+                s -= u[(j, k)] * u[(j, i)];
             }
-            l[(i, k)] = s / d;
+            u[(k, i)] = s / d;
         }
     }
     Ok(())

@@ -5,7 +5,8 @@
 //! NaN and infinities are accepted, a document whose root is not `<robot>` is read as an
 //! empty robot, and a missing `<inertial>` silently becomes mass 0. This pass checks every
 //! numeric attribute of the elements urdf-rs reads (count, syntax, finiteness), the root
-//! element, joint types, and records which links have an `<inertial>`.
+//! element, joint types and the nesting depth, and records which links have an
+//! `<inertial>`.
 
 use crate::error::ModelError;
 use quick_xml::Reader;
@@ -59,6 +60,11 @@ const NUMERIC: &[(&str, &str, usize, bool)] = &[
     ("mesh", "scale", 3, false),
     ("color", "rgba", 4, false),
 ];
+
+/// Deepest element nesting accepted. URDFs nest a few levels; urdf-rs reads nested
+/// elements recursively, so a document nested thousands of levels deep would overflow the
+/// stack.
+const MAX_DEPTH: usize = 128;
 
 const JOINT_TYPES: &[&str] = &[
     "revolute",
@@ -220,6 +226,15 @@ pub(crate) fn check_raw(text: &str, file: &str) -> Result<RawFacts, ModelError> 
             }
         }
         if !empty {
+            if stack.len() >= MAX_DEPTH {
+                return Err(ModelError::NotUrdf {
+                    file: file.to_string(),
+                    reason: format!(
+                        "elements nested more than {MAX_DEPTH} levels deep (<{name}> at line {})",
+                        line_of(text, pos)
+                    ),
+                });
+            }
             stack.push(name);
         } else if stack.len() == 1 {
             owner = None;
