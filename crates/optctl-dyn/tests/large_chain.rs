@@ -142,3 +142,40 @@ fn hundred_joint_tree() {
     // Binary-heap shape: link k hangs from link k / 2 (depth about 7).
     check("tree", &urdf("tree100", N, |k| k / 2));
 }
+
+/// A 1000-joint chain loads in bounded time (the load-time checks must not grow as n^3
+/// for a robot whose bodies all have mass) and its terms are finite.
+#[test]
+fn thousand_joint_chain_loads() {
+    let n = 1000;
+    let xml = urdf("chain1000", n, |k| k - 1);
+    let t0 = Instant::now();
+    let model = Model::from_urdf_str(&xml).unwrap();
+    let t_load = t0.elapsed();
+    let q: Vec<f64> = (0..n).map(|i| 0.1 * (i as f64).sin()).collect();
+    let mut data = Data::new(&model);
+    let tau = rnea(&model, &mut data, &q, &q, &q).to_vec();
+    let back = forward_dynamics(&model, &mut data, &q, &q, &tau)
+        .unwrap()
+        .to_vec();
+    assert!(tau.iter().chain(&back).all(|x| x.is_finite()));
+    println!(
+        "chain1000: load {t_load:?}, load + rnea + forward {:?}",
+        t0.elapsed()
+    );
+    assert!(t0.elapsed() < Duration::from_secs(60), "{:?}", t0.elapsed());
+}
+
+/// Nesting deep enough to overflow a recursive reader's stack is an error, also on the
+/// small stack of a test thread.
+#[test]
+fn deep_nesting_is_an_error_not_a_stack_overflow() {
+    let xml = format!(
+        r#"<robot name="deep"><link name="l0"/><link name="l1">{}</link><joint name="j1" type="revolute"><parent link="l0"/><child link="l1"/><axis xyz="0 0 1"/></joint>{}{}</robot>"#,
+        inertial(1),
+        "<gazebo>".repeat(100_000),
+        "</gazebo>".repeat(100_000)
+    );
+    let e = Model::from_urdf_str(&xml).unwrap_err();
+    assert!(e.to_string().contains("nested more than"), "{e}");
+}

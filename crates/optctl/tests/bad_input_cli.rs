@@ -170,6 +170,14 @@ const URDFS: &[(&str, &[&str])] = &[
     ),
     ("no_moving_joint.urdf", &["no moving"]),
     (
+        "deep_nesting.urdf",
+        &[
+            "not a URDF robot",
+            "nested more than 128 levels deep",
+            "<gazebo> at line",
+        ],
+    ),
+    (
         "overflow_inertial.urdf",
         &["link 'tip' <inertial>", "overflow"],
     ),
