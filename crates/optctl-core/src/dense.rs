@@ -16,7 +16,8 @@ pub(crate) fn from_faer(m: faer::MatRef<'_, f64>) -> DMatrix<f64> {
 
 /// (A + A') / 2.
 pub(crate) fn symmetrize(a: &DMatrix<f64>) -> DMatrix<f64> {
-    (a + a.transpose()) * 0.5
+    // Halved first: a_ij + a_ji overflows for entries near f64::MAX.
+    a * 0.5 + a.transpose() * 0.5
 }
 
 /// Largest |a_ij| (0 for an empty matrix).

@@ -276,7 +276,18 @@ pub fn synthesize(
     let sc = symmetrize(&(&q22 - y.transpose() * &y));
     validate::positive_definite(&sc, "Schur complement Q22 - Q12' Q11^-1 Q12")?;
 
-    let care = solve_care(&a, &g, &sc)?;
+    // A NaN residual means the iteration overflowed: the weights' magnitude, not the
+    // problem, is at fault.
+    let care = solve_care(&a, &g, &sc).map_err(|e| match e {
+        SynthError::CareNotConverged {
+            relative_residual, ..
+        } if relative_residual.is_nan() => SynthError::NonFiniteDesign {
+            what: "K (the solution of the Riccati equation)".into(),
+            q_max: q.amax(),
+            r_max: r.amax(),
+        },
+        e => e,
+    })?;
     let k = symmetrize(&care.x);
     cholesky_upper(&k, "K (stabilizing solution of the Riccati equation)")?;
 
