@@ -310,6 +310,14 @@ fn bad_weights_through_synth() {
             "synth_cross_too_large.toml",
             &["Q - S'R^-1 S (eq 30) is not positive definite"],
         ),
+        (
+            "synth_overflow.toml",
+            &[
+                "is not finite",
+                "too large or too small in magnitude",
+                "rescale Q and R",
+            ],
+        ),
     ];
     for (name, parts) in cases {
         let file = bad(name);
@@ -318,6 +326,24 @@ fn bad_weights_through_synth() {
         all.extend_from_slice(parts);
         check(name, &o, 2, &all);
     }
+}
+
+/// Extreme but valid weights give a finite design and a finite residual (JSON has no NaN:
+/// serde writes a non-finite number as null).
+#[test]
+fn extreme_weights_give_finite_numbers() {
+    let o = optctl(&["synth", &bad("synth_extreme_scale.toml"), "--json"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    for key in ["T11", "T12", "K"] {
+        for row in v[key].as_array().unwrap() {
+            for x in row.as_array().unwrap() {
+                assert!(x.as_f64().is_some_and(f64::is_finite), "{key}: {x}");
+            }
+        }
+    }
+    let residual = v["residual"].as_f64().expect("a finite residual");
+    assert!(residual <= 1e-12 * 1e300, "residual {residual:e}");
 }
 
 #[test]
