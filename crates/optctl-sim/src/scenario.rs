@@ -6,6 +6,7 @@ use std::path::{Path, PathBuf};
 
 use nalgebra::DMatrix;
 use optctl_core::{Design, synthesize};
+use optctl_ctrl::params::edit_distance;
 use optctl_ctrl::{
     AdaptiveLaw, Controller, Monitor, OptimalLaw, Reference, ReferenceModel, Trajectory, Waypoints,
 };
@@ -272,21 +273,6 @@ fn suggest_key(msg: &str) -> String {
         Some(b) if edit_distance(key, b) <= 3 => format!(" (did you mean `{b}`?)"),
         _ => String::new(),
     }
-}
-
-fn edit_distance(a: &str, b: &str) -> usize {
-    let b: Vec<char> = b.chars().collect();
-    let mut prev: Vec<usize> = (0..=b.len()).collect();
-    for (i, ca) in a.chars().enumerate() {
-        let mut cur = vec![i + 1; b.len() + 1];
-        for (j, cb) in b.iter().enumerate() {
-            cur[j + 1] = (prev[j] + usize::from(ca != *cb))
-                .min(prev[j + 1] + 1)
-                .min(cur[j] + 1);
-        }
-        prev = cur;
-    }
-    prev[b.len()]
 }
 
 impl Scenario {
