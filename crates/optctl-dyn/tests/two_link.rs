@@ -189,3 +189,40 @@ fn regressors_reproduce_the_dynamics() {
         }
     }
 }
+
+/// The paper's arm as a URDF (point masses as tiny-inertia links, relative joint angles)
+/// equals eqs (54)-(56) with the exact C after the change to absolute angles:
+/// q_rel = P q_abs, P = [[1, 0], [-1, 1]], so M_abs = P'M P, C_abs = P'C P, G_abs = P'G.
+#[test]
+fn paper_arm_urdf_matches_eqs_54_56_in_absolute_angles() {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../fixtures/paper_two_link.urdf"
+    );
+    let mut urdf = optctl_dyn::UrdfDynamics::from_urdf_file(path).unwrap();
+    let mut arm = TwoLinkArm::paper(CoriolisVariant::Exact);
+    let p = DMatrix::from_row_slice(2, 2, &[1.0, 0.0, -1.0, 1.0]);
+    let mut worst: f64 = 0.0;
+    for s in STATES {
+        let (qa, qda) = ([s[0], s[1]], [s[2], s[3]]);
+        let (qr, qdr) = ([qa[0], qa[1] - qa[0]], [qda[0], qda[1] - qda[0]]);
+        let mu = mat(&mut arm, |a, m| a.mass_matrix(&qa, m));
+        let mut mr = DMatrix::zeros(2, 2);
+        urdf.mass_matrix(&qr, &mut mr);
+        let cu = mat(&mut arm, |a, m| a.coriolis_matrix(&qa, &qda, m));
+        let mut cr = DMatrix::zeros(2, 2);
+        urdf.coriolis_matrix(&qr, &qdr, &mut cr);
+        let (mut ga, mut gr) = ([0.0; 2], [0.0; 2]);
+        arm.gravity(&qa, &mut ga);
+        urdf.gravity(&qr, &mut gr);
+        let g_abs = p.transpose() * DVector::from_column_slice(&gr);
+        let scale = mu.amax().max(1.0);
+        worst = worst
+            .max((p.transpose() * &mr * &p - &mu).amax() / scale)
+            .max((p.transpose() * &cr * &p - &cu).amax() / scale)
+            .max((g_abs - DVector::from_column_slice(&ga)).amax() / 100.0);
+    }
+    // The links' tiny inertias (point-mass stand-ins) set the agreement level.
+    println!("URDF vs eqs (54)-(56), worst relative difference {worst:e}");
+    assert!(worst < 1e-6, "URDF vs eqs (54)-(56): {worst:e}");
+}
