@@ -68,6 +68,26 @@ pub trait Dynamics {
         let _ = (q, qd, a, z, cols, tau, y);
         false
     }
+    /// [`Dynamics::inverse_dynamics_mdot`] for the model's parameters (layout of
+    /// [`LinearInParameters`]) with the entries `cols` replaced by `theta`, and
+    /// `grad = Y[:, cols]' z` for its regressor `Y` (`tau = Y theta`): the torque and the
+    /// gradient of the adaptive law (48)-(49) without forming `psi`. Returns false, leaving
+    /// `tau` and `grad` unspecified, when the model has no such algorithm (the default).
+    #[allow(clippy::too_many_arguments)]
+    fn inverse_dynamics_mdot_adapted(
+        &mut self,
+        q: &[f64],
+        qd: &[f64],
+        a: &[f64],
+        z: &[f64],
+        cols: &[usize],
+        theta: &[f64],
+        tau: &mut [f64],
+        grad: &mut [f64],
+    ) -> bool {
+        let _ = (q, qd, a, z, cols, theta, tau, grad);
+        false
+    }
 }
 
 /// Dynamics that are linear in a vector of physical parameters `theta`.
@@ -159,6 +179,19 @@ impl<D: Dynamics + ?Sized> Dynamics for Box<D> {
         y: &mut DMatrix<f64>,
     ) -> bool {
         (**self).inverse_dynamics_mdot_columns(q, qd, a, z, cols, tau, y)
+    }
+    fn inverse_dynamics_mdot_adapted(
+        &mut self,
+        q: &[f64],
+        qd: &[f64],
+        a: &[f64],
+        z: &[f64],
+        cols: &[usize],
+        theta: &[f64],
+        tau: &mut [f64],
+        grad: &mut [f64],
+    ) -> bool {
+        (**self).inverse_dynamics_mdot_adapted(q, qd, a, z, cols, theta, tau, grad)
     }
 }
 

@@ -179,4 +179,28 @@ impl Dynamics for UrdfDynamics {
         }
         true
     }
+    fn inverse_dynamics_mdot_adapted(
+        &mut self,
+        q: &[f64],
+        qd: &[f64],
+        a: &[f64],
+        z: &[f64],
+        cols: &[usize],
+        theta: &[f64],
+        tau: &mut [f64],
+        grad: &mut [f64],
+    ) -> bool {
+        tau.copy_from_slice(algorithms::rnea_mdot_adapted(
+            &self.model,
+            &mut self.data,
+            q,
+            qd,
+            a,
+            z,
+            cols,
+            theta,
+            grad,
+        ));
+        true
+    }
 }

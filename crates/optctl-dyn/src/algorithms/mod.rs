@@ -56,7 +56,7 @@ pub use energy::{kinetic_energy, potential_energy};
 pub use forward::{NotPositiveDefinite, forward_dynamics};
 pub use gravity::gravity;
 pub use kinematics::forward_kinematics;
-pub use law::{rnea_mdot, rnea_mdot_body_regressor};
+pub use law::{rnea_mdot, rnea_mdot_adapted, rnea_mdot_body_regressor};
 pub use mdot::mass_matrix_derivative;
 pub use rnea::rnea;
 
