@@ -29,8 +29,6 @@ pub struct AdaptiveLaw<D: LinearInParameters> {
     unknown: Vec<usize>,
     /// Known parameter values of the controller model, zero at unknown indices.
     theta_known: DVector<f64>,
-    /// The controller model's own values of the unknown parameters.
-    theta_model_unknown: Vec<f64>,
     ktheta_inv: DMatrix<f64>,
     ktheta: DMatrix<f64>,
     s: LawScratch,
@@ -40,8 +38,10 @@ pub struct AdaptiveLaw<D: LinearInParameters> {
     a: Vec<f64>,
     z: Vec<f64>,
     g: DVector<f64>,
-    /// Torque of the direct algorithm ([`optctl_dyn::Dynamics::inverse_dynamics_mdot_columns`]).
+    /// Torque and gradient of the direct algorithm
+    /// ([`optctl_dyn::Dynamics::inverse_dynamics_mdot_adapted`]).
     tau_model: Vec<f64>,
+    grad: Vec<f64>,
 }
 
 impl<D: LinearInParameters> AdaptiveLaw<D> {
@@ -92,7 +92,6 @@ impl<D: LinearInParameters> AdaptiveLaw<D> {
             })?;
         let np = model.num_params();
         let mut theta_known = DVector::from_column_slice(model.params());
-        let theta_model_unknown = idx.iter().map(|&i| theta_known[i]).collect();
         for &i in &idx {
             theta_known[i] = 0.0;
         }
@@ -103,7 +102,6 @@ impl<D: LinearInParameters> AdaptiveLaw<D> {
             gain_tr: design.gain.transpose(),
             unknown: idx,
             theta_known,
-            theta_model_unknown,
             ktheta_inv,
             ktheta,
             s: LawScratch::new(n),
@@ -114,6 +112,7 @@ impl<D: LinearInParameters> AdaptiveLaw<D> {
             z: vec![0.0; n],
             g: DVector::zeros(p),
             tau_model: vec![0.0; n],
+            grad: vec![0.0; p],
             model,
         })
     }
@@ -141,9 +140,9 @@ impl<D: LinearInParameters> AdaptiveLaw<D> {
         &self.model
     }
 
-    /// psi and psi0 of eq (47) at the state (after [`LawScratch::errors`]).
-    fn regress(&mut self, q: &[f64], qd: &[f64], r: &RefSample) {
-        let n = q.len();
+    /// `a = t11 qdd_r - T12 qd~` and `z = z1` (after [`LawScratch::errors`]).
+    fn inputs(&mut self, r: &RefSample) {
+        let n = self.a.len();
         for i in 0..n {
             let mut acc = self.t11 * r.qdd[i];
             for j in 0..n {
@@ -152,36 +151,43 @@ impl<D: LinearInParameters> AdaptiveLaw<D> {
             self.a[i] = acc;
             self.z[i] = self.s.z1[i];
         }
-        // Direct algorithm when the model has one: Y theta = t11 Yd(a/t11, z/t11) theta with
-        // Yd theta = tau_model, so psi = t11 Yd[:, unknown] and
-        // psi0 = t11 (tau_model - Yd[:, unknown] theta_model[unknown]).
+    }
+
+    /// tau of (48) and g = psi' z1 without forming psi, when the model has the direct
+    /// algorithm: with `a`, `z` scaled by `1/t11`, `psi thetahat + psi0 = t11 Yd theta`
+    /// for the model's parameters with the unknown ones set to thetahat, and
+    /// `psi' z1 = t11^2 Yd[:, unknown]' (z1 / t11)`
+    /// ([`optctl_dyn::Dynamics::inverse_dynamics_mdot_adapted`]).
+    fn direct(&mut self, q: &[f64], qd: &[f64], thetahat: &[f64], tau: &mut [f64]) -> bool {
         let (t11, inv) = (self.t11, 1.0 / self.t11);
-        for i in 0..n {
+        for i in 0..self.a.len() {
             self.s.a[i] = self.a[i] * inv;
             self.s.z[i] = self.z[i] * inv;
         }
-        if self.model.inverse_dynamics_mdot_columns(
+        if !self.model.inverse_dynamics_mdot_adapted(
             q,
             qd,
             &self.s.a,
             &self.s.z,
             &self.unknown,
+            thetahat,
             &mut self.tau_model,
-            &mut self.psi,
+            &mut self.grad,
         ) {
-            let psi = self.psi.as_mut_slice();
-            for i in 0..n {
-                let mut acc = self.tau_model[i];
-                for (y, th) in psi[i..].iter().step_by(n).zip(&self.theta_model_unknown) {
-                    acc -= y * th;
-                }
-                self.psi0[i] = t11 * acc;
-            }
-            if t11 != 1.0 {
-                psi.iter_mut().for_each(|y| *y *= t11);
-            }
-            return;
+            return false;
         }
+        for (i, t) in tau.iter_mut().enumerate() {
+            *t = self.tau_model[i] + self.s.u_star[i] * inv;
+        }
+        let t2 = t11 * t11;
+        for (g, d) in self.g.iter_mut().zip(&self.grad) {
+            *g = t2 * d;
+        }
+        true
+    }
+
+    /// psi and psi0 of eq (47) at the state (after [`AdaptiveLaw::inputs`]).
+    fn regress(&mut self, q: &[f64], qd: &[f64]) {
         self.model
             .regressor_paper(q, qd, &self.a, &self.z, self.t11, &mut self.y);
         self.psi0.gemv(1.0, &self.y, &self.theta_known, 0.0);
@@ -201,18 +207,21 @@ impl<D: LinearInParameters> AdaptiveLaw<D> {
         dthetahat: &mut [f64],
     ) {
         self.s.errors(q, qd, r, &self.t1_tr, &self.gain_tr);
-        self.regress(q, qd, r);
+        self.inputs(r);
         let n = q.len();
-        let psi = self.psi.as_slice();
-        for (i, t) in tau.iter_mut().enumerate().take(n) {
-            let mut acc = self.psi0[i] + self.s.u_star[i];
-            for (y, th) in psi[i..].iter().step_by(n).zip(thetahat) {
-                acc += y * th;
+        if !self.direct(q, qd, thetahat, &mut tau[..n]) {
+            self.regress(q, qd);
+            for (i, t) in tau.iter_mut().enumerate().take(n) {
+                let mut acc = self.psi0[i] + self.s.u_star[i];
+                for (k, th) in thetahat.iter().enumerate() {
+                    acc += self.psi[(i, k)] * th;
+                }
+                *t = acc / self.t11;
             }
-            *t = acc / self.t11;
+            // g = psi' z1.
+            self.g.gemv_tr(1.0, &self.psi, &self.s.z1, 0.0);
         }
-        // g = psi' z1 ; thetahat' = -K_theta^-1 g.
-        self.g.gemv_tr(1.0, &self.psi, &self.s.z1, 0.0);
+        // thetahat' = -K_theta^-1 g.
         for (k, d) in dthetahat.iter_mut().enumerate() {
             let mut acc = 0.0;
             for l in 0..self.g.len() {

@@ -101,6 +101,8 @@ pub struct OptimalLaw<D: Dynamics> {
     t12: DMatrix<f64>,
     /// T12'.
     t12_tr: DMatrix<f64>,
+    /// (R^-1)' when the design has no cross weight S (then gain = R^-1 T1).
+    r_inv_tr: Option<DMatrix<f64>>,
     gain_tr: DMatrix<f64>,
     /// Some(t11) selects the fast path (37).
     t11: Option<f64>,
@@ -130,6 +132,7 @@ impl<D: Dynamics> OptimalLaw<D> {
             t1_tr: design.t1().transpose(),
             t12: design.t12.clone(),
             t12_tr: design.t12.transpose(),
+            r_inv_tr: design.s.is_none().then(|| design.r_inv.transpose()),
             gain_tr: design.gain.transpose(),
             t11: design.scalar_t11,
             t11_inv,
@@ -154,20 +157,49 @@ impl<D: Dynamics> OptimalLaw<D> {
     pub fn torque(&mut self, q: &[f64], qd: &[f64], r: &RefSample, tau: &mut [f64]) -> bool {
         let n = q.len();
         let s = &mut self.s;
-        s.errors(q, qd, r, &self.t1_tr, &self.gain_tr);
         if let Some(t11) = self.t11 {
             // (37) as tau = M a + C qd + G - 1/2 Mdot z + u*/t11 with a = qdd_r - T12 qd~/t11
-            // and z = z1/t11, in one pass when the model has the direct algorithm.
+            // and z = z1/t11, in one pass when the model has the direct algorithm. With
+            // T11 = t11 I, z1 = t11 qd~ + T12 q~, and without S, u* = -R^-1 z1 (eq 23).
             let inv = 1.0 / t11;
-            let xt = &s.x_tilde.as_slice()[..n];
+            for i in 0..n {
+                s.x_tilde[i] = qd[i] - r.qd[i];
+                s.x_tilde[n + i] = q[i] - r.q[i];
+            }
+            let (qdt, qt) = s.x_tilde.as_slice().split_at(n);
             for i in 0..n {
                 let row = self.t12_tr.column(i);
-                let mut acc = 0.0;
-                for (t, x) in row.as_slice().iter().zip(xt) {
-                    acc += t * x;
+                let (mut w, mut p) = (0.0, 0.0);
+                for ((t, a), b) in row.as_slice().iter().zip(qdt).zip(qt) {
+                    w += t * a;
+                    p += t * b;
                 }
-                s.a[i] = r.qdd[i] - acc * inv;
-                s.z[i] = s.z1[i] * inv;
+                let z1 = t11 * qdt[i] + p;
+                s.z1[i] = z1;
+                s.a[i] = r.qdd[i] - w * inv;
+                s.z[i] = z1 * inv;
+            }
+            for i in 0..n {
+                let mut u = 0.0;
+                match &self.r_inv_tr {
+                    Some(ri) => {
+                        for (g, z) in ri.column(i).as_slice().iter().zip(s.z1.as_slice()) {
+                            u -= g * z;
+                        }
+                    }
+                    None => {
+                        for (g, x) in self
+                            .gain_tr
+                            .column(i)
+                            .as_slice()
+                            .iter()
+                            .zip(s.x_tilde.as_slice())
+                        {
+                            u -= g * x;
+                        }
+                    }
+                }
+                s.u_star[i] = u;
             }
             if self.model.inverse_dynamics_mdot(q, qd, &s.a, &s.z, tau) {
                 for i in 0..n {
@@ -176,6 +208,7 @@ impl<D: Dynamics> OptimalLaw<D> {
                 return true;
             }
         }
+        s.errors(q, qd, r, &self.t1_tr, &self.gain_tr);
         self.model.mass_matrix(q, &mut s.m);
         self.model.mass_matrix_derivative(q, qd, &mut s.mdot);
         self.model.bias(q, qd, &mut s.bias);

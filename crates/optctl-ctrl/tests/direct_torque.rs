@@ -96,6 +96,25 @@ fn design(n: usize, q11: f64, q22: f64, r: f64) -> Design {
     synthesize(&q, &(DMatrix::identity(n, n) * r), None).expect("design")
 }
 
+/// The same with the cross weight `S = [s1 I, s2 I]` of eq (29) (T11 stays scalar).
+fn design_with_s(n: usize, s1: f64, s2: f64) -> Design {
+    let q = DMatrix::from_fn(2 * n, 2 * n, |i, j| match (i == j, i < n) {
+        (true, true) => 10.0,
+        (true, false) => 1000.0,
+        _ => 0.0,
+    });
+    let s = DMatrix::from_fn(n, 2 * n, |i, j| {
+        if j == i {
+            s1
+        } else if j == n + i {
+            s2
+        } else {
+            0.0
+        }
+    });
+    synthesize(&q, &(DMatrix::identity(n, n) * 0.1), Some(&s)).expect("design with S")
+}
+
 struct Rng(u64);
 impl Rng {
     fn next(&mut self) -> f64 {
@@ -132,9 +151,14 @@ fn optimal_law_37_direct_equals_matrix_path() {
     for robot in ROBOTS {
         let model = fixture(robot);
         let n = model.dof();
-        // t11 = 1 and t11 = 2.
-        for (q11, q22, r) in [(10.0, 1000.0, 0.1), (10.0, 300.0, 0.4)] {
-            let d = design(n, q11, q22, r);
+        // t11 = 1, t11 = 2, and a cross weight S.
+        let designs = [
+            design(n, 10.0, 1000.0, 0.1),
+            design(n, 10.0, 300.0, 0.4),
+            design_with_s(n, 0.5, 0.3),
+        ];
+        for d in &designs {
+            let d = d.clone();
             assert!(d.scalar_t11.is_some());
             let mut direct = OptimalLaw::new(&d, model.clone()).unwrap();
             let mut matrix = OptimalLaw::new(&d, MatrixPath(model.clone())).unwrap();
@@ -201,6 +225,49 @@ fn adaptive_law_direct_equals_matrix_path() {
                     close(&t1, &t2, &format!("{robot} {unknown:?} tau"));
                     close(&d1, &d2, &format!("{robot} {unknown:?} dthetahat"));
                 }
+            }
+        }
+    }
+}
+
+/// `t11 Yd(q, qd, a / t11, z / t11)[:, cols]` of `inverse_dynamics_mdot_columns` are the
+/// columns of the paper regressor (47) `Y(q, qd, a, z; t11)`, and `Yd theta` its torque.
+#[test]
+fn direct_columns_are_the_paper_regressor() {
+    let mut rng = Rng(23);
+    for robot in ROBOTS {
+        let mut model = fixture(robot);
+        let n = model.dof();
+        let np = model.num_params();
+        let theta = model.params().to_vec();
+        let last: Vec<usize> = (np - 10..np).collect();
+        let scattered = vec![np - 6, 2, 10 * (n / 2) + 9, 10 * (n / 2), 0];
+        for cols in [last, scattered] {
+            for t11 in [1.0, 2.5] {
+                let (q, qd, a, z) = (rng.vec(n), rng.vec(n), rng.vec(n), rng.vec(n));
+                let mut y = DMatrix::zeros(n, np);
+                model.regressor_paper(&q, &qd, &a, &z, t11, &mut y);
+                let (a1, z1): (Vec<f64>, Vec<f64>) =
+                    a.iter().zip(&z).map(|(a, z)| (a / t11, z / t11)).unzip();
+                let mut tau = vec![0.0; n];
+                let mut yd = DMatrix::zeros(n, cols.len());
+                assert!(
+                    model
+                        .inverse_dynamics_mdot_columns(&q, &qd, &a1, &z1, &cols, &mut tau, &mut yd)
+                );
+                let scale = y.amax().max(1.0);
+                for (j, &c) in cols.iter().enumerate() {
+                    for i in 0..n {
+                        let (got, want) = (t11 * yd[(i, j)], y[(i, c)]);
+                        assert!(
+                            (got - want).abs() <= 1e-10 * scale,
+                            "{robot} column {c} row {i}: {got} vs {want}"
+                        );
+                    }
+                }
+                let yt = &y * nalgebra::DVector::from_column_slice(&theta);
+                let t: Vec<f64> = tau.iter().map(|x| t11 * x).collect();
+                close(&t, yt.as_slice(), &format!("{robot} Y theta"));
             }
         }
     }
