@@ -13,6 +13,7 @@ use optctl_core::synthesize;
 use optctl_ctrl::{AdaptiveLaw, Controller, OptimalLaw, RefSample};
 use optctl_dyn::algorithms::{
     bias, coriolis_matrix, crba, forward_dynamics, gravity, mass_matrix_derivative, rnea,
+    rnea_mdot, rnea_mdot_adapted,
 };
 use optctl_dyn::regressor::{regressor_paper, regressor_slotine_li, regressor_standard};
 use optctl_dyn::{Dynamics, LinearInParameters, UrdfDynamics};
@@ -182,6 +183,19 @@ fn dynamics_algorithms_do_not_allocate() {
         let s = st.get(k);
         bias(model, data, &s[0], &s[1]);
     });
+    audit.check("algorithms::rnea_mdot", |k| {
+        let s = st.get(k);
+        rnea_mdot(model, data, &s[0], &s[1], &s[2], &s[3]);
+    });
+    let adapted = [3, 10 * n - 1, 10 * n - 4, 25];
+    let theta = [0.5, -0.1, 0.02, 0.3];
+    let mut grad = [0.0; 4];
+    audit.check("algorithms::rnea_mdot_adapted", |k| {
+        let s = st.get(k);
+        rnea_mdot_adapted(
+            model, data, &s[0], &s[1], &s[2], &s[3], &adapted, &theta, &mut grad,
+        );
+    });
     audit.check("algorithms::forward_dynamics", |k| {
         let s = st.get(k);
         forward_dynamics(model, data, &s[0], &s[1], &tau[k % tau.len()]).expect("M > 0");
@@ -211,6 +225,44 @@ fn dynamics_algorithms_do_not_allocate() {
     audit.check("Dynamics::bias", |k| {
         let s = st.get(k);
         dynamics.bias(&s[0], &s[1], &mut v);
+    });
+    audit.check("Dynamics::inverse_dynamics_mdot", |k| {
+        let s = st.get(k);
+        assert!(dynamics.inverse_dynamics_mdot(&s[0], &s[1], &s[2], &s[3], &mut v));
+    });
+    let last: Vec<usize> = (10 * (n - 1)..10 * n).collect();
+    let scattered = [3, 10 * n - 1, 25, 0];
+    let mut y_last = DMatrix::zeros(n, last.len());
+    let mut y_scattered = DMatrix::zeros(n, scattered.len());
+    audit.check("Dynamics::inverse_dynamics_mdot_columns (last body)", |k| {
+        let s = st.get(k);
+        assert!(dynamics.inverse_dynamics_mdot_columns(
+            &s[0],
+            &s[1],
+            &s[2],
+            &s[3],
+            &last,
+            &mut v,
+            &mut y_last
+        ));
+    });
+    audit.check("Dynamics::inverse_dynamics_mdot_columns (scattered)", |k| {
+        let s = st.get(k);
+        assert!(dynamics.inverse_dynamics_mdot_columns(
+            &s[0],
+            &s[1],
+            &s[2],
+            &s[3],
+            &scattered,
+            &mut v,
+            &mut y_scattered
+        ));
+    });
+    audit.check("Dynamics::inverse_dynamics_mdot_adapted", |k| {
+        let s = st.get(k);
+        assert!(dynamics.inverse_dynamics_mdot_adapted(
+            &s[0], &s[1], &s[2], &s[3], &adapted, &theta, &mut v, &mut grad
+        ));
     });
     audit.check("Dynamics::forward_dynamics", |k| {
         let s = st.get(k);
