@@ -17,11 +17,23 @@ pub fn crba<'a, T: Scalar>(model: &Model<T>, data: &'a mut Data<T>, q: &[T]) -> 
         data.li_x[i] = joint_transform(model, data, q, i);
         data.ycrb[i] = model.inertias[i];
     }
+    // The contribution of body i + 1 to its parent i when that is the chain step: the
+    // last one added to the parent (children are visited from the highest index, and no
+    // index lies between i and i + 1), carried in a local instead of a store and a load.
+    let mut carried: Option<crate::spatial::Inertia<T>> = None;
     for i in (0..n).rev() {
-        let yc = data.ycrb[i];
+        let mut yc = data.ycrb[i];
+        if let Some(c) = carried.take() {
+            yc += c;
+            data.ycrb[i] = yc;
+        }
         if let Some(p) = model.parents[i] {
             let yp = data.li_x[i].act_inertia(&yc);
-            data.ycrb[p] += yp;
+            if p + 1 == i {
+                carried = Some(yp);
+            } else {
+                data.ycrb[p] += yp;
+            }
         }
         let mut f = model.joints[i].inertia_times_subspace(&yc);
         data.m[(i, i)] = model.joints[i].project(&f);
