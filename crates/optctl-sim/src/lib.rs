@@ -1,12 +1,16 @@
 //! optctl-sim: closed-loop simulation of the optimal (36)/(37) and adaptive (48)-(49)
 //! laws of Johansson (IEEE TAC 1990): fixed-step RK4, adaptive Dormand-Prince 5(4) with
 //! dense output, sampled-data (zero-order hold) mode, torque limits, logging and output.
+//!
+//! Features: `plot` (default) writes the SVG/PNG figures with plotters and an embedded font
+//! (DejaVu Sans, license in `assets/fonts/`); without it a run writes CSV and JSON only.
 
 pub mod closed_loop;
 pub mod dopri5;
 pub mod error;
 pub mod ode;
 pub mod output;
+#[cfg(feature = "plot")]
 pub mod plot;
 pub mod rk4;
 pub mod scenario;

@@ -5,6 +5,7 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 use crate::error::SimError;
+#[cfg(feature = "plot")]
 use crate::plot::{Panel, Series, plot_panels};
 use crate::simulate::{LogRow, SimResult};
 
@@ -59,6 +60,7 @@ pub fn csv(log: &[LogRow], theta_names: &[String]) -> String {
 }
 
 /// Panels of the standard run figure: q, tau, J, V (+ thetahat and V_X when adapting).
+#[cfg(feature = "plot")]
 pub fn standard_panels(
     log: &[LogRow],
     joint_names: &[String],
@@ -137,7 +139,8 @@ pub fn standard_panels(
     panels
 }
 
-/// Writes `trajectory.csv`, `summary.json`, `plots.svg` and `plots.png` into `dir` (created).
+/// Writes `trajectory.csv`, `summary.json` and, with the default `plot` feature, `plots.svg`
+/// and `plots.png` into `dir` (created).
 pub fn write_run(
     dir: &Path,
     title: &str,
@@ -153,7 +156,13 @@ pub fn write_run(
     let json = serde_json::to_string_pretty(&result.summary)
         .map_err(|e| SimError::Config(e.to_string()))?;
     std::fs::write(&p, json + "\n").map_err(io(&p))?;
-    let panels = standard_panels(&result.log, joint_names, theta_names, prismatic);
-    plot_panels(&dir.join("plots.svg"), title, &panels, 2)?;
-    plot_panels(&dir.join("plots.png"), title, &panels, 2)
+    #[cfg(feature = "plot")]
+    {
+        let panels = standard_panels(&result.log, joint_names, theta_names, prismatic);
+        plot_panels(&dir.join("plots.svg"), title, &panels, 2)?;
+        plot_panels(&dir.join("plots.png"), title, &panels, 2)?;
+    }
+    #[cfg(not(feature = "plot"))]
+    let _ = (title, joint_names, prismatic);
+    Ok(())
 }

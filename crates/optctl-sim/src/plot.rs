@@ -60,7 +60,7 @@ fn range(panel: &Panel) -> ((f64, f64), (f64, f64)) {
 
 /// DejaVu Sans (fixtures/fonts, Bitstream Vera license), embedded so text renders the same
 /// on every machine, with or without system fonts.
-static FONT: &[u8] = include_bytes!("../../../fixtures/fonts/DejaVuSans.ttf");
+static FONT: &[u8] = include_bytes!("../assets/fonts/DejaVuSans.ttf");
 
 fn register_font() {
     static ONCE: std::sync::Once = std::sync::Once::new();

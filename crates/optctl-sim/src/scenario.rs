@@ -21,9 +21,9 @@ use crate::error::SimError;
 use crate::simulate::{Integrator, SimOptions, num, validate};
 
 /// The paper's Fig. 3 example (known parameters, law 59), embedded.
-pub const PAPER_FIG3: &str = include_str!("../../../fixtures/paper-fig3.toml");
+pub const PAPER_FIG3: &str = include_str!("../scenarios/paper-fig3.toml");
 /// The paper's Fig. 4 example (adaptive, theta = m2), embedded.
-pub const PAPER_FIG4: &str = include_str!("../../../fixtures/paper-fig4.toml");
+pub const PAPER_FIG4: &str = include_str!("../scenarios/paper-fig4.toml");
 
 /// A scenario file as written.
 #[derive(Debug, Clone, Deserialize)]

@@ -198,7 +198,7 @@ fn simulate_validates_its_options() {
         );
     }
     // simulate itself refuses them too, before touching the loop.
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/paper-fig3.toml");
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/paper-fig3.toml");
     let s = Scenario::from_file(&path).unwrap();
     let mut p = s
         .prepare(path.parent().unwrap(), &path.display().to_string())

@@ -61,7 +61,7 @@ fn adaptive_scenario_reports_thetahat() {
     let dir = std::env::temp_dir().join(format!("optctl-sim4-{}", std::process::id()));
     let fig4 = concat!(
         env!("CARGO_MANIFEST_DIR"),
-        "/../../fixtures/paper-fig4.toml"
+        "/../optctl-sim/scenarios/paper-fig4.toml"
     );
     let out = optctl()
         .args(["simulate", fig4, "--out"])
