@@ -2,6 +2,8 @@
 
 mod cmd;
 mod error;
+mod output;
+mod states;
 
 use clap::{Parser, Subcommand};
 use error::CliError;
@@ -52,7 +54,7 @@ fn run(cli: Cli) -> Result<(), CliError> {
 fn main() {
     let cli = Cli::parse();
     if let Err(e) = run(cli) {
-        eprintln!("error: {e}");
+        output::write_stderr(&format!("error: {e}\n"));
         std::process::exit(e.exit_code());
     }
 }

@@ -3,12 +3,12 @@
 //! names the file, the element and the reason, without a panic or a backtrace (the tests
 //! run the binary with `RUST_BACKTRACE=1`, so a panic would show one).
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+mod common;
 
-fn repo() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
+use std::path::Path;
+use std::process::Output;
+
+use common::{command, repo};
 
 /// `fixtures/bad/NAME`, relative to the repository root (the tests run there).
 fn bad(name: &str) -> String {
@@ -16,9 +16,9 @@ fn bad(name: &str) -> String {
 }
 
 fn optctl(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_optctl"))
+    command()
         .args(args)
-        .current_dir(repo())
+        .current_dir(repo(""))
         .env("RUST_BACKTRACE", "1")
         .output()
         .expect("run optctl")
@@ -547,7 +547,7 @@ fn command_line_misuse_exits_2() {
 #[test]
 fn every_bad_fixture_is_covered() {
     let source = include_str!("bad_input_cli.rs");
-    let dir = repo().join("fixtures/bad");
+    let dir = repo("fixtures/bad");
     for entry in std::fs::read_dir(&dir).unwrap() {
         let name = entry.unwrap().file_name().into_string().unwrap();
         // The valid URDF behind run_torque_limits.toml is used through that scenario.

@@ -1,8 +1,9 @@
 //! `optctl bench` run as a process with few samples: the JSON keys, the text table, the
 //! closed-loop timing, and bad input (exit code 2). Timings themselves are not checked.
 
-use std::path::PathBuf;
-use std::process::{Command, Output};
+mod common;
+
+use common::{optctl, repo, stderr};
 
 const NAMES: [&str; 11] = [
     "rnea",
@@ -17,23 +18,6 @@ const NAMES: [&str; 11] = [
     "optimal_step",
     "adaptive_step",
 ];
-
-fn repo(path: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../..")
-        .join(path)
-}
-
-fn optctl(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_optctl"))
-        .args(args)
-        .output()
-        .expect("run optctl")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
 
 #[test]
 fn json_has_every_timed_path() {

@@ -1,43 +1,11 @@
 //! `optctl dynamics` run as a process: JSON and text output on the Panda arm (checked
 //! against the Pinocchio reference states), and bad input (exit code 2, clear messages).
 
+mod common;
+
+use common::{matrix, optctl, repo, scratch, stderr, vector};
+
 use std::path::PathBuf;
-use std::process::{Command, Output};
-
-fn repo(path: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../..")
-        .join(path)
-}
-
-fn optctl(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_optctl"))
-        .args(args)
-        .output()
-        .expect("run optctl")
-}
-
-fn scratch(name: &str, text: &str) -> PathBuf {
-    let path = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(name);
-    std::fs::write(&path, text).expect("write scratch file");
-    path
-}
-
-fn vector(v: &serde_json::Value) -> Vec<f64> {
-    v.as_array()
-        .expect("array")
-        .iter()
-        .map(|x| x.as_f64().expect("number"))
-        .collect()
-}
-
-fn matrix(v: &serde_json::Value) -> Vec<Vec<f64>> {
-    v.as_array().expect("rows").iter().map(vector).collect()
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
 
 /// Writes the first `count` Pinocchio reference states of the Panda as a states file.
 fn panda_states(count: usize) -> (PathBuf, serde_json::Value) {

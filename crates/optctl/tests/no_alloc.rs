@@ -4,11 +4,15 @@
 //! must see no allocation over many calls at varying states on the Panda arm (and on the
 //! paper's two-link arm for the closed loop of Figs. 3 and 4).
 
+mod common;
+
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
+use common::repo;
 use nalgebra::DMatrix;
+use optctl::rng::SplitMix64;
 use optctl_core::synthesize;
 use optctl_ctrl::{AdaptiveLaw, Controller, OptimalLaw, RefSample};
 use optctl_dyn::algorithms::{
@@ -90,12 +94,6 @@ impl Audit {
     }
 }
 
-fn repo(path: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../..")
-        .join(path)
-}
-
 fn panda() -> UrdfDynamics {
     UrdfDynamics::from_urdf_file(repo("fixtures/panda_arm.urdf")).expect("panda loads")
 }
@@ -105,14 +103,8 @@ struct States(Vec<[Vec<f64>; 5]>);
 
 impl States {
     fn new(n: usize, count: usize) -> Self {
-        let mut s = 0x2545_f491_4f6c_dd1du64;
-        let mut next = move || {
-            s ^= s << 13;
-            s ^= s >> 7;
-            s ^= s << 17;
-            (s >> 11) as f64 / (1u64 << 53) as f64 * 4.0 - 2.0
-        };
-        let mut v = || (0..n).map(|_| next()).collect::<Vec<f64>>();
+        let mut rng = SplitMix64::new(0x2545_f491_4f6c_dd1d);
+        let mut v = || rng.vector(n, -2.0, 2.0);
         States((0..count).map(|_| [v(), v(), v(), v(), v()]).collect())
     }
     fn get(&self, k: usize) -> &[Vec<f64>; 5] {

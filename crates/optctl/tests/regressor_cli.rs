@@ -3,57 +3,15 @@
 //! psi and psi0 of the paper's arm (eqs 57-58), the symbolic output, the generated code,
 //! and bad input (exit code 2, messages naming the file, sample and field).
 
+mod common;
+
+use common::{json_out, matrix, optctl, repo, scratch, stderr, stdout, vector};
+
 use nalgebra::DMatrix;
 use optctl_dyn::regressor::{regressor_paper, regressor_slotine_li};
 use optctl_dyn::{Data, Model};
 use serde_json::{Value, json};
 use std::path::PathBuf;
-use std::process::{Command, Output};
-
-fn repo(path: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../..")
-        .join(path)
-}
-
-fn optctl(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_optctl"))
-        .args(args)
-        .output()
-        .expect("run optctl")
-}
-
-fn scratch(name: &str, text: &str) -> PathBuf {
-    let path = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(name);
-    std::fs::write(&path, text).expect("write scratch file");
-    path
-}
-
-fn stdout(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stdout).into_owned()
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
-fn vector(v: &Value) -> Vec<f64> {
-    v.as_array()
-        .expect("array")
-        .iter()
-        .map(|x| x.as_f64().expect("number"))
-        .collect()
-}
-
-fn matrix(v: &Value) -> Vec<Vec<f64>> {
-    v.as_array().expect("rows").iter().map(vector).collect()
-}
-
-fn json_out(args: &[&str]) -> Value {
-    let o = optctl(args);
-    assert!(o.status.success(), "{args:?}: {}", stderr(&o));
-    serde_json::from_str(&stdout(&o)).expect("JSON output")
-}
 
 #[test]
 fn standard_regressor_of_the_panda_equals_pinocchio() {
@@ -346,13 +304,13 @@ fn bad_input_is_exit_code_2_with_file_sample_and_field() {
             "r_missing.json",
             r#"{"samples": [{"q": [0, 0], "qd": [0, 0]}]}"#,
             &[][..],
-            "sample 0: field \"qdd\" is missing",
+            "sample 0: qdd is missing (--kind standard needs q, qd, qdd)",
         ),
         (
             "r_length.json",
             r#"{"samples": [{"q": [0, 0], "qd": [0, 0], "qdd": [0, 0]}, {"q": [0], "qd": [0, 0], "qdd": [0, 0]}]}"#,
             &[],
-            "sample 1: field \"q\" has 1 values, the robot has 2 joints",
+            "sample 1: q has 1 values, the robot has 2 joints",
         ),
         (
             "r_nonfinite.json",
@@ -364,7 +322,7 @@ fn bad_input_is_exit_code_2_with_file_sample_and_field() {
             "r_kind.json",
             r#"{"samples": [{"q": [0, 0], "qd": [0, 0], "v": [0, 0], "a": [0, 0]}]}"#,
             &["--kind", "paper", "--t11", "1"],
-            "sample 0: field \"v\" is not an input of --kind paper",
+            "sample 0: unknown key \"v\" (the inputs of --kind paper are q, qd, a, z)",
         ),
         (
             "r_t11.json",

@@ -1,24 +1,18 @@
 //! `optctl simulate`: the embedded Fig. 3 default, the output files and keys, and exit codes.
 
-use std::process::Command;
+mod common;
 
-fn optctl() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_optctl"))
-}
+use common::{assert_success, command, repo, scratch_dir, stderr};
 
 #[test]
 fn default_run_is_the_papers_fig3_and_writes_every_output() {
-    let dir = std::env::temp_dir().join(format!("optctl-sim-{}", std::process::id()));
-    let out = optctl()
+    let dir = scratch_dir("simulate_fig3");
+    let out = command()
         .args(["simulate", "--out"])
         .arg(&dir)
         .output()
         .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_success("simulate", &out);
     let summary: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
     for key in [
@@ -58,21 +52,15 @@ fn default_run_is_the_papers_fig3_and_writes_every_output() {
 
 #[test]
 fn adaptive_scenario_reports_thetahat() {
-    let dir = std::env::temp_dir().join(format!("optctl-sim4-{}", std::process::id()));
-    let fig4 = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../fixtures/paper-fig4.toml"
-    );
-    let out = optctl()
-        .args(["simulate", fig4, "--out"])
+    let dir = scratch_dir("simulate_fig4");
+    let out = command()
+        .arg("simulate")
+        .arg(repo("fixtures/paper-fig4.toml"))
+        .arg("--out")
         .arg(&dir)
         .output()
         .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_success("simulate", &out);
     let summary: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
     let th = summary["thetahat_final"].as_array().unwrap();
@@ -83,11 +71,10 @@ fn adaptive_scenario_reports_thetahat() {
 
 #[test]
 fn bad_scenarios_exit_2_with_the_reason() {
-    let dir = std::env::temp_dir().join(format!("optctl-simbad-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = scratch_dir("simulate_bad");
     let bad = dir.join("bad.toml");
     std::fs::write(&bad, "duration = 1.0\nlog_rat = 3\n").unwrap();
-    let out = optctl()
+    let out = command()
         .args(["simulate"])
         .arg(&bad)
         .arg("--out")
@@ -95,7 +82,7 @@ fn bad_scenarios_exit_2_with_the_reason() {
         .output()
         .unwrap();
     assert_eq!(out.status.code(), Some(2));
-    let err = String::from_utf8_lossy(&out.stderr);
+    let err = stderr(&out);
     assert!(
         err.contains("bad.toml")
             && err.contains("log_rat")
@@ -103,7 +90,7 @@ fn bad_scenarios_exit_2_with_the_reason() {
         "{err}"
     );
     assert!(!err.contains("panicked"));
-    let out = optctl()
+    let out = command()
         .args(["simulate", "/nonexistent/x.toml", "--out"])
         .arg(dir.join("o"))
         .output()

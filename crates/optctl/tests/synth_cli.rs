@@ -1,39 +1,13 @@
 //! `optctl synth` run as a process: the paper's weights, a general Q, and bad input.
 
+mod common;
+
+use common::{matrix, optctl, repo, scratch};
+
 use std::path::PathBuf;
-use std::process::{Command, Output};
 
 fn fixture(name: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../../fixtures/synth")
-        .join(name)
-}
-
-fn optctl(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_optctl"))
-        .args(args)
-        .output()
-        .expect("run optctl")
-}
-
-fn matrix(v: &serde_json::Value) -> Vec<Vec<f64>> {
-    v.as_array()
-        .expect("array of rows")
-        .iter()
-        .map(|r| {
-            r.as_array()
-                .expect("row")
-                .iter()
-                .map(|x| x.as_f64().expect("number"))
-                .collect()
-        })
-        .collect()
-}
-
-fn scratch(name: &str, text: &str) -> PathBuf {
-    let path = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(name);
-    std::fs::write(&path, text).expect("write scratch file");
-    path
+    repo("fixtures/synth").join(name)
 }
 
 #[test]

@@ -10,12 +10,12 @@
 //! ns per call (and the minimum).
 
 use std::hint::black_box;
-use std::io::Write as _;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use clap::Args;
 use nalgebra::DMatrix;
+use optctl::rng::SplitMix64;
 use optctl_core::synthesize;
 use optctl_ctrl::{AdaptiveLaw, Controller, OptimalLaw, RefSample};
 use optctl_dyn::algorithms::{
@@ -28,6 +28,7 @@ use serde_json::{Map, Value, json};
 
 use crate::cmd::simulate::classify;
 use crate::error::CliError;
+use crate::output::{json_text, write_stdout};
 
 /// Arguments of `optctl bench`.
 #[derive(Args, Debug)]
@@ -73,27 +74,6 @@ pub const NAMES: [&str; 11] = [
     "adaptive_step",
 ];
 
-/// A deterministic generator (SplitMix64), so every run times the same states.
-struct Rng(u64);
-
-impl Rng {
-    fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-    /// Uniform in [lo, hi).
-    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        let u = (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64;
-        lo + (hi - lo) * u
-    }
-    fn vector(&mut self, n: usize, lo: f64, hi: f64) -> Vec<f64> {
-        (0..n).map(|_| self.uniform(lo, hi)).collect()
-    }
-}
-
 /// The random inputs, one entry per state.
 struct States {
     q: Vec<Vec<f64>>,
@@ -127,7 +107,8 @@ fn states(dynamics: &mut UrdfDynamics) -> States {
             }
         })
         .collect();
-    let mut rng = Rng(12345);
+    // Seeded, so every run times the same states.
+    let mut rng = SplitMix64::new(12345);
     let mut s = States {
         q: Vec::new(),
         qd: Vec::new(),
@@ -499,21 +480,9 @@ pub fn run(args: &BenchArgs) -> Result<(), CliError> {
     }
     out.insert("build".into(), build_info());
     let text = if args.json {
-        let mut t = serde_json::to_string_pretty(&Value::Object(out))
-            .map_err(|e| CliError::run(format!("cannot write JSON: {e}")))?;
-        t.push('\n');
-        t
+        json_text(&Value::Object(out))?
     } else {
         text
     };
-    let mut stdout = std::io::stdout().lock();
-    match stdout
-        .write_all(text.as_bytes())
-        .and_then(|()| stdout.flush())
-    {
-        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => {
-            Err(CliError::run(format!("cannot write the output: {e}")))
-        }
-        _ => Ok(()),
-    }
+    write_stdout(&text)
 }

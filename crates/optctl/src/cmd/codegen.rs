@@ -11,6 +11,7 @@ use std::path::PathBuf;
 
 use crate::cmd::regressor::{CoriolisArg, KindArg, Robot};
 use crate::error::CliError;
+use crate::output::write_stdout;
 
 /// Arguments of `optctl codegen`.
 #[derive(clap::Args, Debug)]
@@ -62,9 +63,9 @@ pub fn run(args: &CodegenArgs) -> Result<(), CliError> {
     })?;
     std::fs::write(&args.out, &code)
         .map_err(|e| CliError::input(format!("{}: cannot write: {e}", args.out.display())))?;
-    println!(
+    write_stdout(&format!(
         "wrote {}: pub fn {name}({}, y: &mut [[f64; {}]; {}]), {} lines; {} temporaries, \
-         {} additions, {} multiplications, {} divisions, {} powers, {} sin/cos",
+         {} additions, {} multiplications, {} divisions, {} powers, {} sin/cos\n",
         args.out.display(),
         inputs.join(", "),
         cols,
@@ -76,6 +77,5 @@ pub fn run(args: &CodegenArgs) -> Result<(), CliError> {
         ops.div,
         ops.powi,
         ops.trig
-    );
-    Ok(())
+    ))
 }

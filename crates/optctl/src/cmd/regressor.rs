@@ -11,7 +11,6 @@
 //! values) of eq (47).
 
 use std::fmt::Write as _;
-use std::io::Write as _;
 use std::path::{Path, PathBuf};
 
 use nalgebra::DMatrix;
@@ -24,6 +23,8 @@ use optctl_dyn::{CoriolisVariant, Data, LinearInParameters, Model, TwoLinkArm, T
 use serde::Serialize;
 
 use crate::error::CliError;
+use crate::output::{json_text, rows, sci_row, write_stdout};
+use crate::states;
 
 /// The name that selects the paper's analytic two-link arm instead of a URDF file.
 pub const PAPER_TWO_LINK: &str = "paper-two-link";
@@ -199,16 +200,7 @@ pub fn run(args: &RegressorArgs) -> Result<(), CliError> {
             ));
         }
     };
-    let mut stdout = std::io::stdout().lock();
-    match stdout
-        .write_all(text.as_bytes())
-        .and_then(|()| stdout.flush())
-    {
-        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => {
-            Err(CliError::run(format!("cannot write the output: {e}")))
-        }
-        _ => Ok(()),
-    }
+    write_stdout(&text)
 }
 
 fn variant_text(c: CoriolisVariant) -> &'static str {
@@ -364,92 +356,11 @@ struct SampleOut {
     psi0: Option<Vec<f64>>,
 }
 
-fn rows(m: &DMatrix<f64>) -> Vec<Vec<f64>> {
-    m.row_iter().map(|r| r.iter().copied().collect()).collect()
-}
-
 /// The joint vectors each kind reads from a sample, after `q`.
 fn fields(kind: RegressorKind) -> Vec<&'static str> {
     let mut f = vec!["q", "qd"];
     f.extend_from_slice(kind.vector_inputs());
     f
-}
-
-/// Reads and checks the states file: per sample, the kind's fields, `n` finite numbers
-/// each.
-fn read_states(path: &Path, kind: RegressorKind, n: usize) -> Result<Vec<Vec<Vec<f64>>>, CliError> {
-    let names = fields(kind);
-    let shape = format!(
-        "{{\"samples\": [{{{}}}]}}",
-        names
-            .iter()
-            .map(|f| format!("\"{f}\": [..]"))
-            .collect::<Vec<_>>()
-            .join(", ")
-    );
-    let file = path.display();
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| CliError::input(format!("{file}: cannot read the states file: {e}")))?;
-    let doc: serde_json::Value = serde_json::from_str(&text).map_err(|e| {
-        CliError::input(format!(
-            "{file}: not valid JSON ({e}); states for --kind {kind} are finite numbers in {shape}"
-        ))
-    })?;
-    let bad = |why: String| CliError::input(format!("{file}: {why}"));
-    let obj = doc
-        .as_object()
-        .ok_or_else(|| bad(format!("not a states file {shape}: not a JSON object")))?;
-    if let Some(key) = obj.keys().find(|k| *k != "samples") {
-        return Err(bad(format!("unknown key \"{key}\" (expected {shape})")));
-    }
-    let samples = obj
-        .get("samples")
-        .and_then(|s| s.as_array())
-        .ok_or_else(|| bad(format!("no \"samples\" array (expected {shape})")))?;
-    let mut out = Vec::with_capacity(samples.len());
-    for (k, s) in samples.iter().enumerate() {
-        let o = s
-            .as_object()
-            .ok_or_else(|| bad(format!("sample {k} is not an object")))?;
-        if let Some(key) = o.keys().find(|x| !names.contains(&x.as_str())) {
-            return Err(bad(format!(
-                "sample {k}: field \"{key}\" is not an input of --kind {kind} (fields {})",
-                names.join(", ")
-            )));
-        }
-        let mut vecs = Vec::with_capacity(names.len());
-        for f in &names {
-            let v = o.get(*f).ok_or_else(|| {
-                bad(format!(
-                    "sample {k}: field \"{f}\" is missing (--kind {kind} needs {})",
-                    names.join(", ")
-                ))
-            })?;
-            let a = v
-                .as_array()
-                .ok_or_else(|| bad(format!("sample {k}: field \"{f}\" is not an array")))?;
-            if a.len() != n {
-                return Err(bad(format!(
-                    "sample {k}: field \"{f}\" has {} values, the robot has {n} joints",
-                    a.len()
-                )));
-            }
-            let mut x = Vec::with_capacity(n);
-            for (j, e) in a.iter().enumerate() {
-                match e.as_f64() {
-                    Some(v) if v.is_finite() => x.push(v),
-                    _ => {
-                        return Err(bad(format!(
-                            "sample {k}: {f}[{j}] = {e} is not a finite number"
-                        )));
-                    }
-                }
-            }
-            vecs.push(x);
-        }
-        out.push(vecs);
-    }
-    Ok(out)
 }
 
 /// The `--states` report.
@@ -493,7 +404,16 @@ fn numeric(
     };
     let n = joints.len();
     let p = param_names.len();
-    let samples = read_states(states, kind, n)?;
+    let names = fields(kind);
+    let fields = states::Fields {
+        names: &names,
+        required: names.len(),
+        of: Some(format!("--kind {kind}")),
+    };
+    let samples: Vec<Vec<Vec<f64>>> = states::read(states, &fields, n)?
+        .into_iter()
+        .map(|s| s.into_iter().flatten().collect())
+        .collect();
     let part = if args.unknown.is_empty() {
         None
     } else {
@@ -562,24 +482,9 @@ fn numeric(
         samples: out,
     };
     if args.json {
-        let mut t = serde_json::to_string_pretty(&output)
-            .map_err(|e| CliError::run(format!("cannot write JSON: {e}")))?;
-        t.push('\n');
-        return Ok(t);
+        return json_text(&output);
     }
     Ok(text_report(&output, kind, coriolis, robot, t11))
-}
-
-/// `x` as `%.6e` does: `-1.234560e-05`.
-fn sci(x: f64) -> String {
-    let s = format!("{x:.6e}");
-    match s.split_once('e') {
-        Some((mantissa, exp)) => {
-            let (sign, digits) = exp.strip_prefix('-').map_or(("+", exp), |d| ("-", d));
-            format!("{mantissa}e{sign}{digits:0>2}")
-        }
-        None => s,
-    }
 }
 
 fn text_report(
@@ -606,26 +511,21 @@ fn text_report(
     } else {
         let _ = writeln!(s, "parameters: {}", out.param_names.join(", "));
     }
-    let vec = |v: &[f64]| {
-        v.iter()
-            .map(|x| format!("{:>14}", sci(*x)))
-            .collect::<String>()
-    };
     for (k, t) in out.samples.iter().enumerate() {
         let _ = writeln!(s, "\nsample {k}");
         let ytheta: Vec<f64> =
             t.y.iter()
                 .map(|r| r.iter().zip(out.params).map(|(a, b)| a * b).sum())
                 .collect();
-        let _ = writeln!(s, "  Y theta {}", vec(&ytheta));
+        let _ = writeln!(s, "  Y theta {}", sci_row(&ytheta));
         for (i, row) in t.y.iter().enumerate() {
-            let _ = writeln!(s, "  Y[{i}]    {}", vec(row));
+            let _ = writeln!(s, "  Y[{i}]    {}", sci_row(row));
         }
         if let (Some(psi), Some(psi0)) = (&t.psi, &t.psi0) {
             for (i, row) in psi.iter().enumerate() {
-                let _ = writeln!(s, "  psi[{i}]  {}", vec(row));
+                let _ = writeln!(s, "  psi[{i}]  {}", sci_row(row));
             }
-            let _ = writeln!(s, "  psi0    {}", vec(psi0));
+            let _ = writeln!(s, "  psi0    {}", sci_row(psi0));
         }
     }
     s

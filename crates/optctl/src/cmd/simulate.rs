@@ -2,6 +2,7 @@
 //! Fig. 3 example when no file is given) and writes trajectory.csv, summary.json and
 //! plots.svg into DIR.
 
+use std::fmt::Write as _;
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 
@@ -10,6 +11,7 @@ use optctl_sim::output::write_run;
 use optctl_sim::{PAPER_FIG3, Scenario, SimError, simulate};
 
 use crate::error::CliError;
+use crate::output::write_stdout;
 
 /// Arguments of `optctl simulate`.
 #[derive(Args, Debug)]
@@ -94,35 +96,44 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
     )
     .map_err(|e| CliError::run(e.to_string()))?;
     let s = &result.summary;
-    println!("scenario       {}", prep.name);
-    println!(
+    let mut out = String::new();
+    let _ = writeln!(out, "scenario       {}", prep.name);
+    let _ = writeln!(
+        out,
         "design         method {}, residual of (22) {:.3e}",
         prep.design.method, prep.design.residual
     );
-    println!("V0             {:.9e}", s.v0);
-    println!(
+    let _ = writeln!(out, "V0             {:.9e}", s.v0);
+    let _ = writeln!(
+        out,
         "J(t_end)       {:.9e}  (eq 16 convention; J/V0 = {:.9})",
         s.j_final,
         s.j_final / s.v0
     );
-    println!("max dV/dt      {:.3e}", s.max_dv_dt);
+    let _ = writeln!(out, "max dV/dt      {:.3e}", s.max_dv_dt);
     if let Some(th) = &s.thetahat_final {
-        println!("max dV_X/dt    {:.3e}", s.max_dvx_dt);
-        println!("thetahat(end)  {th:?} ({})", prep.theta_names.join(", "));
+        let _ = writeln!(out, "max dV_X/dt    {:.3e}", s.max_dvx_dt);
+        let _ = writeln!(
+            out,
+            "thetahat(end)  {th:?} ({})",
+            prep.theta_names.join(", ")
+        );
     }
-    println!("max |tau|      {:.6}", s.max_abs_tau);
-    println!("rms |q - q_r|  {:.6e}", s.rms_tracking_error);
-    println!(
+    let _ = writeln!(out, "max |tau|      {:.6}", s.max_abs_tau);
+    let _ = writeln!(out, "rms |q - q_r|  {:.6e}", s.rms_tracking_error);
+    let _ = writeln!(
+        out,
         "steps          {} accepted, {} rejected",
         s.steps_accepted, s.steps_rejected
     );
     let (hits, _) = prep.closed_loop.torque_limit_report();
     if hits > 0 {
-        println!("torque limits  clipped {hits} times");
+        let _ = writeln!(out, "torque limits  clipped {hits} times");
     }
-    println!(
+    let _ = writeln!(
+        out,
         "wrote          {}/{{trajectory.csv, summary.json, plots.svg, plots.png}}",
         args.out.display()
     );
-    Ok(())
+    write_stdout(&out)
 }

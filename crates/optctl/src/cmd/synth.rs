@@ -8,6 +8,7 @@ use optctl_core::{Design, Method, R1Choice, SynthError, synthesize, synthesize_l
 use serde::{Deserialize, Serialize};
 
 use crate::error::CliError;
+use crate::output::{json_text, write_stdout};
 
 /// Arguments of `optctl synth`.
 #[derive(clap::Args, Debug)]
@@ -82,13 +83,10 @@ pub fn run(args: &SynthArgs) -> Result<(), CliError> {
             scalar_t11: design.scalar_t11,
             method: design.method.as_str(),
         };
-        let text = serde_json::to_string_pretty(&out)
-            .map_err(|e| CliError::run(format!("cannot write the design as JSON: {e}")))?;
-        println!("{text}");
+        write_stdout(&json_text(&out)?)
     } else {
-        print!("{}", human(&design, path));
+        write_stdout(&human(&design, path))
     }
-    Ok(())
 }
 
 fn read_weights(path: &Path) -> Result<WeightsFile, CliError> {
