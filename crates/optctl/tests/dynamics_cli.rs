@@ -197,5 +197,38 @@ fn bad_states_are_bad_input() {
     );
     assert!(err.contains("sample 0: unknown key \"tau\""), "{err}");
     let err = run("shape.json", "[1, 2]");
-    assert!(err.contains("not a states file"), "{err}");
+    assert!(
+        err.contains("not a states file") && err.contains("expected a JSON object"),
+        "{err}"
+    );
+    for (name, text, reason) in [
+        (
+            "top_key.json",
+            r#"{"samples": [], "rate": 1}"#,
+            "unknown key \"rate\"",
+        ),
+        (
+            "no_samples.json",
+            r#"{"samples": 3}"#,
+            "no \"samples\" array",
+        ),
+        (
+            "not_object.json",
+            r#"{"samples": [[0]]}"#,
+            "sample 0 is not an object",
+        ),
+        (
+            "twice.json",
+            r#"{"samples": [], "samples": []}"#,
+            "duplicate field `samples`",
+        ),
+    ] {
+        let err = run(name, text);
+        assert!(
+            err.contains(name) && err.contains("not a states file") && err.contains(reason),
+            "{name}: {err}"
+        );
+    }
+    let err = run("q_number.json", r#"{"samples": [{"q": 0}]}"#);
+    assert!(err.contains("sample 0: q is not an array"), "{err}");
 }
