@@ -187,16 +187,19 @@ const URDFS: &[(&str, &[&str])] = &[
     ),
 ];
 
+/// The URDF errors, through both commands that load a URDF with a states file.
 #[test]
-fn bad_urdfs_through_dynamics() {
+fn bad_urdfs_through_dynamics_and_regressor() {
     let states = bad("states_one_joint.json");
-    for (name, parts) in URDFS {
-        let urdf = bad(name);
-        let o = optctl(&["dynamics", &urdf, "--states", &states]);
-        let mut all = vec![urdf.as_str()];
-        all.extend_from_slice(parts);
-        check(name, &o, 2, &all);
-        assert!(o.stdout.is_empty(), "{name}: output on stdout");
+    for command in ["dynamics", "regressor"] {
+        for (name, parts) in URDFS {
+            let urdf = bad(name);
+            let o = optctl(&[command, &urdf, "--states", &states]);
+            let mut all = vec![urdf.as_str()];
+            all.extend_from_slice(parts);
+            check(&format!("{command} {name}"), &o, 2, &all);
+            assert!(o.stdout.is_empty(), "{command} {name}: output on stdout");
+        }
     }
     let o = optctl(&["dynamics", "fixtures/bad/no_such.urdf", "--states", &states]);
     check(
@@ -207,24 +210,9 @@ fn bad_urdfs_through_dynamics() {
     );
 }
 
-/// The same URDF errors reach `optctl regressor` (when the command exists in this build).
+/// The states errors: one reader, so the same messages from both commands.
 #[test]
-fn bad_urdfs_through_regressor() {
-    if !optctl(&["regressor", "--help"]).status.success() {
-        return;
-    }
-    let states = bad("states_one_joint.json");
-    for (name, parts) in URDFS {
-        let urdf = bad(name);
-        let o = optctl(&["regressor", &urdf, "--states", &states]);
-        let mut all = vec![urdf.as_str()];
-        all.extend_from_slice(parts);
-        check(name, &o, 2, &all);
-    }
-}
-
-#[test]
-fn bad_states_through_dynamics() {
+fn bad_states_through_dynamics_and_regressor() {
     let cases: &[(&str, &[&str])] = &[
         (
             "states_wrong_length.json",
@@ -247,45 +235,14 @@ fn bad_states_through_dynamics() {
         ("states_missing_q.json", &["sample 0", "q is missing"]),
         ("states_not_json.json", &["not valid JSON"]),
     ];
-    for (name, parts) in cases {
-        let states = bad(name);
-        let o = optctl(&[
-            "dynamics",
-            "fixtures/paper_two_link.urdf",
-            "--states",
-            &states,
-        ]);
-        let mut all = vec![states.as_str()];
-        all.extend_from_slice(parts);
-        check(name, &o, 2, &all);
-    }
-}
-
-/// The states errors of `optctl regressor` (when the command exists in this build).
-#[test]
-fn bad_states_through_regressor() {
-    if !optctl(&["regressor", "--help"]).status.success() {
-        return;
-    }
-    let cases: &[(&str, &[&str])] = &[
-        ("states_wrong_length.json", &["sample 0", "3 values"]),
-        ("states_nan.json", &["sample 0", "qd"]),
-        ("states_overflow.json", &["not valid JSON"]),
-        ("states_unknown_key.json", &["qdot"]),
-        ("states_missing_q.json", &["sample 0", "q"]),
-        ("states_not_json.json", &["not valid JSON"]),
-    ];
-    for (name, parts) in cases {
-        let states = bad(name);
-        let o = optctl(&[
-            "regressor",
-            "fixtures/paper_two_link.urdf",
-            "--states",
-            &states,
-        ]);
-        let mut all = vec![states.as_str()];
-        all.extend_from_slice(parts);
-        check(name, &o, 2, &all);
+    for command in ["dynamics", "regressor"] {
+        for (name, parts) in cases {
+            let states = bad(name);
+            let o = optctl(&[command, "fixtures/paper_two_link.urdf", "--states", &states]);
+            let mut all = vec![states.as_str()];
+            all.extend_from_slice(parts);
+            check(&format!("{command} {name}"), &o, 2, &all);
+        }
     }
 }
 
