@@ -3,12 +3,12 @@
 //! names the file, the element and the reason, without a panic or a backtrace (the tests
 //! run the binary with `RUST_BACKTRACE=1`, so a panic would show one).
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+mod common;
 
-fn repo() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
+use std::path::Path;
+use std::process::Output;
+
+use common::{command, repo};
 
 /// `fixtures/bad/NAME`, relative to the repository root (the tests run there).
 fn bad(name: &str) -> String {
@@ -16,9 +16,9 @@ fn bad(name: &str) -> String {
 }
 
 fn optctl(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_optctl"))
+    command()
         .args(args)
-        .current_dir(repo())
+        .current_dir(repo(""))
         .env("RUST_BACKTRACE", "1")
         .output()
         .expect("run optctl")
@@ -187,16 +187,19 @@ const URDFS: &[(&str, &[&str])] = &[
     ),
 ];
 
+/// The URDF errors, through both commands that load a URDF with a states file.
 #[test]
-fn bad_urdfs_through_dynamics() {
+fn bad_urdfs_through_dynamics_and_regressor() {
     let states = bad("states_one_joint.json");
-    for (name, parts) in URDFS {
-        let urdf = bad(name);
-        let o = optctl(&["dynamics", &urdf, "--states", &states]);
-        let mut all = vec![urdf.as_str()];
-        all.extend_from_slice(parts);
-        check(name, &o, 2, &all);
-        assert!(o.stdout.is_empty(), "{name}: output on stdout");
+    for command in ["dynamics", "regressor"] {
+        for (name, parts) in URDFS {
+            let urdf = bad(name);
+            let o = optctl(&[command, &urdf, "--states", &states]);
+            let mut all = vec![urdf.as_str()];
+            all.extend_from_slice(parts);
+            check(&format!("{command} {name}"), &o, 2, &all);
+            assert!(o.stdout.is_empty(), "{command} {name}: output on stdout");
+        }
     }
     let o = optctl(&["dynamics", "fixtures/bad/no_such.urdf", "--states", &states]);
     check(
@@ -207,24 +210,9 @@ fn bad_urdfs_through_dynamics() {
     );
 }
 
-/// The same URDF errors reach `optctl regressor` (when the command exists in this build).
+/// The states errors: one reader, so the same messages from both commands.
 #[test]
-fn bad_urdfs_through_regressor() {
-    if !optctl(&["regressor", "--help"]).status.success() {
-        return;
-    }
-    let states = bad("states_one_joint.json");
-    for (name, parts) in URDFS {
-        let urdf = bad(name);
-        let o = optctl(&["regressor", &urdf, "--states", &states]);
-        let mut all = vec![urdf.as_str()];
-        all.extend_from_slice(parts);
-        check(name, &o, 2, &all);
-    }
-}
-
-#[test]
-fn bad_states_through_dynamics() {
+fn bad_states_through_dynamics_and_regressor() {
     let cases: &[(&str, &[&str])] = &[
         (
             "states_wrong_length.json",
@@ -247,45 +235,14 @@ fn bad_states_through_dynamics() {
         ("states_missing_q.json", &["sample 0", "q is missing"]),
         ("states_not_json.json", &["not valid JSON"]),
     ];
-    for (name, parts) in cases {
-        let states = bad(name);
-        let o = optctl(&[
-            "dynamics",
-            "fixtures/paper_two_link.urdf",
-            "--states",
-            &states,
-        ]);
-        let mut all = vec![states.as_str()];
-        all.extend_from_slice(parts);
-        check(name, &o, 2, &all);
-    }
-}
-
-/// The states errors of `optctl regressor` (when the command exists in this build).
-#[test]
-fn bad_states_through_regressor() {
-    if !optctl(&["regressor", "--help"]).status.success() {
-        return;
-    }
-    let cases: &[(&str, &[&str])] = &[
-        ("states_wrong_length.json", &["sample 0", "3 values"]),
-        ("states_nan.json", &["sample 0", "qd"]),
-        ("states_overflow.json", &["not valid JSON"]),
-        ("states_unknown_key.json", &["qdot"]),
-        ("states_missing_q.json", &["sample 0", "q"]),
-        ("states_not_json.json", &["not valid JSON"]),
-    ];
-    for (name, parts) in cases {
-        let states = bad(name);
-        let o = optctl(&[
-            "regressor",
-            "fixtures/paper_two_link.urdf",
-            "--states",
-            &states,
-        ]);
-        let mut all = vec![states.as_str()];
-        all.extend_from_slice(parts);
-        check(name, &o, 2, &all);
+    for command in ["dynamics", "regressor"] {
+        for (name, parts) in cases {
+            let states = bad(name);
+            let o = optctl(&[command, "fixtures/paper_two_link.urdf", "--states", &states]);
+            let mut all = vec![states.as_str()];
+            all.extend_from_slice(parts);
+            check(&format!("{command} {name}"), &o, 2, &all);
+        }
     }
 }
 
@@ -547,7 +504,7 @@ fn command_line_misuse_exits_2() {
 #[test]
 fn every_bad_fixture_is_covered() {
     let source = include_str!("bad_input_cli.rs");
-    let dir = repo().join("fixtures/bad");
+    let dir = repo("fixtures/bad");
     for entry in std::fs::read_dir(&dir).unwrap() {
         let name = entry.unwrap().file_name().into_string().unwrap();
         // The valid URDF behind run_torque_limits.toml is used through that scenario.

@@ -1,43 +1,11 @@
 //! `optctl dynamics` run as a process: JSON and text output on the Panda arm (checked
 //! against the Pinocchio reference states), and bad input (exit code 2, clear messages).
 
+mod common;
+
+use common::{matrix, optctl, repo, scratch, stderr, vector};
+
 use std::path::PathBuf;
-use std::process::{Command, Output};
-
-fn repo(path: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../..")
-        .join(path)
-}
-
-fn optctl(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_optctl"))
-        .args(args)
-        .output()
-        .expect("run optctl")
-}
-
-fn scratch(name: &str, text: &str) -> PathBuf {
-    let path = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(name);
-    std::fs::write(&path, text).expect("write scratch file");
-    path
-}
-
-fn vector(v: &serde_json::Value) -> Vec<f64> {
-    v.as_array()
-        .expect("array")
-        .iter()
-        .map(|x| x.as_f64().expect("number"))
-        .collect()
-}
-
-fn matrix(v: &serde_json::Value) -> Vec<Vec<f64>> {
-    v.as_array().expect("rows").iter().map(vector).collect()
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
 
 /// Writes the first `count` Pinocchio reference states of the Panda as a states file.
 fn panda_states(count: usize) -> (PathBuf, serde_json::Value) {
@@ -229,5 +197,38 @@ fn bad_states_are_bad_input() {
     );
     assert!(err.contains("sample 0: unknown key \"tau\""), "{err}");
     let err = run("shape.json", "[1, 2]");
-    assert!(err.contains("not a states file"), "{err}");
+    assert!(
+        err.contains("not a states file") && err.contains("expected a JSON object"),
+        "{err}"
+    );
+    for (name, text, reason) in [
+        (
+            "top_key.json",
+            r#"{"samples": [], "rate": 1}"#,
+            "unknown key \"rate\"",
+        ),
+        (
+            "no_samples.json",
+            r#"{"samples": 3}"#,
+            "no \"samples\" array",
+        ),
+        (
+            "not_object.json",
+            r#"{"samples": [[0]]}"#,
+            "sample 0 is not an object",
+        ),
+        (
+            "twice.json",
+            r#"{"samples": [], "samples": []}"#,
+            "duplicate field `samples`",
+        ),
+    ] {
+        let err = run(name, text);
+        assert!(
+            err.contains(name) && err.contains("not a states file") && err.contains(reason),
+            "{name}: {err}"
+        );
+    }
+    let err = run("q_number.json", r#"{"samples": [{"q": 0}]}"#);
+    assert!(err.contains("sample 0: q is not an array"), "{err}");
 }
