@@ -7,6 +7,7 @@
 //! `dof() x dof()` (or `dof() x num_params()` for regressors) and are overwritten, and no
 //! method allocates: implementors keep their own preallocated workspace, hence `&mut self`.
 
+use crate::algorithms::AllTerms;
 use nalgebra::DMatrix;
 
 /// Rigid-body terms of eq (1) of Johansson (1990): `M(q) qdd + C(q, qd) qd + G(q) = tau`.
@@ -87,6 +88,39 @@ pub trait Dynamics {
     ) -> bool {
         let _ = (q, qd, a, z, cols, theta, tau, grad);
         false
+    }
+    /// Every plant term of one closed-loop right-hand side at `(q, qd)` under the torque
+    /// `tau`, into `out` (built with `AllTerms::new(dof())`): the forward dynamics
+    /// `out.qdd = M^-1 (tau - C qd - G)`, `out.m = M(q)`, `out.g = G(q)` and
+    /// `out.mdot_z = Mdot(q, qd) z`. Returns false (leaving `out.qdd` unspecified) when
+    /// `M(q)` is numerically not positive definite. The default composes
+    /// [`Dynamics::forward_dynamics`], [`Dynamics::mass_matrix`], [`Dynamics::gravity`]
+    /// and [`Dynamics::mass_matrix_derivative`] times `z`; URDF models share one kinematics
+    /// pass ([`crate::algorithms::all_terms()`]).
+    fn all_terms(
+        &mut self,
+        q: &[f64],
+        qd: &[f64],
+        tau: &[f64],
+        z: &[f64],
+        out: &mut AllTerms,
+    ) -> bool {
+        if !self.forward_dynamics(q, qd, tau, &mut out.qdd) {
+            return false;
+        }
+        self.mass_matrix(q, &mut out.m);
+        self.gravity(q, &mut out.g);
+        let (mdot, mdot_z) = out.scratch_and_mdot_z();
+        self.mass_matrix_derivative(q, qd, mdot);
+        let n = z.len();
+        for i in 0..n {
+            let mut acc = 0.0;
+            for j in 0..n {
+                acc += mdot[(i, j)] * z[j];
+            }
+            mdot_z[i] = acc;
+        }
+        true
     }
 }
 
@@ -192,6 +226,16 @@ impl<D: Dynamics + ?Sized> Dynamics for Box<D> {
         grad: &mut [f64],
     ) -> bool {
         (**self).inverse_dynamics_mdot_adapted(q, qd, a, z, cols, theta, tau, grad)
+    }
+    fn all_terms(
+        &mut self,
+        q: &[f64],
+        qd: &[f64],
+        tau: &[f64],
+        z: &[f64],
+        out: &mut AllTerms,
+    ) -> bool {
+        (**self).all_terms(q, qd, tau, z, out)
     }
 }
 

@@ -103,6 +103,16 @@ impl Dynamics for UrdfDynamics {
             Err(_) => false,
         }
     }
+    fn all_terms(
+        &mut self,
+        q: &[f64],
+        qd: &[f64],
+        tau: &[f64],
+        z: &[f64],
+        out: &mut algorithms::AllTerms,
+    ) -> bool {
+        algorithms::all_terms(&self.model, out, q, qd, tau, z).is_ok()
+    }
     fn inverse_dynamics_mdot(
         &mut self,
         q: &[f64],

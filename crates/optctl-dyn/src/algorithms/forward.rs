@@ -5,6 +5,7 @@ use super::crba::crba;
 use super::rnea::rnea_impl;
 use crate::data::Data;
 use crate::model::Model;
+use nalgebra::DMatrix;
 
 /// `M(q)` is numerically not positive definite (a pivot of its Cholesky factorization is
 /// not positive at joint `joint`).
@@ -19,8 +20,7 @@ pub struct NotPositiveDefinite {
 
 /// Forward dynamics `qdd = M(q)^-1 (tau - C(q, qd) qd - G(q))`: `M` by the CRBA, the bias
 /// by the RNEA with `qdd = 0`, then the tree-sparse Cholesky factorization `M = L' L`
-/// (Featherstone, RBDA sec. 6.5: `L_ij` nonzero only for `j` an ancestor of `i`, no
-/// fill-in) computed in place in `data.chol`, and two triangular solves.
+/// computed in place in `data.chol`, and two triangular solves.
 /// Result in `data.qdd`.
 pub fn forward_dynamics<'a>(
     model: &Model<f64>,
@@ -37,8 +37,22 @@ pub fn forward_dynamics<'a>(
     }
     crba(model, data, q);
     data.chol.copy_from(&data.m);
-    let h = &mut data.chol;
-    let parents = model.parents();
+    tree_cholesky_solve(model.parents(), &mut data.chol, &mut data.qdd)?;
+    Ok(&data.qdd)
+}
+
+/// Solves `H x = b` in place (`x` holds `b` on entry) for a joint-space inertia matrix `H`
+/// of a kinematic tree with the given `parents`, by the tree-sparse Cholesky factorization
+/// `H = L' L` (Featherstone, RBDA sec. 6.5: `L_ij` nonzero only for `j` an ancestor of `i`,
+/// no fill-in) computed in place in `h` (`L` in the lower triangle), then `L' y = b`
+/// (leaves first) and `L x = y` (root first).
+#[inline]
+pub(crate) fn tree_cholesky_solve(
+    parents: &[Option<usize>],
+    h: &mut DMatrix<f64>,
+    x: &mut [f64],
+) -> Result<(), NotPositiveDefinite> {
+    let n = x.len();
     // Factorization, leaves first: H = L' L with L stored in the lower triangle.
     for k in (0..n).rev() {
         let d = h[(k, k)];
@@ -65,7 +79,6 @@ pub fn forward_dynamics<'a>(
         }
     }
     // Solve L' y = b (leaves first), then L x = y (root first).
-    let x = &mut data.qdd;
     for i in (0..n).rev() {
         x[i] /= h[(i, i)];
         let xi = x[i];
@@ -84,5 +97,5 @@ pub fn forward_dynamics<'a>(
         }
         x[i] = s / h[(i, i)];
     }
-    Ok(&data.qdd)
+    Ok(())
 }

@@ -38,6 +38,7 @@
 // Index loops over bodies read like the recursions they implement.
 #![allow(clippy::needless_range_loop)]
 
+pub mod all_terms;
 pub mod bias;
 pub mod coriolis;
 pub mod crba;
@@ -49,6 +50,7 @@ pub mod law;
 pub mod mdot;
 pub mod rnea;
 
+pub use all_terms::{AllTerms, all_terms};
 pub use bias::bias;
 pub use coriolis::coriolis_matrix;
 pub use crba::crba;

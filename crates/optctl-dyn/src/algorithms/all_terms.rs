@@ -1,0 +1,212 @@
+//! Every plant term of one closed-loop right-hand side in one pass (the model of
+//! Pinocchio's `computeAllTerms`): kinematics once, then the bias, `G`, `Mdot z`, `M` and
+//! the forward dynamics from that `M`.
+
+use super::check_len;
+use super::forward::{NotPositiveDefinite, tree_cholesky_solve};
+use crate::model::Model;
+use crate::spatial::{Force, Inertia, Motion, Transform, cross, mat_tr_vec};
+use nalgebra::{DMatrix, Vector3};
+
+/// Results and workspace of [`all_terms`], built once per model so that the pass
+/// allocates nothing. All per-body quantities are in body coordinates.
+#[derive(Clone, Debug)]
+pub struct AllTerms {
+    /// Forward dynamics `qdd = M(q)^-1 (tau - C(q, qd) qd - G(q))`.
+    pub qdd: Vec<f64>,
+    /// Joint-space inertia matrix `M(q)` (full, symmetric; the CRBA).
+    pub m: DMatrix<f64>,
+    /// Generalized gravity `G(q)`.
+    pub g: Vec<f64>,
+    /// `Mdot(q, qd) z` for the joint rates `z` of the call.
+    pub mdot_z: Vec<f64>,
+    sin: Vec<f64>,
+    cos: Vec<f64>,
+    /// `pXi(q)`.
+    li_x: Vec<Transform<f64>>,
+    /// Body twists `v_i` and bias accelerations (`qdd = 0`, base at `-g`).
+    v: Vec<Motion<f64>>,
+    a: Vec<Motion<f64>>,
+    /// RNEA body forces, summed over the subtree in the backward pass.
+    f: Vec<Force<f64>>,
+    /// Gravity accelerations (linear only) and forces.
+    ag: Vec<Vector3<f64>>,
+    fg: Vec<Force<f64>>,
+    /// Bias torques `C(q, qd) qd + G(q)`.
+    bias: Vec<f64>,
+    /// Twists `V_i` of the joint rates `z` and their rates `e_i = Jdot_i z`.
+    vz: Vec<Motion<f64>>,
+    ez: Vec<Motion<f64>>,
+    /// `I_i e_i + v_i x* I_i V_i` and the momenta `I_i V_i`, summed over the subtree.
+    fz: Vec<Force<f64>>,
+    hz: Vec<Force<f64>>,
+    /// Composite (subtree) inertias.
+    ycrb: Vec<Inertia<f64>>,
+    /// Cholesky factor of `M`.
+    chol: DMatrix<f64>,
+}
+
+impl AllTerms {
+    /// The results and workspace for a model with `n` joints.
+    pub fn new(n: usize) -> Self {
+        AllTerms {
+            qdd: vec![0.0; n],
+            m: DMatrix::zeros(n, n),
+            bias: vec![0.0; n],
+            g: vec![0.0; n],
+            mdot_z: vec![0.0; n],
+            sin: vec![0.0; n],
+            cos: vec![0.0; n],
+            li_x: vec![Transform::identity(); n],
+            v: vec![Motion::zero(); n],
+            a: vec![Motion::zero(); n],
+            f: vec![Force::zero(); n],
+            ag: vec![Vector3::zeros(); n],
+            fg: vec![Force::zero(); n],
+            vz: vec![Motion::zero(); n],
+            ez: vec![Motion::zero(); n],
+            fz: vec![Force::zero(); n],
+            hz: vec![Force::zero(); n],
+            ycrb: vec![Inertia::zero(); n],
+            chol: DMatrix::zeros(n, n),
+        }
+    }
+
+    /// Number of joints the workspace was built for.
+    pub fn dof(&self) -> usize {
+        self.qdd.len()
+    }
+
+    /// An `n x n` scratch matrix (the Cholesky factor's storage) and `mdot_z`, for
+    /// implementations of [`Dynamics::all_terms`](crate::Dynamics::all_terms) that form
+    /// `Mdot`.
+    pub(crate) fn scratch_and_mdot_z(&mut self) -> (&mut DMatrix<f64>, &mut [f64]) {
+        (&mut self.chol, &mut self.mdot_z)
+    }
+}
+
+/// All plant terms at `(q, qd)` under the torque `tau`, and `Mdot(q, qd) z`, sharing one
+/// kinematics pass (`sin q`, `cos q` and `pXi(q)` once):
+///
+/// - forward pass per body (parent `p`, `S_i` the joint subspace): the RNEA bias
+///   recursion `v_i = iXp v_p + S_i qd_i`, `a_i = iXp a_p + v_i x S_i qd_i` (`a_0 = -g`),
+///   `f_i = I_i a_i + v_i x* I_i v_i`; the gravity recursion `a^g_i = iRp a^g_p`,
+///   `f^g_i = (h_i x a^g_i, m_i a^g_i)`; and for `Mdot z` the twists of the rates `z`,
+///   `V_i = iXp V_p + S_i z_i`, their rates `e_i = iXp e_p + V_i x S_i qd_i` (`= Jdot_i z`)
+///   and `k_i = I_i e_i + v_i x* I_i V_i`, `h_i = I_i V_i`;
+/// - backward pass, leaves first, with the subtree sums `F_p += pXi* F_i` of `f`, `f^g`,
+///   `k`, `h` and the composite inertias `Ic_p += pXi Ic_i`: `bias_i = S_i' f_i`,
+///   `G_i = S_i' f^g_i`, `(Mdot z)_i = S_i' k_i + (v_i x S_i)' h_i` (the derivative of
+///   `(M z)_i = S_i' sum_k iXk* I_k V_k` in body coordinates, where `I_k` is constant), and
+///   the CRBA columns `M_ji = S_j' jXi* Ic_i S_i` (Featherstone, RBDA Table 6.2);
+/// - `qdd = M^-1 (tau - bias)` by the tree-sparse Cholesky factorization of that `M`
+///   (RBDA sec. 6.5).
+///
+/// `bias`, `G`, `M` and `qdd` carry the floating-point operations of
+/// [`rnea`](super::rnea()) (with `qdd = 0`), [`gravity`](super::gravity()),
+/// [`crba`](super::crba()) and [`forward_dynamics`](super::forward_dynamics()) in the
+/// same order, so they equal those results bit for bit. Costs about one RNEA, one CRBA,
+/// one Cholesky solve and one more force recursion; no allocation.
+///
+/// Errors when `M(q)` is numerically not positive definite (`qdd` is then unspecified; the
+/// other results are valid). Panics if a slice length differs from `model.dof()` or
+/// `terms` was built for another number of joints.
+pub fn all_terms(
+    model: &Model<f64>,
+    terms: &mut AllTerms,
+    q: &[f64],
+    qd: &[f64],
+    tau: &[f64],
+    z: &[f64],
+) -> Result<(), NotPositiveDefinite> {
+    let n = model.dof();
+    check_len("q", q, n);
+    check_len("qd", qd, n);
+    check_len("tau", tau, n);
+    check_len("z", z, n);
+    check_len("the workspace", &terms.qdd, n);
+    let w = terms;
+    crate::trig::sin_cos_into(q, &mut w.sin, &mut w.cos);
+    let g0 = -model.gravity;
+    let a0 = Motion {
+        ang: Vector3::zeros(),
+        lin: g0,
+    };
+    for i in 0..n {
+        let joint = &model.joints[i];
+        let x = joint.transform_sc(q[i], w.sin[i], w.cos[i]);
+        let inertia = &model.inertias[i];
+        let vj = joint.motion(qd[i]);
+        let vzj = joint.motion(z[i]);
+        let (v, a, ap, vz, ez) = match model.parents[i] {
+            Some(p) => {
+                let v = x.inv_act_motion(&w.v[p]) + vj;
+                let a = x.inv_act_motion(&w.a[p]) + joint.cross_motion(&v, qd[i]);
+                let vz = x.inv_act_motion(&w.vz[p]) + vzj;
+                let ez = x.inv_act_motion(&w.ez[p]) + joint.cross_motion(&vz, qd[i]);
+                (v, a, w.ag[p], vz, ez)
+            }
+            // V = S z is parallel to S qd: e = 0.
+            None => (vj, x.inv_act_motion(&a0), g0, vzj, Motion::zero()),
+        };
+        let h = inertia.mul_motion(&v);
+        w.f[i] = inertia.mul_motion(&a) + v.cross_force(&h);
+        let ag = mat_tr_vec(&x.rot, &ap);
+        w.fg[i] = Force {
+            ang: cross(&inertia.h, &ag),
+            lin: ag * inertia.mass,
+        };
+        let hz = inertia.mul_motion(&vz);
+        w.fz[i] = inertia.mul_motion(&ez) + v.cross_force(&hz);
+        w.hz[i] = hz;
+        w.ycrb[i] = *inertia;
+        w.li_x[i] = x;
+        w.v[i] = v;
+        w.a[i] = a;
+        w.ag[i] = ag;
+        w.vz[i] = vz;
+        w.ez[i] = ez;
+    }
+    // The CRBA's chain carry (see `crba`): the same additions in the same order.
+    let mut carried: Option<Inertia<f64>> = None;
+    for i in (0..n).rev() {
+        let joint = &model.joints[i];
+        let x = w.li_x[i];
+        let (f, fg, fz, hz) = (w.f[i], w.fg[i], w.fz[i], w.hz[i]);
+        w.bias[i] = joint.project(&f);
+        w.g[i] = joint.project(&fg);
+        w.mdot_z[i] = joint.project(&fz) + joint.cross_motion(&w.v[i], 1.0).dot(&hz);
+        let mut yc = w.ycrb[i];
+        if let Some(c) = carried.take() {
+            yc += c;
+            w.ycrb[i] = yc;
+        }
+        if let Some(p) = model.parents[i] {
+            w.f[p] += x.act_force(&f);
+            w.fg[p] += x.act_force(&fg);
+            w.fz[p] += x.act_force(&fz);
+            w.hz[p] += x.act_force(&hz);
+            let yp = x.act_inertia(&yc);
+            if p + 1 == i {
+                carried = Some(yp);
+            } else {
+                w.ycrb[p] += yp;
+            }
+        }
+        let mut fs = joint.inertia_times_subspace(&yc);
+        w.m[(i, i)] = joint.project(&fs);
+        let mut j = i;
+        while let Some(p) = model.parents[j] {
+            fs = w.li_x[j].act_force(&fs);
+            j = p;
+            let mij = model.joints[j].project(&fs);
+            w.m[(i, j)] = mij;
+            w.m[(j, i)] = mij;
+        }
+    }
+    for i in 0..n {
+        w.qdd[i] = tau[i] - w.bias[i];
+    }
+    w.chol.copy_from(&w.m);
+    tree_cholesky_solve(model.parents(), &mut w.chol, &mut w.qdd)
+}
