@@ -2,9 +2,15 @@
 //! (5), z1 = T1 x~ (12), the actual control variable u of eq (11), u* (23/31), the
 //! Lagrangian L (16)/(29), V (28) and its derivative, V_X (50) and its derivative, and the
 //! integrand of the paper's cost convention (52).
+//!
+//! The weight and gain matrices are stored by their nonzero entries (row by row, columns
+//! ascending) and multiplied in the order of a dense product, so a structured design
+//! (diagonal `Q`, `T1 = [t11 I, T12]`) costs its nonzeros only and gives the dense
+//! product's value.
 
 use nalgebra::{DMatrix, DVector};
 use optctl_core::Design;
+use optctl_dyn::algorithms::AllTerms;
 
 use crate::reference::RefSample;
 
@@ -27,16 +33,64 @@ pub struct MonitorValues {
     pub dvx_dt: f64,
 }
 
+/// A matrix by its nonzero entries, row by row with ascending columns.
+#[derive(Debug, Clone)]
+struct Sparse {
+    /// Entries of row `i` are `start[i]..start[i + 1]`.
+    start: Vec<usize>,
+    col: Vec<usize>,
+    val: Vec<f64>,
+}
+
+impl Sparse {
+    fn new(a: &DMatrix<f64>) -> Self {
+        let mut sp = Sparse {
+            start: vec![0],
+            col: Vec::new(),
+            val: Vec::new(),
+        };
+        for i in 0..a.nrows() {
+            for j in 0..a.ncols() {
+                if a[(i, j)] != 0.0 {
+                    sp.col.push(j);
+                    sp.val.push(a[(i, j)]);
+                }
+            }
+            sp.start.push(sp.col.len());
+        }
+        sp
+    }
+
+    /// Row `i` of `A x`: `sum_j A_ij x_j` accumulated from `+0` over ascending `j` (the
+    /// dense sum skipping exact zeros, which add nothing).
+    #[inline(always)]
+    fn row_dot(&self, i: usize, x: &[f64]) -> f64 {
+        let mut acc = 0.0;
+        for k in self.start[i]..self.start[i + 1] {
+            acc += self.val[k] * x[self.col[k]];
+        }
+        acc
+    }
+
+    /// `y = alpha A x` (`alpha` is 1 or -1 at the call sites, so the scaling is exact).
+    #[inline(always)]
+    fn mul(&self, alpha: f64, x: &[f64], y: &mut [f64]) {
+        for (i, yi) in y.iter_mut().enumerate() {
+            *yi = alpha * self.row_dot(i, x);
+        }
+    }
+}
+
 /// Preallocated evaluator of the monitors for one design.
 #[derive(Debug, Clone)]
 pub struct Monitor {
     n: usize,
-    t1: DMatrix<f64>,
-    k: DMatrix<f64>,
-    gain: DMatrix<f64>,
-    q: DMatrix<f64>,
-    r: DMatrix<f64>,
-    s: Option<DMatrix<f64>>,
+    t1: Sparse,
+    k: Sparse,
+    gain: Sparse,
+    q: Sparse,
+    r: Sparse,
+    s: Option<Sparse>,
     ktheta: Option<DMatrix<f64>>,
     /// x~ = (qd~, q~).
     pub x_tilde: DVector<f64>,
@@ -51,7 +105,40 @@ pub struct Monitor {
     xd_tilde: DVector<f64>,
     tmp2n: DVector<f64>,
     tmpn: DVector<f64>,
+    tau_g: Vec<f64>,
     kth: DVector<f64>,
+}
+
+/// One monitor evaluation after [`Monitor::errors`]: the error state and z1 are set, so
+/// the plant terms (which need z1 for `Mdot z1`) can be computed before
+/// [`MonitorPass::evaluate`].
+#[derive(Debug)]
+pub struct MonitorPass<'a> {
+    mon: &'a mut Monitor,
+    qd: &'a [f64],
+    r: &'a RefSample,
+}
+
+impl MonitorPass<'_> {
+    /// z1 = T1 x~ at the state of [`Monitor::errors`].
+    pub fn z1(&self) -> &[f64] {
+        self.mon.z1.as_slice()
+    }
+
+    /// All monitors at the state of [`Monitor::errors`]. `plant` holds the plant's
+    /// acceleration, M, G and `Mdot z1` ([`optctl_dyn::Dynamics::all_terms`] with
+    /// `z = z1`), `tau` the applied torque, `theta_err` = thetahat - theta and `dthetahat`
+    /// its rate (both empty without adaptation). Allocation-free.
+    pub fn evaluate(
+        self,
+        plant: &AllTerms,
+        tau: &[f64],
+        theta_err: &[f64],
+        dthetahat: &[f64],
+    ) -> MonitorValues {
+        self.mon
+            .values(self.qd, self.r, plant, tau, theta_err, dthetahat)
+    }
 }
 
 impl Monitor {
@@ -61,12 +148,12 @@ impl Monitor {
         let p = ktheta.as_ref().map_or(0, |k| k.nrows());
         Self {
             n,
-            t1: design.t1(),
-            k: design.k.clone(),
-            gain: design.gain.clone(),
-            q: design.q.clone(),
-            r: design.r.clone(),
-            s: design.s.clone(),
+            t1: Sparse::new(&design.t1()),
+            k: Sparse::new(&design.k),
+            gain: Sparse::new(&design.gain),
+            q: Sparse::new(&design.q),
+            r: Sparse::new(&design.r),
+            s: design.s.as_ref().map(Sparse::new),
             ktheta,
             x_tilde: DVector::zeros(2 * n),
             z1: DVector::zeros(n),
@@ -76,6 +163,7 @@ impl Monitor {
             xd_tilde: DVector::zeros(2 * n),
             tmp2n: DVector::zeros(2 * n),
             tmpn: DVector::zeros(n),
+            tau_g: vec![0.0; n],
             kth: DVector::zeros(p),
         }
     }
@@ -86,91 +174,106 @@ impl Monitor {
         self.v_of(m)
     }
 
+    /// Starts an evaluation at `(q, qd)` and the reference sample `r`: sets x~ (5) and
+    /// z1 = T1 x~ (12).
+    pub fn errors<'a>(&'a mut self, q: &[f64], qd: &'a [f64], r: &'a RefSample) -> MonitorPass<'a> {
+        self.set_errors(q, qd, r);
+        MonitorPass { mon: self, qd, r }
+    }
+
+    /// All monitors at one instant: [`Monitor::errors`] then [`MonitorPass::evaluate`]
+    /// (`plant` must hold `Mdot z1` for this state's z1).
+    #[allow(clippy::too_many_arguments)]
+    pub fn evaluate(
+        &mut self,
+        q: &[f64],
+        qd: &[f64],
+        r: &RefSample,
+        plant: &AllTerms,
+        tau: &[f64],
+        theta_err: &[f64],
+        dthetahat: &[f64],
+    ) -> MonitorValues {
+        self.errors(q, qd, r)
+            .evaluate(plant, tau, theta_err, dthetahat)
+    }
+
     fn set_errors(&mut self, q: &[f64], qd: &[f64], r: &RefSample) {
         let n = self.n;
         for i in 0..n {
             self.x_tilde[i] = qd[i] - r.qd[i];
             self.x_tilde[n + i] = q[i] - r.q[i];
         }
-        self.z1.gemv(1.0, &self.t1, &self.x_tilde, 0.0);
+        self.t1
+            .mul(1.0, self.x_tilde.as_slice(), self.z1.as_mut_slice());
     }
 
     fn v_of(&mut self, m: &DMatrix<f64>) -> f64 {
         let n = self.n;
         self.tmpn.gemv(1.0, m, &self.z1, 0.0);
         let kin = self.z1.dot(&self.tmpn);
+        self.k
+            .mul(1.0, &self.x_tilde.as_slice()[n..], self.tmpn.as_mut_slice());
         let qt = self.x_tilde.rows(n, n);
-        self.tmpn.gemv(1.0, &self.k, &qt, 0.0);
         0.5 * (kin + qt.dot(&self.tmpn))
     }
 
-    /// All monitors at one instant. `qdd` is the plant's acceleration, `m`, `mdot`, `g` the
-    /// plant's M, Mdot, G, `tau` the applied torque, `theta_err` = thetahat - theta and
-    /// `dthetahat` its rate (both empty without adaptation). Allocation-free.
-    #[allow(clippy::too_many_arguments)]
-    pub fn evaluate(
+    /// `1/2 x~'Q x~ + 1/2 u'R u (+ u'S x~)` given `xqx = x~'Q x~`.
+    fn lagrangian(&mut self, xqx: f64, star: bool) -> f64 {
+        let u = if star { &self.u_star } else { &self.u };
+        self.r.mul(1.0, u.as_slice(), self.tmpn.as_mut_slice());
+        let mut l = 0.5 * xqx + 0.5 * u.dot(&self.tmpn);
+        if let Some(s) = &self.s {
+            s.mul(1.0, self.x_tilde.as_slice(), self.tmpn.as_mut_slice());
+            l += u.dot(&self.tmpn);
+        }
+        l
+    }
+
+    fn values(
         &mut self,
-        q: &[f64],
         qd: &[f64],
-        qdd: &[f64],
         r: &RefSample,
-        m: &DMatrix<f64>,
-        mdot: &DMatrix<f64>,
-        g: &[f64],
+        plant: &AllTerms,
         tau: &[f64],
         theta_err: &[f64],
         dthetahat: &[f64],
     ) -> MonitorValues {
         let n = self.n;
-        self.set_errors(q, qd, r);
+        let (qdd, m, g) = (&plant.qdd, &plant.m, &plant.g);
         for i in 0..n {
             self.xd_tilde[i] = qdd[i] - r.qdd[i];
             self.xd_tilde[n + i] = qd[i] - r.qd[i];
         }
-        self.z1_dot.gemv(1.0, &self.t1, &self.xd_tilde, 0.0);
+        self.t1
+            .mul(1.0, self.xd_tilde.as_slice(), self.z1_dot.as_mut_slice());
         self.u.gemv(1.0, m, &self.z1_dot, 0.0);
-        self.u.gemv(0.5, mdot, &self.z1, 1.0);
-        self.u_star.gemv(-1.0, &self.gain, &self.x_tilde, 0.0);
+        for i in 0..n {
+            self.u[i] += 0.5 * plant.mdot_z[i];
+        }
+        self.gain
+            .mul(-1.0, self.x_tilde.as_slice(), self.u_star.as_mut_slice());
 
-        self.tmp2n.gemv(1.0, &self.q, &self.x_tilde, 0.0);
+        self.q
+            .mul(1.0, self.x_tilde.as_slice(), self.tmp2n.as_mut_slice());
         let xqx = self.x_tilde.dot(&self.tmp2n);
-        let lag = |u: &DVector<f64>,
-                   tmpn: &mut DVector<f64>,
-                   r: &DMatrix<f64>,
-                   s: &Option<DMatrix<f64>>,
-                   x: &DVector<f64>| {
-            tmpn.gemv(1.0, r, u, 0.0);
-            let mut l = 0.5 * xqx + 0.5 * u.dot(tmpn);
-            if let Some(s) = s {
-                tmpn.gemv(1.0, s, x, 0.0);
-                l += u.dot(tmpn);
-            }
-            l
-        };
-        let lagrangian = lag(&self.u, &mut self.tmpn, &self.r, &self.s, &self.x_tilde);
-        let lagrangian_star = lag(
-            &self.u_star,
-            &mut self.tmpn,
-            &self.r,
-            &self.s,
-            &self.x_tilde,
-        );
+        let lagrangian = self.lagrangian(xqx, false);
+        let lagrangian_star = self.lagrangian(xqx, true);
 
         // eq (52): u = tau - G, no 1/2 factors.
+        for i in 0..n {
+            self.tau_g[i] = tau[i] - g[i];
+        }
         let mut ugr = 0.0;
         for i in 0..n {
-            let mut ri = 0.0;
-            for j in 0..n {
-                ri += self.r[(i, j)] * (tau[j] - g[j]);
-            }
-            ugr += (tau[i] - g[i]) * ri;
+            ugr += self.tau_g[i] * self.r.row_dot(i, &self.tau_g);
         }
         let integrand_eq52 = xqx + ugr;
 
         let v = self.v_of(m);
         let qt = self.x_tilde.rows(n, n);
-        let qdt = self.x_tilde.rows(0, n);
-        self.tmpn.gemv(1.0, &self.k, &qdt, 0.0);
+        self.k
+            .mul(1.0, &self.x_tilde.as_slice()[..n], self.tmpn.as_mut_slice());
         let dv_dt = self.z1.dot(&self.u) + qt.dot(&self.tmpn);
 
         let (mut v_x, mut dvx_dt) = (v, dv_dt);

@@ -61,14 +61,10 @@ fn closed_loop_monitor(
     theta_err: &[f64],
     dth: &[f64],
 ) -> optctl_ctrl::MonitorValues {
-    let mut qdd = [0.0; 2];
-    assert!(plant.forward_dynamics(&p.q, &p.qd, tau, &mut qdd));
-    let (mut m, mut mdot) = (DMatrix::zeros(2, 2), DMatrix::zeros(2, 2));
-    let mut g = [0.0; 2];
-    plant.mass_matrix(&p.q, &mut m);
-    plant.mass_matrix_derivative(&p.q, &p.qd, &mut mdot);
-    plant.gravity(&p.q, &mut g);
-    mon.evaluate(&p.q, &p.qd, &qdd, &p.r, &m, &mdot, &g, tau, theta_err, dth)
+    let mut terms = optctl_dyn::algorithms::AllTerms::new(2);
+    let pass = mon.errors(&p.q, &p.qd, &p.r);
+    assert!(plant.all_terms(&p.q, &p.qd, tau, pass.z1(), &mut terms));
+    pass.evaluate(&terms, tau, theta_err, dth)
 }
 
 #[test]

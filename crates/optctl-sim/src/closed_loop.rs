@@ -4,9 +4,9 @@
 //! `J52' = x~'Q x~ + (tau - G)'R(tau - G)` of eq (52) and `J*' = L(x~, u*)`, the integrand
 //! of the bound (46).
 
-use nalgebra::DMatrix;
 use optctl_ctrl::{Controller, Monitor, MonitorValues, RefSample, Reference};
 use optctl_dyn::Dynamics;
+use optctl_dyn::algorithms::AllTerms;
 
 use crate::error::SimError;
 use crate::ode::OdeSystem;
@@ -31,12 +31,12 @@ pub struct ClosedLoop {
     dth: Vec<f64>,
     held_tau: Vec<f64>,
     held_dth: Vec<f64>,
-    qdd: Vec<f64>,
-    m: DMatrix<f64>,
-    mdot: DMatrix<f64>,
-    g: Vec<f64>,
+    /// The plant's qdd, M, G and Mdot z1 at the last evaluation.
+    terms: AllTerms,
     theta_err: Vec<f64>,
     last: MonitorValues,
+    /// A torque was clipped since the last accepted step (or control sample).
+    clipped: bool,
     limit_hits: usize,
     max_limit_excess: f64,
 }
@@ -104,12 +104,10 @@ impl ClosedLoop {
             dth: vec![0.0; p],
             held_tau: vec![0.0; n],
             held_dth: vec![0.0; p],
-            qdd: vec![0.0; n],
-            m: DMatrix::zeros(n, n),
-            mdot: DMatrix::zeros(n, n),
-            g: vec![0.0; n],
+            terms: AllTerms::new(n),
             theta_err: vec![0.0; p],
             last: MonitorValues::default(),
+            clipped: false,
             limit_hits: 0,
             max_limit_excess: 0.0,
         })
@@ -160,10 +158,15 @@ impl ClosedLoop {
     }
 
     /// Zero-order hold: evaluates the controller at (t, x) and holds tau and thetahat'
-    /// until the next call; `deriv` then uses the held values.
+    /// until the next call; `deriv` then uses the held values. A sample whose torque is
+    /// clipped counts once in [`ClosedLoop::torque_limit_report`].
     pub fn sample_controller(&mut self, t: f64, x: &[f64]) -> Result<(), SimError> {
         self.held = false;
+        self.clipped = false;
         self.control(t, x)?;
+        if std::mem::take(&mut self.clipped) {
+            self.limit_hits += 1;
+        }
         self.held_tau.copy_from_slice(&self.tau);
         self.held_dth.copy_from_slice(&self.dth);
         self.held = true;
@@ -173,6 +176,17 @@ impl ClosedLoop {
     /// Back to continuous-time control.
     pub fn release_hold(&mut self) {
         self.held = false;
+    }
+
+    /// Marks the end of an accepted integrator step (continuous-time control): the step
+    /// counts once in [`ClosedLoop::torque_limit_report`] when a torque was clipped at any
+    /// right-hand-side evaluation since the previous accepted step (its stages, those of
+    /// rejected attempts from the same start, and log samples inside it). With a held
+    /// controller the samples count instead (see [`ClosedLoop::sample_controller`]).
+    pub fn step_accepted(&mut self) {
+        if std::mem::take(&mut self.clipped) && !self.held {
+            self.limit_hits += 1;
+        }
     }
 
     fn control(&mut self, t: f64, x: &[f64]) -> Result<(), SimError> {
@@ -198,7 +212,7 @@ impl ClosedLoop {
             for i in 0..n {
                 let excess = self.tau[i].abs() - lim[i];
                 if excess > 0.0 {
-                    self.limit_hits += 1;
+                    self.clipped = true;
                     self.max_limit_excess = self.max_limit_excess.max(excess);
                     self.tau[i] = self.tau[i].clamp(-lim[i], lim[i]);
                 }
@@ -217,7 +231,11 @@ impl ClosedLoop {
         }
     }
 
-    /// How often a torque was clipped to its limit, and the largest excess [N m].
+    /// How often a torque was clipped to its limit, and the largest excess [N m]. The count
+    /// is of accepted integrator steps (continuous-time control, see
+    /// [`ClosedLoop::step_accepted`]) or of control samples (sampled-data mode) in which at
+    /// least one joint was clipped, not of right-hand-side evaluations or joints; the
+    /// excess is the largest over all evaluations.
     pub fn torque_limit_report(&self) -> (usize, f64) {
         (self.limit_hits, self.max_limit_excess)
     }
@@ -276,30 +294,21 @@ impl OdeSystem for ClosedLoop {
         self.control(t, x)?;
         let (q, rest) = x.split_at(n);
         let qd = &rest[..n];
-        if !self.plant.forward_dynamics(q, qd, &self.tau, &mut self.qdd) {
+        let o = self.theta_offset();
+        // One plant pass for the dynamics and the monitors: qdd, M, G and Mdot z1.
+        let pass = self.monitor.errors(q, qd, &self.r);
+        if !self
+            .plant
+            .all_terms(q, qd, &self.tau, pass.z1(), &mut self.terms)
+        {
             return Err(SimError::SingularInertia { t });
         }
-        self.plant.mass_matrix(q, &mut self.m);
-        self.plant.mass_matrix_derivative(q, qd, &mut self.mdot);
-        self.plant.gravity(q, &mut self.g);
-        let o = self.theta_offset();
         for k in 0..self.p {
             self.theta_err[k] = x[o + k] - self.theta_true[k];
         }
-        self.last = self.monitor.evaluate(
-            q,
-            qd,
-            &self.qdd,
-            &self.r,
-            &self.m,
-            &self.mdot,
-            &self.g,
-            &self.tau,
-            &self.theta_err,
-            &self.dth,
-        );
+        self.last = pass.evaluate(&self.terms, &self.tau, &self.theta_err, &self.dth);
         dx[..n].copy_from_slice(qd);
-        dx[n..2 * n].copy_from_slice(&self.qdd);
+        dx[n..2 * n].copy_from_slice(&self.terms.qdd);
         let rs = &x[2 * n..o];
         self.reference.state_derivative(t, rs, &mut dx[2 * n..o]);
         dx[o..o + self.p].copy_from_slice(&self.dth);

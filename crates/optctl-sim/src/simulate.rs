@@ -106,6 +106,7 @@ pub struct Summary {
     pub steps_accepted: usize,
     pub steps_rejected: usize,
     pub rhs_evaluations: usize,
+    /// Accepted steps (control samples in sampled-data mode) with a clipped torque.
     pub torque_limit_hits: usize,
 }
 
@@ -309,6 +310,7 @@ pub fn simulate(
                         logger.record(cl, tl)?;
                         logger.next += 1;
                     }
+                    cl.step_accepted();
                     if d.stats.accepted + d.stats.rejected > tol.max_steps {
                         return Err(SimError::TooManySteps {
                             t,
@@ -338,6 +340,7 @@ pub fn simulate(
                         logger.record(cl, t)?;
                         logger.next += 1;
                     }
+                    cl.step_accepted();
                     if let Some(p) = progress.as_mut() {
                         p(t);
                     }
