@@ -96,6 +96,57 @@ fn text_table_and_scenario() {
     assert!((ratio - 1.0).abs() < 1e-3, "J/V0 = {ratio}");
 }
 
+/// `"scenario": {simulate_ms, rhs_evaluations, ns_per_rhs}` with ns_per_rhs the simulate
+/// time per right-hand-side evaluation.
+fn check_rhs_keys(s: &serde_json::Value) {
+    let ms = s["simulate_ms"].as_f64().expect("simulate_ms");
+    let evals = s["rhs_evaluations"].as_u64().expect("rhs_evaluations");
+    let ns = s["ns_per_rhs"].as_f64().expect("ns_per_rhs");
+    assert!(ms > 0.0 && evals > 100 && ns > 0.0, "{s}");
+    let back = ns * evals as f64 * 1e-6;
+    assert!(
+        (back - ms).abs() <= 1e-9 * ms,
+        "{ns} ns x {evals} = {back} ms vs {ms} ms"
+    );
+}
+
+#[test]
+fn scenario_file_is_timed_with_its_own_settings() {
+    let path = repo("fixtures/paper-fig4.toml");
+    let path = path.to_str().unwrap();
+    let o = optctl(&["bench", "--scenario-file", path, "--runs", "2", "--json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("JSON");
+    let s = &v["scenario"];
+    assert!(
+        s["name"]
+            .as_str()
+            .is_some_and(|n| n.ends_with("paper-fig4.toml")),
+        "{s}"
+    );
+    assert_eq!(s["runs"], 2);
+    assert!(s["t_end"].as_f64().is_some_and(|t| t > 0.0), "{s}");
+    assert!(s["wall_ms"].as_f64() >= s["simulate_ms"].as_f64(), "{s}");
+    check_rhs_keys(s);
+
+    let o = optctl(&["bench", "--scenario", "--runs", "1", "--json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("JSON");
+    check_rhs_keys(&v["scenario"]);
+
+    let o = optctl(&["bench", "--scenario-file", path, "--runs", "1"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(text.contains("ns per rhs evaluation"), "{text}");
+
+    // The two closed-loop flags exclude each other; a missing file is bad input.
+    let o = optctl(&["bench", "--scenario", "--scenario-file", path]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    let o = optctl(&["bench", "--scenario-file", "no/such/scenario.toml"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("scenario.toml"), "{}", stderr(&o));
+}
+
 #[test]
 fn bad_input_exits_with_2() {
     let o = optctl(&["bench", "no/such/robot.urdf", "--samples", "10"]);

@@ -1,6 +1,8 @@
-//! `optctl bench [URDF] [--json] [--samples N] [--scenario] [--runs N]`: timings of the
-//! rigid-body algorithms, the regressors and the control laws on a URDF robot (median ns
-//! per call over batches), and the wall time of the paper's Fig. 3 closed loop.
+//! `optctl bench [URDF] [--json] [--samples N] [--scenario | --scenario-file FILE]
+//! [--runs N]`: timings of the rigid-body algorithms, the regressors and the control laws
+//! on a URDF robot (median ns per call over batches), and the wall time of a closed loop:
+//! the paper's Fig. 3 (`--scenario`) or a scenario file as written (`--scenario-file`),
+//! with the simulate time per right-hand-side evaluation.
 //!
 //! Method (the same as the Pinocchio harness in `docs/performance.md`): 1000 seeded random
 //! states (q uniform within the joint limits, or [-pi, pi] without finite limits; qd, qdd
@@ -32,8 +34,9 @@ use crate::error::CliError;
 /// Arguments of `optctl bench`.
 #[derive(Args, Debug)]
 pub struct BenchArgs {
-    /// URDF file of the robot to time (fixed base). Optional with --scenario.
-    #[arg(required_unless_present = "scenario")]
+    /// URDF file of the robot to time (fixed base). Optional with --scenario or
+    /// --scenario-file.
+    #[arg(required_unless_present_any = ["scenario", "scenario_file"])]
     pub urdf: Option<PathBuf>,
     /// Print `{"robot", "dof", "samples", "ns_per_call": {name: ns}}` (and, with
     /// --scenario, `"scenario": {...}`) as JSON.
@@ -46,6 +49,10 @@ pub struct BenchArgs {
     /// parse, prepare and simulate, wall time.
     #[arg(long)]
     pub scenario: bool,
+    /// Time this scenario file's closed loop with its own settings (duration, integrator,
+    /// log rate): parse, prepare and simulate, wall time, as `"scenario": {...}`.
+    #[arg(long, value_name = "FILE", conflicts_with = "scenario")]
+    pub scenario_file: Option<PathBuf>,
     /// Runs of the closed loop (the median is reported).
     #[arg(long, default_value_t = 7)]
     pub runs: usize,
@@ -373,21 +380,42 @@ fn bench_robot(urdf: &Path, samples: usize) -> Result<(UrdfDynamics, Vec<Stat>),
     Ok((dynamics, stats))
 }
 
-/// One run of the Fig. 3 closed loop: (total, simulate only) wall time [s] and the summary.
-fn scenario_once() -> Result<(f64, f64, optctl_sim::Summary), CliError> {
+/// The closed loop to time: the embedded Fig. 3 (10 s, rtol 1e-9) or a scenario file.
+enum Timed<'a> {
+    Fig3,
+    File(&'a Path),
+}
+
+/// One run of the closed loop: (total, simulate only) wall time [s], the summary and the
+/// run settings.
+fn scenario_once(
+    which: &Timed<'_>,
+) -> Result<(f64, f64, optctl_sim::Summary, optctl_sim::SimOptions), CliError> {
     const FILE: &str = "<embedded paper-fig3.toml>";
     let t0 = Instant::now();
-    let scenario = Scenario::parse(PAPER_FIG3, FILE).map_err(classify)?;
-    let mut prep = scenario.prepare(Path::new("."), FILE).map_err(classify)?;
-    prep.options.t_end = 10.0;
-    match &mut prep.options.integrator {
-        Integrator::Dopri5(tol) => tol.rtol = 1e-9,
-        Integrator::Rk4 { .. } => {
-            return Err(CliError::run(
-                "the embedded Fig. 3 scenario no longer uses Dormand-Prince",
-            ));
+    let mut prep = match which {
+        Timed::Fig3 => {
+            let scenario = Scenario::parse(PAPER_FIG3, FILE).map_err(classify)?;
+            let mut prep = scenario.prepare(Path::new("."), FILE).map_err(classify)?;
+            prep.options.t_end = 10.0;
+            match &mut prep.options.integrator {
+                Integrator::Dopri5(tol) => tol.rtol = 1e-9,
+                Integrator::Rk4 { .. } => {
+                    return Err(CliError::run(
+                        "the embedded Fig. 3 scenario no longer uses Dormand-Prince",
+                    ));
+                }
+            }
+            prep
         }
-    }
+        Timed::File(path) => {
+            let scenario = Scenario::from_file(path).map_err(classify)?;
+            let base = path.parent().map(Path::to_path_buf).unwrap_or_default();
+            scenario
+                .prepare(&base, &path.display().to_string())
+                .map_err(classify)?
+        }
+    };
     let t1 = Instant::now();
     let result =
         simulate(&mut prep.closed_loop, &prep.x0, &prep.options, None).map_err(classify)?;
@@ -397,39 +425,52 @@ fn scenario_once() -> Result<(f64, f64, optctl_sim::Summary), CliError> {
         (t2 - t0).as_secs_f64(),
         (t2 - t1).as_secs_f64(),
         result.summary,
+        prep.options,
     ))
 }
 
-/// The closed-loop timing as JSON (times in ms).
-fn bench_scenario(runs: usize) -> Result<Value, CliError> {
+/// The closed-loop timing as JSON (times in ms). `ns_per_rhs` is the median simulate time
+/// over the integrator's right-hand-side evaluations (the log samples' evaluations, the
+/// dense output and the log rows included in the time, not in the count).
+fn bench_scenario(which: &Timed<'_>, runs: usize) -> Result<Value, CliError> {
     if runs == 0 {
         return Err(CliError::input("--runs must be at least 1"));
     }
-    scenario_once()?; // warm-up
+    scenario_once(which)?; // warm-up
     let mut total = Vec::with_capacity(runs);
     let mut sim = Vec::with_capacity(runs);
-    let mut summary = None;
+    let mut last = None;
     for _ in 0..runs {
-        let (a, b, s) = scenario_once()?;
+        let (a, b, s, o) = scenario_once(which)?;
         total.push(a * 1e3);
         sim.push(b * 1e3);
-        summary = Some(s);
+        last = Some((s, o));
     }
-    let s = summary.expect("at least one run");
+    let (s, opts) = last.expect("at least one run");
     let min = |v: &[f64]| v.iter().copied().fold(f64::INFINITY, f64::min);
     let (tmin, smin) = (min(&total), min(&sim));
+    let simulate_ms = median(&mut sim);
+    let name = match which {
+        Timed::Fig3 => "paper-fig3".to_string(),
+        Timed::File(path) => path.display().to_string(),
+    };
+    let rtol = match opts.integrator {
+        Integrator::Dopri5(tol) => json!(tol.rtol),
+        Integrator::Rk4 { .. } => Value::Null,
+    };
     Ok(json!({
-        "name": "paper-fig3",
-        "t_end": 10.0,
-        "rtol": 1e-9,
+        "name": name,
+        "t_end": opts.t_end,
+        "rtol": rtol,
         "runs": runs,
         "wall_ms": median(&mut total),
         "wall_ms_min": tmin,
-        "simulate_ms": median(&mut sim),
+        "simulate_ms": simulate_ms,
         "simulate_ms_min": smin,
         "steps_accepted": s.steps_accepted,
         "steps_rejected": s.steps_rejected,
         "rhs_evaluations": s.rhs_evaluations,
+        "ns_per_rhs": simulate_ms * 1e6 / s.rhs_evaluations.max(1) as f64,
         "J_over_V0": s.j_final / s.v0,
     }))
 }
@@ -480,20 +521,34 @@ pub fn run(args: &BenchArgs) -> Result<(), CliError> {
         out.insert("batch".into(), json!(batch));
         out.insert("states".into(), json!(NSTATES));
     }
-    if args.scenario {
-        let s = bench_scenario(args.runs)?;
+    let timed = match (&args.scenario_file, args.scenario) {
+        (Some(path), _) => Some(Timed::File(path)),
+        (None, true) => Some(Timed::Fig3),
+        (None, false) => None,
+    };
+    if let Some(which) = timed {
+        let s = bench_scenario(&which, args.runs)?;
         if !text.is_empty() {
             text.push('\n');
         }
+        let setting = match which {
+            Timed::Fig3 => "paper-fig3 closed loop, 10 s, rtol 1e-9".to_string(),
+            Timed::File(_) => format!(
+                "{} closed loop, {} s",
+                s["name"].as_str().unwrap_or("scenario"),
+                s["t_end"]
+            ),
+        };
         text.push_str(&format!(
-            "paper-fig3 closed loop, 10 s, rtol 1e-9, {} runs: wall {:.3} ms median \
-             ({:.3} min; simulate {:.3} ms), {} steps, {} rhs evaluations\n",
+            "{setting}, {} runs: wall {:.3} ms median ({:.3} min; simulate {:.3} ms), \
+             {} steps, {} rhs evaluations, {:.1} ns per rhs evaluation\n",
             args.runs,
             s["wall_ms"].as_f64().unwrap_or(f64::NAN),
             s["wall_ms_min"].as_f64().unwrap_or(f64::NAN),
             s["simulate_ms"].as_f64().unwrap_or(f64::NAN),
             s["steps_accepted"],
             s["rhs_evaluations"],
+            s["ns_per_rhs"].as_f64().unwrap_or(f64::NAN),
         ));
         out.insert("scenario".into(), s);
     }
