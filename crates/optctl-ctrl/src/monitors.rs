@@ -91,7 +91,7 @@ pub struct Monitor {
     q: Sparse,
     r: Sparse,
     s: Option<Sparse>,
-    ktheta: Option<DMatrix<f64>>,
+    ktheta: Option<Sparse>,
     /// x~ = (qd~, q~).
     pub x_tilde: DVector<f64>,
     /// z1 = T1 x~.
@@ -154,7 +154,7 @@ impl Monitor {
             q: Sparse::new(&design.q),
             r: Sparse::new(&design.r),
             s: design.s.as_ref().map(Sparse::new),
-            ktheta,
+            ktheta: ktheta.as_ref().map(Sparse::new),
             x_tilde: DVector::zeros(2 * n),
             z1: DVector::zeros(n),
             z1_dot: DVector::zeros(n),
@@ -278,11 +278,7 @@ impl Monitor {
 
         let (mut v_x, mut dvx_dt) = (v, dv_dt);
         if let Some(kt) = &self.ktheta {
-            for (k, kv) in self.kth.iter_mut().enumerate() {
-                *kv = (0..theta_err.len())
-                    .map(|l| kt[(k, l)] * theta_err[l])
-                    .sum();
-            }
+            kt.mul(1.0, theta_err, self.kth.as_mut_slice());
             for k in 0..theta_err.len() {
                 v_x += 0.5 * theta_err[k] * self.kth[k];
                 dvx_dt += self.kth[k] * dthetahat[k];

@@ -113,13 +113,12 @@ pub trait Dynamics {
         let (mdot, mdot_z) = out.scratch_and_mdot_z();
         self.mass_matrix_derivative(q, qd, mdot);
         let n = z.len();
-        for i in 0..n {
-            let mut acc = 0.0;
-            for j in 0..n {
-                acc += mdot[(i, j)] * z[j];
-            }
-            mdot_z[i] = acc;
-        }
+        nalgebra::DVectorViewMut::from_slice(mdot_z, n).gemv(
+            1.0,
+            mdot,
+            &nalgebra::DVectorView::from_slice(z, n),
+            0.0,
+        );
         true
     }
 }
