@@ -9,7 +9,7 @@
 //! across laws. The integral of tau'tau is integrated by the ODE solver itself: each
 //! controller is wrapped so that it reports tau'tau as the rate of one extra state.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use nalgebra::DMatrix;
 use optctl_core::Design;
@@ -18,11 +18,11 @@ use optctl_ctrl::{
     AdaptiveLaw, ComputedTorqueLqr, Controller, Monitor, OptimalLaw, PdGravity, RefSample,
     Reference, SlotineLi, Trajectory,
 };
-use optctl_dyn::{
-    CoriolisVariant, Dynamics, LinearInParameters, Model, TwoLinkArm, TwoLinkParams, UrdfDynamics,
+use optctl_dyn::Dynamics;
+use optctl_sim::scenario::{AdaptiveSetup, BoxModel, Coriolis, ModelSpec};
+use optctl_sim::{
+    ClosedLoop, ControllerSpec, Models, PAPER_FIG3, PAPER_FIG4, Scenario, SimOptions, simulate,
 };
-use optctl_sim::scenario::{ModelSpec, ReferenceSpec};
-use optctl_sim::{ClosedLoop, PAPER_FIG3, PAPER_FIG4, Scenario, SimOptions, simulate};
 use serde_json::{Value, json};
 
 /// The Panda scenario, relative to the workspace root.
@@ -114,116 +114,6 @@ pub struct Baselines {
     pub tuning: Vec<String>,
 }
 
-type BoxModel = Box<dyn LinearInParameters + Send>;
-
-/// Builds a model from a scenario's model section (the construction of `Scenario::prepare`:
-/// the paper's arm with changed constants, or a URDF with scaled parameters and point-mass
-/// payloads).
-fn build_model(spec: &ModelSpec, base: &Path) -> Result<BoxModel, String> {
-    match spec.model.as_str() {
-        "paper-two-link" => {
-            let variant = match spec.coriolis.as_deref().unwrap_or("paper") {
-                "paper" => CoriolisVariant::PaperHalfMdot,
-                _ => CoriolisVariant::Exact,
-            };
-            let d = TwoLinkParams::paper();
-            let mut p = TwoLinkParams {
-                m1: spec.m1.unwrap_or(d.m1),
-                m2: spec.m2.unwrap_or(d.m2),
-                l1: spec.l1.unwrap_or(d.l1),
-                l2: spec.l2.unwrap_or(d.l2),
-                g: d.g,
-            };
-            for (k, f) in &spec.scale {
-                match k.as_str() {
-                    "link1.m" | "link1" => p.m1 *= f,
-                    "link2.m" | "link2" => p.m2 *= f,
-                    other => return Err(format!("scale: unknown parameter '{other}'")),
-                }
-            }
-            for pl in &spec.payload {
-                match pl.body.as_str() {
-                    "link1" => p.m1 += pl.mass,
-                    "link2" => p.m2 += pl.mass,
-                    other => return Err(format!("payload: unknown body '{other}'")),
-                }
-            }
-            Ok(Box::new(TwoLinkArm::new(p, variant)))
-        }
-        "urdf" => {
-            let rel = spec.urdf.as_ref().ok_or("model = \"urdf\" needs `urdf`")?;
-            let mut model = Model::from_urdf_file(base.join(rel)).map_err(|e| e.to_string())?;
-            if let Some(g) = spec.gravity {
-                model = model.with_gravity(g);
-            }
-            let mut theta = model.params();
-            let names = model.param_names().to_vec();
-            let bodies = model.body_names().to_vec();
-            for (k, f) in &spec.scale {
-                let idx = optctl_ctrl::select_parameters(std::slice::from_ref(k), &names, &bodies)
-                    .map_err(|e| format!("scale: {e}"))?;
-                for i in idx {
-                    theta[i] *= f;
-                }
-            }
-            for pl in &spec.payload {
-                let b = bodies
-                    .iter()
-                    .position(|b| b == &pl.body)
-                    .ok_or_else(|| format!("payload: unknown body '{}'", pl.body))?;
-                let (m, c) = (pl.mass, pl.com);
-                let t = &mut theta[10 * b..10 * b + 10];
-                // Point mass m at c: [m, m c, m (|c|^2 I - c c')] about the joint origin.
-                t[0] += m;
-                t[1] += m * c[0];
-                t[2] += m * c[1];
-                t[3] += m * c[2];
-                t[4] += m * (c[1] * c[1] + c[2] * c[2]);
-                t[5] -= m * c[0] * c[1];
-                t[6] += m * (c[0] * c[0] + c[2] * c[2]);
-                t[7] -= m * c[0] * c[2];
-                t[8] -= m * c[1] * c[2];
-                t[9] += m * (c[0] * c[0] + c[1] * c[1]);
-            }
-            if !spec.scale.is_empty() || !spec.payload.is_empty() {
-                model = model.with_params(&theta).map_err(|e| e.to_string())?;
-            }
-            Ok(Box::new(UrdfDynamics::new(model)))
-        }
-        other => Err(format!("model = \"{other}\" is not supported here")),
-    }
-}
-
-/// The explicit trajectory of a scenario's reference section.
-fn build_reference(spec: &ReferenceSpec, n: usize) -> Result<Trajectory, String> {
-    let get = |v: &Option<Vec<f64>>, key: &str| v.clone().ok_or(format!("reference needs `{key}`"));
-    let t = match spec.kind.as_deref().unwrap_or("hold") {
-        "hold" => Trajectory::Hold {
-            q: spec.q.clone().unwrap_or(vec![0.0; n]),
-        },
-        "step" => Trajectory::Step {
-            t_step: spec.t_step.unwrap_or(0.0),
-            before: spec.before.clone().unwrap_or(vec![0.0; n]),
-            after: get(&spec.after, "after")?,
-        },
-        "sine" => Trajectory::Sine {
-            offset: spec.offset.clone().unwrap_or(vec![0.0; n]),
-            amplitude: get(&spec.amplitude, "amplitude")?,
-            freq_hz: get(&spec.freq_hz, "freq_hz")?,
-            phase: spec.phase.clone().unwrap_or(vec![0.0; n]),
-        },
-        "quintic" => Trajectory::Quintic {
-            q0: get(&spec.q0, "q0")?,
-            q1: get(&spec.q1, "q1")?,
-            t0: spec.t0.unwrap_or(0.0),
-            t1: spec.t1.ok_or("reference needs `t1`")?,
-        },
-        other => return Err(format!("reference type \"{other}\" is not supported here")),
-    };
-    t.validate().map_err(|e| e.to_string())?;
-    Ok(t)
-}
-
 /// A controller that also reports tau'tau as the rate of one extra adapted state, so that
 /// the integral of tau'tau is integrated (with error control) along with the loop.
 struct Metered {
@@ -259,7 +149,8 @@ impl Controller for Metered {
 struct Setup {
     label: String,
     scenario: Scenario,
-    base: PathBuf,
+    /// Plant and controller model, built once (the URDF is read once per scenario).
+    models: Models,
     design: Design,
     options: SimOptions,
     reference: Trajectory,
@@ -268,10 +159,8 @@ struct Setup {
     /// Settling band per joint [rad].
     band: Vec<f64>,
     band_text: String,
-    unknown: Vec<String>,
-    ktheta: Option<DMatrix<f64>>,
-    thetahat0: Vec<f64>,
-    theta_true: Vec<f64>,
+    /// The adapted parameters (adaptive scenarios).
+    adaptive: Option<AdaptiveSetup>,
     /// J and q of the scenario's own law at CROSS_CHECK_T, through `Scenario::prepare`.
     check: (f64, Vec<f64>),
 }
@@ -284,9 +173,12 @@ impl Setup {
         duration: f64,
     ) -> Result<Self, String> {
         let err = |e: String| format!("{label}: {e}");
+        let models = scenario
+            .build_models(base)
+            .map_err(|e| err(e.to_string()))?;
         scenario.duration = CROSS_CHECK_T;
         let mut prep = scenario
-            .prepare(base, label)
+            .prepare_with(&models, base, label)
             .map_err(|e| err(e.to_string()))?;
         let short = simulate(&mut prep.closed_loop, &prep.x0, &prep.options, None)
             .map_err(|e| err(e.to_string()))?;
@@ -296,7 +188,11 @@ impl Setup {
         let mut options = prep.options;
         options.t_end = duration;
         let n = prep.design.n;
-        let reference = build_reference(&scenario.reference, n).map_err(err)?;
+        let reference = scenario
+            .reference
+            .trajectory(n)
+            .map_err(|e| err(e.to_string()))?
+            .ok_or_else(|| err("the reference is not an explicit trajectory".into()))?;
         let mut r0 = RefSample::zeros(n);
         reference.sample(0.0, &[], &mut r0);
         let (band, band_text) = match &reference {
@@ -320,71 +216,40 @@ impl Setup {
                 )
             }
         };
-        let cspec = scenario
-            .controller
-            .model
-            .as_ref()
-            .unwrap_or(&scenario.plant);
-        let cmodel = build_model(cspec, base).map_err(err)?;
-        let plant = build_model(&scenario.plant, base).map_err(err)?;
-        let unknown = scenario.controller.unknown.clone();
-        let (ktheta, thetahat0, theta_true) = if unknown.is_empty() {
-            (None, vec![], vec![])
-        } else {
-            let idx =
-                optctl_ctrl::select_parameters(&unknown, cmodel.param_names(), cmodel.body_names())
-                    .map_err(|e| err(e.to_string()))?;
-            let kt = scenario
-                .controller
-                .k_theta
-                .as_ref()
-                .ok_or_else(|| err("adaptive scenario without k_theta".into()))?
-                .to_matrix(idx.len(), "k_theta")
-                .map_err(err)?;
-            let th0 = match &scenario.controller.thetahat0 {
-                Some(v) => v.clone(),
-                None => idx.iter().map(|&i| cmodel.params()[i]).collect(),
-            };
-            let truth = idx
-                .iter()
-                .map(|&i| {
-                    let name = &cmodel.param_names()[i];
-                    plant
-                        .param_names()
-                        .iter()
-                        .position(|p| p == name)
-                        .map(|j| plant.params()[j])
-                        .ok_or_else(|| err(format!("'{name}' is not a plant parameter")))
-                })
-                .collect::<Result<Vec<f64>, _>>()?;
-            (Some(kt), th0, truth)
+        let adaptive = match &scenario.controller {
+            ControllerSpec::Adaptive(a) => Some(
+                a.setup(
+                    models.controller.dynamics().as_ref(),
+                    models.plant.dynamics().as_ref(),
+                )
+                .map_err(|e| err(e.to_string()))?,
+            ),
+            ControllerSpec::Optimal { .. } => None,
         };
         Ok(Self {
             label: label.into(),
             scenario,
-            base: base.into(),
+            models,
             design: prep.design,
             options,
             reference,
             q_lin: r0.q,
             band,
             band_text,
-            unknown,
-            ktheta,
-            thetahat0,
-            theta_true,
+            adaptive,
             check,
         })
     }
 
     fn controller_model(&self) -> Result<BoxModel, String> {
-        let spec = self
-            .scenario
-            .controller
-            .model
+        Ok(self.models.controller.dynamics())
+    }
+
+    /// The adapted parameters, or an error naming the law that needs them.
+    fn adapted(&self, law: Law) -> Result<&AdaptiveSetup, String> {
+        self.adaptive
             .as_ref()
-            .unwrap_or(&self.scenario.plant);
-        build_model(spec, &self.base)
+            .ok_or_else(|| format!("{}: {} needs unknown parameters", self.label, law.label()))
     }
 
     /// M0 = M(q_lin) of the controller model.
@@ -400,14 +265,12 @@ impl Setup {
         let model = self.controller_model()?;
         let d = &self.design;
         let e = |e: optctl_ctrl::CtrlError| format!("{}: {}: {e}", self.label, law.label());
-        let kt = || {
-            self.ktheta
-                .clone()
-                .ok_or_else(|| format!("{}: {} needs unknown parameters", self.label, law.label()))
-        };
         Ok(match law {
             Law::Optimal => Box::new(OptimalLaw::new(d, model).map_err(e)?),
-            Law::Adaptive => Box::new(AdaptiveLaw::new(d, model, &self.unknown, kt()?).map_err(e)?),
+            Law::Adaptive => {
+                let a = self.adapted(law)?;
+                Box::new(AdaptiveLaw::new(d, model, &a.unknown, a.k_theta.clone()).map_err(e)?)
+            }
             Law::PdPlus => Box::new(PdGravity::matched(d, model, &self.q_lin).map_err(e)?),
             Law::CtLqr => Box::new(ComputedTorqueLqr::from_design(d, model).map_err(e)?),
             Law::CtLqrTorqueWeight => {
@@ -417,10 +280,9 @@ impl Setup {
                 Box::new(ComputedTorqueLqr::new(model, &d.q, &rv, sv.as_ref()).map_err(e)?)
             }
             Law::SlotineLi => {
-                let gamma = gamma_matching(d, &kt()?).map_err(e)?;
-                Box::new(
-                    SlotineLi::matched(d, model, &self.q_lin, &self.unknown, gamma).map_err(e)?,
-                )
+                let a = self.adapted(law)?;
+                let gamma = gamma_matching(d, &a.k_theta).map_err(e)?;
+                Box::new(SlotineLi::matched(d, model, &self.q_lin, &a.unknown, gamma).map_err(e)?)
             }
         })
     }
@@ -432,34 +294,26 @@ impl Setup {
     /// The row and the run's log.
     fn run_with_log(&self, law: Law) -> Result<(Row, Vec<optctl_sim::LogRow>), String> {
         let err = |e: String| format!("{}: {}: {e}", self.label, law.label());
-        let p = if law.adaptive() {
-            self.theta_true.len()
-        } else {
-            0
-        };
-        let inner = self.controller(law)?;
-        let ctrl = Box::new(Metered { inner, p });
-        let ktheta = if law.adaptive() {
-            let kt = self
-                .ktheta
-                .as_ref()
-                .ok_or_else(|| err("no K_theta".into()))?;
-            // The metering state carries no weight in V_X.
-            let mut k = DMatrix::zeros(p + 1, p + 1);
-            k.view_mut((0, 0), (p, p)).copy_from(kt);
-            Some(k)
+        let adapted = if law.adaptive() {
+            Some(self.adapted(law)?)
         } else {
             None
         };
-        let (mut theta_true, mut th0) = if law.adaptive() {
-            (self.theta_true.clone(), self.thetahat0.clone())
-        } else {
-            (vec![], vec![])
-        };
+        let p = adapted.map_or(0, |a| a.theta_true.len());
+        let inner = self.controller(law)?;
+        let ctrl = Box::new(Metered { inner, p });
+        let ktheta = adapted.map(|a| {
+            // The metering state carries no weight in V_X.
+            let mut k = DMatrix::zeros(p + 1, p + 1);
+            k.view_mut((0, 0), (p, p)).copy_from(&a.k_theta);
+            k
+        });
+        let (mut theta_true, mut th0) = adapted.map_or((vec![], vec![]), |a| {
+            (a.theta_true.clone(), a.thetahat0.clone())
+        });
         theta_true.push(0.0);
         th0.push(0.0);
-        let plant: optctl_sim::Plant =
-            build_model(&self.scenario.plant, &self.base).map_err(err)?;
+        let plant: optctl_sim::Plant = self.models.plant.dynamics();
         let monitor = Monitor::new(&self.design, ktheta);
         let mut cl = ClosedLoop::new(
             plant,
@@ -486,16 +340,18 @@ impl Setup {
             .as_ref()
             .ok_or_else(|| err("no final state".into()))?;
         let (settling_time, final_error_in_bands) = settling(&res.log, &self.band);
+        let truth = adapted.map_or(&[][..], |a| &a.theta_true);
         let dist = |v: &[f64]| -> f64 {
             v.iter()
-                .zip(&self.theta_true)
+                .zip(truth)
                 .map(|(a, b)| (a - b) * (a - b))
                 .sum::<f64>()
                 .sqrt()
         };
         let is_own_law = matches!(
-            (law, self.scenario.controller.law.as_deref()),
-            (Law::Optimal, None | Some("optimal")) | (Law::Adaptive, Some("adaptive"))
+            (law, &self.scenario.controller),
+            (Law::Optimal, ControllerSpec::Optimal { .. })
+                | (Law::Adaptive, ControllerSpec::Adaptive(_))
         );
         if is_own_law {
             self.cross_check(&res.log)?;
@@ -509,7 +365,7 @@ impl Setup {
             settling_time,
             final_error_in_bands,
             param_error: law.adaptive().then(|| dist(&th[..p])),
-            param_error0: law.adaptive().then(|| dist(&self.thetahat0)),
+            param_error0: adapted.map(|a| dist(&a.thetahat0)),
             t_end: self.options.t_end,
         };
         Ok((row, res.log))
@@ -572,13 +428,13 @@ impl Setup {
             fmt_mat(sl.lambda()),
             fmt_mat(sl.kd()),
         );
-        if let Some(kt) = &self.ktheta {
-            let gamma = gamma_matching(d, kt).map_err(|e| e.to_string())?;
+        if let Some(a) = &self.adaptive {
+            let gamma = gamma_matching(d, &a.k_theta).map_err(|e| e.to_string())?;
             s.push_str(&format!(
                 ", Gamma = K_theta / t11^2 = {} (K_theta = {}); unknown: {}",
                 fmt_mat(&gamma),
-                fmt_mat(kt),
-                self.unknown.join(", ")
+                fmt_mat(&a.k_theta),
+                a.unknown.join(", ")
             ));
         }
         s.push_str(&format!("; settling band: {}.", self.band_text));
@@ -659,8 +515,8 @@ fn fmt_mat(m: &DMatrix<f64>) -> String {
 
 fn two_link(text: &str, key: &str, exact: bool) -> Result<Scenario, String> {
     let mut s = Scenario::parse(text, key).map_err(|e| e.to_string())?;
-    if exact {
-        s.plant.coriolis = Some("exact".into());
+    if exact && let ModelSpec::PaperTwoLink(p) = &mut s.plant {
+        p.coriolis = Coriolis::Exact;
     }
     Ok(s)
 }

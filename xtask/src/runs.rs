@@ -3,6 +3,7 @@
 //! matrix. They are simulated to 20 s so that J(20) stands for J(inf) (V(20) < 1e-15 V0).
 
 use optctl_core::Design;
+use optctl_sim::scenario::{Coriolis, ModelSpec};
 use optctl_sim::{PAPER_FIG3, PAPER_FIG4, Scenario, SimError, SimResult, simulate};
 
 /// Simulated duration [s]; figures and samples use the first 10 s.
@@ -31,7 +32,9 @@ pub fn scenario(key: &str) -> Result<Scenario, SimError> {
     let mut s = Scenario::parse(text, key)?;
     s.duration = DURATION;
     if exact {
-        s.plant.coriolis = Some("exact".into());
+        if let ModelSpec::PaperTwoLink(p) = &mut s.plant {
+            p.coriolis = Coriolis::Exact;
+        }
         s.name = format!("{}-exact", s.name);
     }
     Ok(s)

@@ -56,3 +56,50 @@ pub enum SimError {
     #[error(transparent)]
     Synth(#[from] optctl_core::SynthError),
 }
+
+/// A scenario section that cannot be built: the key (`plant.payload`, `weights.Q`, ...)
+/// and the reason. [`SpecError::in_file`] adds the file name.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[error("{}", key_reason(.key, .reason))]
+pub struct SpecError {
+    /// Dotted key of the offending entry.
+    pub key: String,
+    /// What is wrong with it.
+    pub reason: String,
+}
+
+fn key_reason(key: &str, reason: &str) -> String {
+    if key.is_empty() {
+        reason.to_string()
+    } else {
+        format!("{key}: {reason}")
+    }
+}
+
+impl SpecError {
+    /// An error at `key`.
+    pub fn new(key: impl Into<String>, reason: impl Into<String>) -> Self {
+        Self {
+            key: key.into(),
+            reason: reason.into(),
+        }
+    }
+
+    /// The same error under the parent key `prefix` (`plant` + `payload`).
+    pub fn under(self, prefix: &str) -> Self {
+        let key = if self.key.is_empty() {
+            prefix.to_string()
+        } else {
+            format!("{prefix}.{}", self.key)
+        };
+        Self { key, ..self }
+    }
+
+    /// The scenario error of file `file`.
+    pub fn in_file(self, file: &str) -> SimError {
+        SimError::Scenario {
+            file: file.into(),
+            reason: self.to_string(),
+        }
+    }
+}

@@ -14,8 +14,11 @@ pub mod simulate;
 
 pub use closed_loop::{ClosedLoop, Plant};
 pub use dopri5::{Dopri5, StepStats, Tolerances};
-pub use error::SimError;
+pub use error::{SimError, SpecError};
 pub use ode::OdeSystem;
 pub use rk4::Rk4;
-pub use scenario::{PAPER_FIG3, PAPER_FIG4, Prepared, Scenario};
+pub use scenario::{
+    AdaptiveSetup, BuiltModel, ControllerSpec, ModelSpec, Models, PAPER_FIG3, PAPER_FIG4, Prepared,
+    ReferenceSpec, Scenario,
+};
 pub use simulate::{Integrator, LogRow, SimOptions, SimResult, Summary, simulate};

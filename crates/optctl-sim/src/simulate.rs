@@ -3,7 +3,7 @@
 //! fixed rate with zero-order hold). Divergence stops the run with an error naming the
 //! time and the quantity.
 
-use serde::Serialize;
+use serde::{Deserialize, Deserializer, Serialize};
 
 use crate::closed_loop::ClosedLoop;
 use crate::dopri5::{Dopri5, StepStats, Tolerances};
@@ -78,35 +78,51 @@ pub struct LogRow {
     pub thetahat: Vec<f64>,
 }
 
-/// Summary of a run (keys of `summary.json`).
-#[derive(Debug, Clone, PartialEq, Serialize)]
+/// Summary of a run (keys of `summary.json`); reads back what it writes (a non-finite
+/// number, written by JSON as null, reads back as NaN).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Summary {
     #[serde(rename = "V0")]
+    #[serde(deserialize_with = "f64_or_nan")]
     pub v0: f64,
     #[serde(rename = "J_final")]
+    #[serde(deserialize_with = "f64_or_nan")]
     pub j_final: f64,
     /// J of the eq (52) convention at the end.
     #[serde(rename = "J_eq52_final")]
+    #[serde(deserialize_with = "f64_or_nan")]
     pub j_eq52_final: f64,
     /// Integral of L(x~, u*) at the end (bound (46): at most V_X(0)).
     #[serde(rename = "J_star_final")]
+    #[serde(deserialize_with = "f64_or_nan")]
     pub j_star_final: f64,
+    #[serde(deserialize_with = "f64_or_nan")]
     pub t_end: f64,
     #[serde(rename = "max_dVdt")]
+    #[serde(deserialize_with = "f64_or_nan")]
     pub max_dv_dt: f64,
     #[serde(rename = "max_dVXdt")]
+    #[serde(deserialize_with = "f64_or_nan")]
     pub max_dvx_dt: f64,
     pub thetahat_final: Option<Vec<f64>>,
+    #[serde(deserialize_with = "f64_or_nan")]
     pub max_abs_tau: f64,
     /// sqrt of the time average of |q - q_r|^2 over the log samples.
+    #[serde(deserialize_with = "f64_or_nan")]
     pub rms_tracking_error: f64,
     /// max |dV/dt + L(x~, u*)| over the log samples (0 by eq 33 with known parameters).
     #[serde(rename = "max_abs_dVdt_plus_L")]
+    #[serde(deserialize_with = "f64_or_nan")]
     pub max_abs_dv_dt_plus_l: f64,
     pub steps_accepted: usize,
     pub steps_rejected: usize,
     pub rhs_evaluations: usize,
     pub torque_limit_hits: usize,
+}
+
+/// An f64 that JSON may hold as null (serde_json writes NaN and infinities as null).
+fn f64_or_nan<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+    Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::NAN))
 }
 
 /// A finished run.

@@ -3,7 +3,7 @@
 
 use std::path::Path;
 
-use optctl_sim::{PAPER_FIG3, Scenario, SimResult, simulate};
+use optctl_sim::{ControllerSpec, PAPER_FIG3, Scenario, SimResult, simulate};
 
 fn fixtures() -> &'static Path {
     Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../../fixtures"))
@@ -17,7 +17,7 @@ fn run(mut s: Scenario, duration: f64) -> SimResult {
 
 #[test]
 fn panda_adaptive_tracking_obeys_theorem_3() {
-    let s = Scenario::from_file(&fixtures().join("panda-sine-payload.toml")).unwrap();
+    let s = Scenario::from_file(fixtures().join("panda-sine-payload.toml")).unwrap();
     let r = run(s, 3.0);
     let log = &r.log;
     let vx0 = log[0].v_x;
@@ -91,9 +91,10 @@ fn sampled_data_mode_approaches_continuous_control() {
 fn torque_limits_clip_and_are_counted() {
     let text = std::fs::read_to_string(fixtures().join("panda-sine-payload.toml")).unwrap();
     let mut s = Scenario::parse(&text, "panda").unwrap();
-    s.controller.law = None;
-    s.controller.unknown.clear();
-    s.controller.k_theta = None;
+    // The optimal law on the controller's (1 kg payload) model.
+    s.controller = ControllerSpec::Optimal {
+        model: s.controller.model().cloned(),
+    };
     s.integrator.torque_limits = true;
     // Start far from the reference so the law asks for more than the Panda's 12 N m wrist limit.
     s.initial.q[6] += 1.5;

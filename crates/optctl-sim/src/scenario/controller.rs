@@ -1,0 +1,179 @@
+//! The `[controller]` section, tagged by `law` (default `"optimal"`): the optimal law
+//! (36)/(37) or the adaptive law (48)-(49) with its unknown parameters theta of (47),
+//! K_theta of (49) and thetahat(0), each on the controller's model.
+
+use nalgebra::DMatrix;
+use optctl_core::Design;
+use optctl_ctrl::{AdaptiveLaw, Controller, OptimalLaw};
+use optctl_dyn::LinearInParameters;
+use serde::{Deserialize, Deserializer};
+
+use super::model::{BuiltModel, ModelSpec};
+use super::weights::MatrixSpec;
+use crate::error::SpecError;
+
+/// The control law and its model.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(tag = "law", rename_all = "lowercase", deny_unknown_fields)]
+pub enum ControllerSpec {
+    /// Eq (36) (fast path (37) when T11 = t11 I) with known parameters.
+    Optimal {
+        /// The controller's model; the plant's when absent.
+        #[serde(default)]
+        model: Option<ModelSpec>,
+    },
+    /// Eqs (48)-(49).
+    Adaptive(AdaptiveSpec),
+}
+
+impl Default for ControllerSpec {
+    fn default() -> Self {
+        ControllerSpec::Optimal { model: None }
+    }
+}
+
+/// `law = "adaptive"`: the unknown parameters and the adaptation gain.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AdaptiveSpec {
+    /// The controller's model; the plant's when absent.
+    #[serde(default)]
+    pub model: Option<ModelSpec>,
+    /// Unknown parameters (names like `panda_link7.m`, or body names for all 10).
+    pub unknown: Vec<String>,
+    /// K_theta: a number (times I), a diagonal, or a full matrix.
+    pub k_theta: MatrixSpec,
+    /// Initial estimates; the controller model's values when absent.
+    #[serde(default)]
+    pub thetahat0: Option<Vec<f64>>,
+}
+
+/// `[controller]` with `law` defaulting to `"optimal"`.
+pub(crate) fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<ControllerSpec, D::Error> {
+    super::tagged::with_default_tag(d, "law", "optimal")
+}
+
+/// The adapted parameters of a scenario, resolved against the controller's and the
+/// plant's models.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AdaptiveSetup {
+    /// The `unknown` list as written (parameter or body names).
+    pub unknown: Vec<String>,
+    /// Indices of the adapted parameters in the controller model's theta.
+    pub indices: Vec<usize>,
+    /// Their names.
+    pub names: Vec<String>,
+    /// K_theta of (49), p x p.
+    pub k_theta: DMatrix<f64>,
+    /// thetahat(0).
+    pub thetahat0: Vec<f64>,
+    /// The plant's values of the adapted parameters (for V_X of eq 50).
+    pub theta_true: Vec<f64>,
+}
+
+impl ControllerSpec {
+    /// The controller's model section, if it differs from the plant.
+    pub fn model(&self) -> Option<&ModelSpec> {
+        match self {
+            ControllerSpec::Optimal { model } => model.as_ref(),
+            ControllerSpec::Adaptive(a) => a.model.as_ref(),
+        }
+    }
+
+    /// Whether the law adapts.
+    pub fn is_adaptive(&self) -> bool {
+        matches!(self, ControllerSpec::Adaptive(_))
+    }
+
+    /// The law on the controller model `cmodel` (the adaptive setup resolved against the
+    /// plant `plant`). Errors name the key relative to the scenario.
+    pub fn build(
+        &self,
+        design: &Design,
+        cmodel: &BuiltModel,
+        plant: &dyn LinearInParameters,
+    ) -> Result<(Box<dyn Controller>, Option<AdaptiveSetup>), SpecError> {
+        let law = |e: optctl_ctrl::CtrlError| SpecError::new("controller", e.to_string());
+        match self {
+            ControllerSpec::Optimal { .. } => {
+                let c = OptimalLaw::new(design, cmodel.dynamics()).map_err(law)?;
+                Ok((Box::new(c), None))
+            }
+            ControllerSpec::Adaptive(a) => {
+                let model = cmodel.dynamics();
+                let setup = a.setup(model.as_ref(), plant)?;
+                let c = AdaptiveLaw::new(design, model, &setup.unknown, setup.k_theta.clone())
+                    .map_err(law)?;
+                Ok((Box::new(c), Some(setup)))
+            }
+        }
+    }
+}
+
+impl AdaptiveSpec {
+    /// Resolves `unknown` against the controller's model, checks K_theta and thetahat(0)
+    /// and reads the true values from the plant.
+    pub fn setup(
+        &self,
+        controller: &dyn LinearInParameters,
+        plant: &dyn LinearInParameters,
+    ) -> Result<AdaptiveSetup, SpecError> {
+        if self.unknown.is_empty() {
+            return Err(SpecError::new(
+                "controller.unknown",
+                "law = \"adaptive\" needs a non-empty list",
+            ));
+        }
+        let cnames = controller.param_names();
+        let ctheta = controller.params();
+        let indices =
+            optctl_ctrl::select_parameters(&self.unknown, cnames, controller.body_names())
+                .map_err(|e| SpecError::new("controller.unknown", e.to_string()))?;
+        let p = indices.len();
+        let k_theta = self
+            .k_theta
+            .to_matrix(p, "controller.k_theta")
+            .map_err(|reason| SpecError::new("", reason))?;
+        let names: Vec<String> = indices.iter().map(|&i| cnames[i].clone()).collect();
+        let (plant_names, plant_theta) = (plant.param_names(), plant.params());
+        let theta_true = names
+            .iter()
+            .map(|nm| {
+                plant_names
+                    .iter()
+                    .position(|p| p == nm)
+                    .map(|i| plant_theta[i])
+                    .ok_or_else(|| {
+                        SpecError::new(
+                            "controller.unknown",
+                            format!("parameter '{nm}' does not exist in the plant model"),
+                        )
+                    })
+            })
+            .collect::<Result<Vec<f64>, _>>()?;
+        let thetahat0 = match &self.thetahat0 {
+            Some(v) if v.len() == p => v.clone(),
+            Some(v) => {
+                return Err(SpecError::new(
+                    "controller.thetahat0",
+                    format!("{} values for {p} unknown parameters", v.len()),
+                ));
+            }
+            None => indices.iter().map(|&i| ctheta[i]).collect(),
+        };
+        if let Some(i) = thetahat0.iter().position(|x| !x.is_finite()) {
+            return Err(SpecError::new(
+                format!("controller.thetahat0[{i}]"),
+                "not finite",
+            ));
+        }
+        Ok(AdaptiveSetup {
+            unknown: self.unknown.clone(),
+            indices,
+            names,
+            k_theta,
+            thetahat0,
+            theta_true,
+        })
+    }
+}

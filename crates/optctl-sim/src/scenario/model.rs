@@ -1,0 +1,304 @@
+//! Model sections (`[plant]`, `[controller.model]`): the paper's analytic two-link arm
+//! (eqs 53-56) or a URDF, each with scaled parameters and point-mass payloads, tagged by
+//! `model = "paper-two-link" | "urdf"`. A built model shares its URDF model (`Arc`), so
+//! every law and run built from it reads the file once.
+
+use std::collections::BTreeMap;
+use std::path::Path;
+use std::sync::Arc;
+
+use optctl_dyn::payload::lump_into;
+use optctl_dyn::{
+    CoriolisVariant, LinearInParameters, Model, TwoLinkArm, TwoLinkParams, UrdfDynamics, point_mass,
+};
+use serde::Deserialize;
+
+use crate::error::SpecError;
+
+/// A model: the paper's analytic arm or a URDF, optionally with changed parameters.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(tag = "model")]
+pub enum ModelSpec {
+    /// The two-link arm of Fig. 2, eqs (53)-(56).
+    #[serde(rename = "paper-two-link")]
+    PaperTwoLink(TwoLinkSpec),
+    /// A fixed-base URDF manipulator.
+    #[serde(rename = "urdf")]
+    Urdf(UrdfSpec),
+}
+
+/// Which Coriolis matrix the two-link arm uses.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Coriolis {
+    /// C = 1/2 Mdot, as printed in eq (55).
+    #[default]
+    Paper,
+    /// The Christoffel C.
+    Exact,
+}
+
+impl From<Coriolis> for CoriolisVariant {
+    fn from(c: Coriolis) -> Self {
+        match c {
+            Coriolis::Paper => CoriolisVariant::PaperHalfMdot,
+            Coriolis::Exact => CoriolisVariant::Exact,
+        }
+    }
+}
+
+fn paper() -> TwoLinkParams {
+    TwoLinkParams::paper()
+}
+fn default_m1() -> f64 {
+    paper().m1
+}
+fn default_m2() -> f64 {
+    paper().m2
+}
+fn default_l1() -> f64 {
+    paper().l1
+}
+fn default_l2() -> f64 {
+    paper().l2
+}
+
+/// `model = "paper-two-link"`: constants (defaults: the paper's m1 = 1, m2 = 10,
+/// l1 = l2 = 1), the Coriolis variant, scale factors and tip payloads.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TwoLinkSpec {
+    /// "paper" (C = 1/2 Mdot, as printed) or "exact".
+    #[serde(default)]
+    pub coriolis: Coriolis,
+    /// Link masses [kg] and lengths [m].
+    #[serde(default = "default_m1")]
+    pub m1: f64,
+    #[serde(default = "default_m2")]
+    pub m2: f64,
+    #[serde(default = "default_l1")]
+    pub l1: f64,
+    #[serde(default = "default_l2")]
+    pub l2: f64,
+    /// Multiply `link1.m` / `link2.m` (or `link1` / `link2`) by factors.
+    #[serde(default)]
+    pub scale: BTreeMap<String, f64>,
+    /// Point masses at the tip of `link1` or `link2`.
+    #[serde(default)]
+    pub payload: Vec<Payload>,
+}
+
+/// `model = "urdf"`: the file (relative to the scenario), gravity, scale factors and
+/// point-mass payloads.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct UrdfSpec {
+    /// Path, relative to the scenario file.
+    pub urdf: String,
+    /// Gravity in the root frame [m/s^2] (default [0, 0, -9.81]).
+    #[serde(default)]
+    pub gravity: Option<[f64; 3]>,
+    /// Multiply parameters (names or body names) by factors.
+    #[serde(default)]
+    pub scale: BTreeMap<String, f64>,
+    /// Point-mass payloads rigidly attached to bodies.
+    #[serde(default)]
+    pub payload: Vec<Payload>,
+}
+
+/// A point mass `mass` at `com` (body joint frame) added to `body`.
+#[derive(Debug, Clone, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Payload {
+    pub body: String,
+    pub mass: f64,
+    #[serde(default)]
+    pub com: [f64; 3],
+}
+
+/// The dynamics behind a built model.
+#[derive(Debug, Clone)]
+enum Source {
+    TwoLink(TwoLinkParams, CoriolisVariant),
+    Urdf(Arc<Model>),
+}
+
+/// A model section turned into a model, with the per-joint effort limits (infinite where
+/// the model has none) and joint kinds. Cloning shares the URDF model.
+#[derive(Debug, Clone)]
+pub struct BuiltModel {
+    source: Source,
+    limits: Vec<f64>,
+    prismatic: Vec<bool>,
+}
+
+/// A boxed model usable as plant or controller model.
+pub type BoxModel = Box<dyn LinearInParameters + Send>;
+
+impl BuiltModel {
+    /// A shared URDF model, used as it is (injected instead of read from a file).
+    pub fn from_model(model: Arc<Model>) -> Self {
+        let n = model.dof();
+        let limits = (0..n)
+            .map(|i| {
+                let e = model.limits(i).effort;
+                if e > 0.0 { e } else { f64::INFINITY }
+            })
+            .collect();
+        let prismatic = (0..n).map(|i| model.is_prismatic(i)).collect();
+        Self {
+            source: Source::Urdf(model),
+            limits,
+            prismatic,
+        }
+    }
+
+    /// The analytic two-link arm with constants `p` (no effort limits, two revolute joints).
+    pub fn two_link(p: TwoLinkParams, variant: CoriolisVariant) -> Self {
+        Self {
+            source: Source::TwoLink(p, variant),
+            limits: vec![f64::INFINITY; 2],
+            prismatic: vec![false; 2],
+        }
+    }
+
+    /// A fresh model with its own workspace (the URDF model is copied, not re-read).
+    pub fn dynamics(&self) -> BoxModel {
+        match &self.source {
+            Source::TwoLink(p, v) => Box::new(TwoLinkArm::new(*p, *v)),
+            Source::Urdf(m) => Box::new(UrdfDynamics::new(Model::clone(m))),
+        }
+    }
+
+    /// The shared URDF model (None for the analytic arm).
+    pub fn urdf_model(&self) -> Option<&Arc<Model>> {
+        match &self.source {
+            Source::Urdf(m) => Some(m),
+            Source::TwoLink(..) => None,
+        }
+    }
+
+    /// Number of joints.
+    pub fn dof(&self) -> usize {
+        self.limits.len()
+    }
+
+    /// Effort limit per joint [N m or N] (infinite where the model has none).
+    pub fn limits(&self) -> &[f64] {
+        &self.limits
+    }
+
+    /// Whether each joint is prismatic.
+    pub fn prismatic(&self) -> &[bool] {
+        &self.prismatic
+    }
+}
+
+impl ModelSpec {
+    /// Builds the model; relative URDF paths resolve against `base`. Errors name the key
+    /// relative to the section (`payload`, `scale`, `m2`, ...).
+    pub fn build(&self, base: &Path) -> Result<BuiltModel, SpecError> {
+        match self {
+            ModelSpec::PaperTwoLink(s) => s.build(),
+            ModelSpec::Urdf(s) => s.build(base),
+        }
+    }
+}
+
+impl TwoLinkSpec {
+    /// The arm with scale factors applied and tip payloads added to the link masses.
+    pub fn params(&self) -> Result<TwoLinkParams, SpecError> {
+        let mut p = TwoLinkParams {
+            m1: self.m1,
+            m2: self.m2,
+            l1: self.l1,
+            l2: self.l2,
+            g: paper().g,
+        };
+        for (k, f) in &self.scale {
+            match k.as_str() {
+                "link1.m" | "link1" => p.m1 *= f,
+                "link2.m" | "link2" => p.m2 *= f,
+                other => {
+                    return Err(SpecError::new(
+                        "scale",
+                        format!("unknown parameter '{other}' (link1.m, link2.m)"),
+                    ));
+                }
+            }
+        }
+        for pl in &self.payload {
+            // A point mass at the tip of a link adds to that link's point mass.
+            match pl.body.as_str() {
+                "link1" => p.m1 += pl.mass,
+                "link2" => p.m2 += pl.mass,
+                other => {
+                    return Err(SpecError::new(
+                        "payload",
+                        format!("unknown body '{other}' (link1, link2)"),
+                    ));
+                }
+            }
+        }
+        for (name, v) in [("m1", p.m1), ("m2", p.m2), ("l1", p.l1), ("l2", p.l2)] {
+            if !(v > 0.0 && v.is_finite()) {
+                return Err(SpecError::new(
+                    "",
+                    format!("{name} = {v} must be positive and finite"),
+                ));
+            }
+        }
+        Ok(p)
+    }
+
+    /// The built arm.
+    pub fn build(&self) -> Result<BuiltModel, SpecError> {
+        Ok(BuiltModel::two_link(self.params()?, self.coriolis.into()))
+    }
+}
+
+impl UrdfSpec {
+    /// Reads the URDF (relative to `base`) and applies gravity, scale and payloads.
+    pub fn build(&self, base: &Path) -> Result<BuiltModel, SpecError> {
+        let model = Model::from_urdf_file(base.join(&self.urdf))
+            .map_err(|e| SpecError::new("", e.to_string()))?;
+        Ok(BuiltModel::from_model(Arc::new(self.apply(&model)?)))
+    }
+
+    /// `model` with this section's gravity, scale factors and payloads (for a URDF model
+    /// loaded elsewhere).
+    pub fn apply(&self, model: &Model) -> Result<Model, SpecError> {
+        let mut model = model.clone();
+        if let Some(g) = self.gravity {
+            if g.iter().any(|x| !x.is_finite()) {
+                return Err(SpecError::new("gravity", "must be finite"));
+            }
+            model = model.with_gravity(g);
+        }
+        if self.scale.is_empty() && self.payload.is_empty() {
+            return Ok(model);
+        }
+        let mut theta = model.params();
+        let names = model.param_names().to_vec();
+        let bodies = model.body_names().to_vec();
+        for (k, f) in &self.scale {
+            let idx = optctl_ctrl::select_parameters(std::slice::from_ref(k), &names, &bodies)
+                .map_err(|e| SpecError::new("scale", e.to_string()))?;
+            for i in idx {
+                theta[i] *= f;
+            }
+        }
+        for pl in &self.payload {
+            let b = model
+                .body_index(&pl.body)
+                .map_err(|e| SpecError::new("payload", e.to_string()))?;
+            let mut t = [0.0; 10];
+            t.copy_from_slice(&theta[10 * b..10 * b + 10]);
+            lump_into(&mut t, &point_mass(pl.mass, pl.com));
+            theta[10 * b..10 * b + 10].copy_from_slice(&t);
+        }
+        model
+            .with_params(&theta)
+            .map_err(|e| SpecError::new("", e.to_string()))
+    }
+}

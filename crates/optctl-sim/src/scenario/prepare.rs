@@ -1,0 +1,218 @@
+//! From a scenario to a run ready to simulate, in named steps: build (or take) the models,
+//! check their sizes, synthesize the design, build the law, the reference and the torque
+//! limits, assemble the closed loop, check the initial state and the quantities derived
+//! from it (M(q0), G(q0) finite), and build the run settings.
+
+use std::path::Path;
+
+use optctl_core::Design;
+use optctl_ctrl::Monitor;
+use optctl_dyn::Dynamics;
+
+use super::model::{BuiltModel, ModelSpec};
+use super::{Initial, Scenario};
+use crate::closed_loop::{ClosedLoop, Plant};
+use crate::error::{SimError, SpecError};
+use crate::ode::OdeSystem;
+use crate::simulate::SimOptions;
+
+/// The plant and the controller's model of a scenario, built once and shared by every law
+/// and run made from them (cloning shares the URDF models).
+#[derive(Debug, Clone)]
+pub struct Models {
+    /// The simulated robot.
+    pub plant: BuiltModel,
+    /// The controller's model (the plant's when the scenario gives none).
+    pub controller: BuiltModel,
+}
+
+/// A scenario ready to run.
+pub struct Prepared {
+    pub name: String,
+    pub closed_loop: ClosedLoop,
+    pub x0: Vec<f64>,
+    pub options: SimOptions,
+    pub design: Design,
+    pub joint_names: Vec<String>,
+    pub theta_names: Vec<String>,
+    pub prismatic: Vec<bool>,
+    pub adaptive: bool,
+}
+
+impl std::fmt::Debug for Prepared {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Prepared")
+            .field("name", &self.name)
+            .field("state_dim", &self.closed_loop.dim())
+            .field("x0", &self.x0)
+            .field("options", &self.options)
+            .field("design", &self.design)
+            .field("joint_names", &self.joint_names)
+            .field("theta_names", &self.theta_names)
+            .field("prismatic", &self.prismatic)
+            .field("adaptive", &self.adaptive)
+            .finish_non_exhaustive()
+    }
+}
+
+impl Scenario {
+    /// Step 1: the plant and the controller's model (one URDF read each; the controller
+    /// shares the plant's model when `[controller.model]` is absent).
+    pub fn build_models(&self, base: &Path) -> Result<Models, SpecError> {
+        let plant = self.plant.build(base).map_err(|e| e.under("plant"))?;
+        let controller = match self.controller.model() {
+            None => plant.clone(),
+            Some(spec) => spec.build(base).map_err(|e| e.under("controller.model"))?,
+        };
+        Ok(Models { plant, controller })
+    }
+
+    /// Builds plant, controller, reference, monitors and options. `base` is the folder
+    /// relative paths are resolved against, `file` names the scenario in errors.
+    pub fn prepare(&self, base: &Path, file: &str) -> Result<Prepared, SimError> {
+        let models = self.build_models(base).map_err(|e| e.in_file(file))?;
+        self.prepare_with(&models, base, file)
+    }
+
+    /// As [`Scenario::prepare`], with models built before (shared between runs or
+    /// injected with [`BuiltModel::from_model`]).
+    pub fn prepare_with(
+        &self,
+        models: &Models,
+        base: &Path,
+        file: &str,
+    ) -> Result<Prepared, SimError> {
+        let bad = |e: SpecError| e.in_file(file);
+        let n = check_sizes(models).map_err(bad)?;
+        let design = self.weights.design(n).map_err(bad)?;
+        let plant = models.plant.dynamics();
+        let (controller, adaptive) = self
+            .controller
+            .build(&design, &models.controller, plant.as_ref())
+            .map_err(bad)?;
+        let reference = self
+            .reference
+            .build(n, base)
+            .map_err(|e| bad(e.under("reference")))?;
+        let limits = self.torque_limits(&models.plant).map_err(bad)?;
+        let joint_names = plant.joint_names().to_vec();
+        let (ktheta, theta_true, th0, theta_names) = match adaptive {
+            Some(a) => (Some(a.k_theta), a.theta_true, a.thetahat0, a.names),
+            None => (None, vec![], vec![], vec![]),
+        };
+        let monitor = Monitor::new(&design, ktheta);
+        let plant: Plant = plant;
+        let cl = ClosedLoop::new(plant, controller, reference, monitor, theta_true, limits)?;
+        let qd0 = self.initial.check(n).map_err(bad)?;
+        self.check_derived(models, &qd0).map_err(bad)?;
+        let x0 = cl.initial_state(&self.initial.q, &qd0, &th0)?;
+        let options = self
+            .integrator
+            .options(self.duration, self.log_rate)
+            .map_err(bad)?;
+        Ok(Prepared {
+            name: self.name.clone(),
+            closed_loop: cl,
+            x0,
+            options,
+            design,
+            joint_names,
+            theta_names,
+            prismatic: models.plant.prismatic().to_vec(),
+            adaptive: self.controller.is_adaptive(),
+        })
+    }
+
+    /// The per-joint torque bounds when `integrator.torque_limits` is set.
+    fn torque_limits(&self, plant: &BuiltModel) -> Result<Option<Vec<f64>>, SpecError> {
+        if !self.integrator.torque_limits {
+            return Ok(None);
+        }
+        if plant.limits().iter().any(|l| !l.is_finite()) {
+            return Err(SpecError::new(
+                "integrator.torque_limits",
+                "true needs an effort limit on every joint of the plant",
+            ));
+        }
+        Ok(Some(plant.limits().to_vec()))
+    }
+
+    /// The quantities the run starts from must be representable: M(q(0)) and G(q(0)) of
+    /// the plant and of the controller's model finite (an absurd gravity or payload
+    /// overflows here, before any step).
+    fn check_derived(&self, models: &Models, qd0: &[f64]) -> Result<(), SpecError> {
+        let q0 = &self.initial.q;
+        let sections = [
+            ("plant", &self.plant, &models.plant),
+            (
+                "controller.model",
+                self.controller.model().unwrap_or(&self.plant),
+                &models.controller,
+            ),
+        ];
+        for (key, spec, built) in sections {
+            let mut d = built.dynamics();
+            let n = d.dof();
+            let mut m = nalgebra::DMatrix::zeros(n, n);
+            d.mass_matrix(q0, &mut m);
+            if let Some(v) = m.iter().find(|v| !v.is_finite()) {
+                return Err(SpecError::new(
+                    key,
+                    format!("M(q(0)) has the entry {v}: the inertial parameters overflow"),
+                ));
+            }
+            let mut g = vec![0.0; n];
+            d.gravity(q0, &mut g);
+            let mut b = vec![0.0; n];
+            d.bias(q0, qd0, &mut b);
+            let gkey = match spec {
+                ModelSpec::Urdf(u) if u.gravity.is_some() => format!("{key}.gravity"),
+                _ => key.to_string(),
+            };
+            if let Some(i) = g.iter().position(|v| !v.is_finite()) {
+                return Err(SpecError::new(
+                    gkey,
+                    format!("the gravity torque G(q(0))[{i}] = {} overflows", g[i]),
+                ));
+            }
+            if let Some(i) = b.iter().position(|v| !v.is_finite()) {
+                return Err(SpecError::new(
+                    "initial.qd",
+                    format!("the bias torque C qd + G at t = 0 overflows in joint {i} ({key})"),
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Plant and controller model have the same number of joints; returns it.
+fn check_sizes(models: &Models) -> Result<usize, SpecError> {
+    let n = models.plant.dof();
+    if models.controller.dof() != n {
+        return Err(SpecError::new(
+            "controller.model",
+            format!("{} joints, the plant {n}", models.controller.dof()),
+        ));
+    }
+    Ok(n)
+}
+
+impl Initial {
+    /// Checks q(0), qd(0) against `n` joints; returns qd(0) (zeros when absent).
+    pub fn check(&self, n: usize) -> Result<Vec<f64>, SpecError> {
+        let qd0 = self.qd.clone().unwrap_or(vec![0.0; n]);
+        for (name, v) in [("initial.q", &self.q), ("initial.qd", &qd0)] {
+            if v.len() != n {
+                return Err(SpecError::new(
+                    name,
+                    format!("{} values, the plant has {n} joints", v.len()),
+                ));
+            }
+            if let Some(i) = v.iter().position(|x| !x.is_finite()) {
+                return Err(SpecError::new(format!("{name}[{i}]"), "is not finite"));
+            }
+        }
+        Ok(qd0)
+    }
+}

@@ -1,0 +1,184 @@
+//! The `[reference]` section, tagged by `type` (default `"hold"`): explicit trajectories
+//! q_r(t), spline waypoints from a CSV file, or the reference model (4) driven by a step.
+
+use std::path::Path;
+
+use optctl_ctrl::{CtrlError, Reference, ReferenceModel, Trajectory, Waypoints};
+use serde::{Deserialize, Deserializer};
+
+use super::weights::MatrixSpec;
+use crate::error::SpecError;
+
+/// The reference trajectory.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(tag = "type", rename_all = "lowercase", deny_unknown_fields)]
+pub enum ReferenceSpec {
+    /// q_r = q (zeros when absent).
+    Hold {
+        #[serde(default)]
+        q: Option<Vec<f64>>,
+    },
+    /// q_r jumps from `before` (zeros) to `after` at `t_step` (0).
+    Step {
+        #[serde(default)]
+        t_step: f64,
+        #[serde(default)]
+        before: Option<Vec<f64>>,
+        after: Vec<f64>,
+    },
+    /// offset + amplitude sin(2 pi f t + phase) per joint.
+    Sine {
+        #[serde(default)]
+        offset: Option<Vec<f64>>,
+        amplitude: Vec<f64>,
+        freq_hz: Vec<f64>,
+        #[serde(default)]
+        phase: Option<Vec<f64>>,
+    },
+    /// Minimum-jerk move from q0 at t0 (0) to q1 at t1.
+    Quintic {
+        q0: Vec<f64>,
+        q1: Vec<f64>,
+        #[serde(default)]
+        t0: f64,
+        t1: f64,
+    },
+    /// Clamped cubic spline through the rows `t, q1..qn` of a CSV file (relative to the
+    /// scenario file).
+    Waypoints { file: String },
+    /// The reference model (4) driven by a step of r from `before` to `r` at `t_step`,
+    /// q_r(0) = `q`.
+    Model {
+        #[serde(rename = "K_d")]
+        kd: MatrixSpec,
+        #[serde(rename = "K_p")]
+        kp: MatrixSpec,
+        /// K_p when absent.
+        #[serde(rename = "K_r", default)]
+        kr: Option<MatrixSpec>,
+        r: Vec<f64>,
+        #[serde(default)]
+        t_step: f64,
+        #[serde(default)]
+        before: Option<Vec<f64>>,
+        #[serde(default)]
+        q: Option<Vec<f64>>,
+    },
+}
+
+impl Default for ReferenceSpec {
+    fn default() -> Self {
+        ReferenceSpec::Hold { q: None }
+    }
+}
+
+/// `[reference]` with `type` defaulting to `"hold"`.
+pub(crate) fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<ReferenceSpec, D::Error> {
+    super::tagged::with_default_tag(d, "type", "hold")
+}
+
+fn or_zeros(v: &Option<Vec<f64>>, n: usize) -> Vec<f64> {
+    v.clone().unwrap_or(vec![0.0; n])
+}
+
+fn wrap(e: CtrlError) -> SpecError {
+    SpecError::new("", e.to_string())
+}
+
+impl ReferenceSpec {
+    /// The explicit trajectory (hold, step, sine, quintic) for `n` joints, validated;
+    /// `None` for the waypoint and reference-model kinds.
+    pub fn trajectory(&self, n: usize) -> Result<Option<Trajectory>, SpecError> {
+        let traj = match self {
+            ReferenceSpec::Hold { q } => Trajectory::Hold { q: or_zeros(q, n) },
+            ReferenceSpec::Step {
+                t_step,
+                before,
+                after,
+            } => Trajectory::Step {
+                t_step: *t_step,
+                before: or_zeros(before, n),
+                after: after.clone(),
+            },
+            ReferenceSpec::Sine {
+                offset,
+                amplitude,
+                freq_hz,
+                phase,
+            } => Trajectory::Sine {
+                offset: or_zeros(offset, n),
+                amplitude: amplitude.clone(),
+                freq_hz: freq_hz.clone(),
+                phase: or_zeros(phase, n),
+            },
+            ReferenceSpec::Quintic { q0, q1, t0, t1 } => Trajectory::Quintic {
+                q0: q0.clone(),
+                q1: q1.clone(),
+                t0: *t0,
+                t1: *t1,
+            },
+            ReferenceSpec::Waypoints { .. } | ReferenceSpec::Model { .. } => return Ok(None),
+        };
+        traj.validate().map_err(wrap)?;
+        if traj.dof() != n {
+            return Err(SpecError::new(
+                "",
+                format!("{} joints, the plant {n}", traj.dof()),
+            ));
+        }
+        Ok(Some(traj))
+    }
+
+    /// The reference for `n` joints; the waypoint file resolves against `base`. Errors
+    /// name the key relative to `[reference]`.
+    pub fn build(&self, n: usize, base: &Path) -> Result<Box<dyn Reference>, SpecError> {
+        match self {
+            ReferenceSpec::Waypoints { file } => {
+                let path = base.join(file);
+                let text = std::fs::read_to_string(&path).map_err(|e| {
+                    SpecError::new("file", format!("cannot read {}: {e}", path.display()))
+                })?;
+                let w = Waypoints::from_csv(&text, &path.display().to_string()).map_err(wrap)?;
+                if w.dof() != n {
+                    return Err(SpecError::new(
+                        "",
+                        format!("waypoints have {} joints, the plant {n}", w.dof()),
+                    ));
+                }
+                Ok(Box::new(w))
+            }
+            ReferenceSpec::Model {
+                kd,
+                kp,
+                kr,
+                r,
+                t_step,
+                before,
+                q,
+            } => {
+                let m = |s: &MatrixSpec, key: &str| {
+                    s.to_matrix(n, key)
+                        .map_err(|reason| SpecError::new("", reason))
+                };
+                let (kd, kp) = (m(kd, "K_d")?, m(kp, "K_p")?);
+                let kr = match kr {
+                    Some(kr) => m(kr, "K_r")?,
+                    None => kp.clone(),
+                };
+                let r = Trajectory::Step {
+                    t_step: *t_step,
+                    before: or_zeros(before, n),
+                    after: r.clone(),
+                };
+                r.validate().map_err(wrap)?;
+                let rm = ReferenceModel::new(kd, kp, kr, Box::new(r), or_zeros(q, n), vec![0.0; n])
+                    .map_err(wrap)?;
+                Ok(Box::new(rm))
+            }
+            _ => self
+                .trajectory(n)?
+                .map(|t| Box::new(t) as Box<dyn Reference>)
+                .ok_or_else(|| SpecError::new("type", "not an explicit trajectory")),
+        }
+    }
+}
