@@ -109,9 +109,10 @@ fn suggest(msg: &str) -> String {
 }
 
 /// The table (`plant`, `controller.model`, ...) whose text holds byte `at`: the last
-/// `[header]` line before it.
+/// `[header]` line up to the line of `at`.
 fn table_at(text: &str, at: usize) -> Option<String> {
-    let before = text.get(..at)?;
+    let end = text.get(at..)?.find('\n').map_or(text.len(), |i| at + i);
+    let before = text.get(..end)?;
     before.lines().rev().find_map(|line| {
         let l = line.split('#').next()?.trim();
         let inner = l.strip_prefix('[')?.strip_suffix(']')?;

@@ -150,3 +150,139 @@ fn scenario_errors_name_the_key() {
         .to_string();
     assert!(e.contains("initial.q") && e.contains("2 joints"), "{e}");
 }
+
+/// Absurd but valid numbers whose derived quantities overflow are scenario errors naming
+/// the key, found before the run (not a diverged run).
+#[test]
+fn overflowing_gravity_is_a_scenario_error() {
+    let panda = std::fs::read_to_string(fixtures().join("panda-sine-payload.toml")).unwrap();
+    let with_gravity = |g: &str| {
+        panda.replace(
+            "payload = [{ body = \"panda_link7\", mass = 2.0",
+            &format!(
+                "gravity = [0.0, 0.0, -{g}]\npayload = [{{ body = \"panda_link7\", mass = 2.0"
+            ),
+        )
+    };
+    // 1e308: G(q0) is NaN (inf - inf); 1e200: G(q0) is finite but its square, the cost
+    // rate, is not.
+    for g in ["1e308", "1e200"] {
+        let s = Scenario::parse(&with_gravity(g), "g.toml").unwrap();
+        match s.prepare(fixtures(), "g.toml") {
+            Err(e @ optctl_sim::SimError::Scenario { .. }) => {
+                let msg = e.to_string();
+                assert!(
+                    msg.contains("g.toml")
+                        && msg.contains("plant.gravity")
+                        && msg.contains("overflows"),
+                    "{g}: {msg}"
+                );
+            }
+            other => panic!("{g}: expected a scenario error, got {other:?}"),
+        }
+    }
+    // A large but representable gravity is a valid scenario.
+    let s = Scenario::parse(&with_gravity("1e100"), "g.toml").unwrap();
+    assert!(s.prepare(fixtures(), "g.toml").is_ok());
+}
+
+/// Prepared runs move between threads; the shared models are cloned, not re-read.
+#[test]
+fn prepared_runs_are_send_and_share_their_models() {
+    fn assert_send<T: Send>() {}
+    assert_send::<optctl_sim::Prepared>();
+    assert_send::<optctl_sim::Models>();
+    let s = Scenario::from_file(fixtures().join("panda-sine-payload.toml")).unwrap();
+    let models = s.build_models(fixtures()).unwrap();
+    let (a, b) = (
+        models.plant.urdf_model().unwrap(),
+        models.controller.urdf_model().unwrap(),
+    );
+    // Plant (2 kg) and controller model (1 kg) differ in the payload only.
+    assert_eq!(a.inertia(6).mass, b.inertia(6).mass + 1.0);
+    let shared = models.clone();
+    assert!(std::sync::Arc::ptr_eq(
+        shared.plant.urdf_model().unwrap(),
+        models.plant.urdf_model().unwrap()
+    ));
+    // Two runs prepared from the same models give the same numbers as a fresh prepare.
+    let mut s = s;
+    s.duration = 0.05;
+    let run = |p: &mut optctl_sim::Prepared| {
+        simulate(&mut p.closed_loop, &p.x0, &p.options, None)
+            .unwrap()
+            .summary
+    };
+    let mut fresh = s.prepare(fixtures(), "panda").unwrap();
+    let mut injected = s.prepare_with(&shared, fixtures(), "panda").unwrap();
+    assert_eq!(run(&mut fresh), run(&mut injected));
+    let dbg = format!("{injected:?}");
+    assert!(
+        dbg.contains("panda-sine-payload") && dbg.contains("adaptive: true"),
+        "{dbg}"
+    );
+}
+
+/// summary.json reads back into the same Summary (non-finite numbers as NaN).
+#[test]
+fn summary_reads_back() {
+    let mut s = Scenario::parse(PAPER_FIG3, "fig3").unwrap();
+    s.duration = 0.1;
+    let r = run(s, 0.1);
+    let text = serde_json::to_string(&r.summary).unwrap();
+    let back: optctl_sim::Summary = serde_json::from_str(&text).unwrap();
+    // serde_json's default float parser may be one ulp off: compare numbers to 1e-15.
+    let (a, b) = (
+        serde_json::to_value(&back).unwrap(),
+        serde_json::to_value(&r.summary).unwrap(),
+    );
+    let (a, b) = (a.as_object().unwrap(), b.as_object().unwrap());
+    assert_eq!(a.len(), b.len());
+    for (key, x) in a {
+        match (x.as_f64(), b[key].as_f64()) {
+            (Some(x), Some(y)) => assert!((x - y).abs() <= 1e-15 * y.abs(), "{key}: {x} vs {y}"),
+            _ => assert_eq!(x, &b[key], "{key}"),
+        }
+    }
+    assert_eq!(back.steps_accepted, r.summary.steps_accepted);
+    let nan = text.replace(
+        &format!("\"V0\":{}", serde_json::to_string(&r.summary.v0).unwrap()),
+        "\"V0\":null",
+    );
+    let back: optctl_sim::Summary = serde_json::from_str(&nan).unwrap();
+    assert!(back.v0.is_nan() && back.j_final == r.summary.j_final);
+}
+
+/// Section kinds are checked by serde: an unknown Coriolis variant or reference type is a
+/// parse error naming the table and the valid kinds, a misspelt kind gets a suggestion.
+#[test]
+fn unknown_kinds_are_parse_errors() {
+    let bad = PAPER_FIG3.replace("coriolis = \"paper\"", "coriolis = \"exakt\"");
+    let e = Scenario::parse(&bad, "f.toml").unwrap_err().to_string();
+    assert!(
+        e.contains("plant") && e.contains("exakt") && e.contains("did you mean `exact`"),
+        "{e}"
+    );
+    let bad = PAPER_FIG3.replace("type = \"hold\"", "type = \"sinus\"");
+    let e = Scenario::parse(&bad, "f.toml").unwrap_err().to_string();
+    assert!(
+        e.contains("reference") && e.contains("sinus") && e.contains("quintic"),
+        "{e}"
+    );
+    let bad = PAPER_FIG3.replace("q = [0.0, 0.0]\n", "q = [0.0, 0.0]\nafter = [1.0, 1.0]\n");
+    let e = Scenario::parse(&bad, "f.toml").unwrap_err().to_string();
+    assert!(
+        e.contains("reference") && e.contains("unknown field `after`"),
+        "{e}"
+    );
+    // Absent tags take their defaults.
+    let s = Scenario::parse(&PAPER_FIG3.replace("type = \"hold\"\n", ""), "f.toml").unwrap();
+    assert_eq!(
+        s.reference,
+        optctl_sim::ReferenceSpec::Hold {
+            q: Some(vec![0.0, 0.0])
+        }
+    );
+    let s = Scenario::parse(&PAPER_FIG3.replace("law = \"optimal\"\n", ""), "f.toml").unwrap();
+    assert_eq!(s.controller, ControllerSpec::default());
+}

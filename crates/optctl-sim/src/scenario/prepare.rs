@@ -137,9 +137,11 @@ impl Scenario {
         Ok(Some(plant.limits().to_vec()))
     }
 
-    /// The quantities the run starts from must be representable: M(q(0)) and G(q(0)) of
-    /// the plant and of the controller's model finite (an absurd gravity or payload
-    /// overflows here, before any step).
+    /// The quantities the run starts from must be representable: M(q(0)) finite and the
+    /// torques G(q(0)) and C(q(0), qd(0)) qd(0) + G(q(0)) of the plant and of the
+    /// controller's model at most sqrt(f64::MAX) in magnitude, so that the quadratic cost
+    /// (16) of a torque is finite (an absurd gravity or payload is refused here, before
+    /// any step).
     fn check_derived(&self, models: &Models, qd0: &[f64]) -> Result<(), SpecError> {
         let q0 = &self.initial.q;
         let sections = [
@@ -169,21 +171,37 @@ impl Scenario {
                 ModelSpec::Urdf(u) if u.gravity.is_some() => format!("{key}.gravity"),
                 _ => key.to_string(),
             };
-            if let Some(i) = g.iter().position(|v| !v.is_finite()) {
+            if let Some(i) = g.iter().position(|v| !representable(*v)) {
                 return Err(SpecError::new(
                     gkey,
-                    format!("the gravity torque G(q(0))[{i}] = {} overflows", g[i]),
+                    format!(
+                        "the gravity torque G(q(0))[{i}] = {:e} overflows (the quadratic cost \
+                         (16) needs |torque| <= sqrt(f64::MAX) = {TORQUE_BOUND:.3e})",
+                        g[i]
+                    ),
                 ));
             }
-            if let Some(i) = b.iter().position(|v| !v.is_finite()) {
+            if let Some(i) = b.iter().position(|v| !representable(*v)) {
                 return Err(SpecError::new(
                     "initial.qd",
-                    format!("the bias torque C qd + G at t = 0 overflows in joint {i} ({key})"),
+                    format!(
+                        "the bias torque C qd + G at t = 0 is {:e} in joint {i} of the {key} \
+                         model: it overflows (bound {TORQUE_BOUND:.3e})",
+                        b[i]
+                    ),
                 ));
             }
         }
         Ok(())
     }
+}
+
+/// Largest torque whose square (the cost rate of eq 16, tau'tau) is finite: sqrt(f64::MAX).
+pub const TORQUE_BOUND: f64 = 1.3407807929942596e154;
+
+/// Finite and within [`TORQUE_BOUND`].
+fn representable(v: f64) -> bool {
+    v.abs() <= TORQUE_BOUND
 }
 
 /// Plant and controller model have the same number of joints; returns it.
