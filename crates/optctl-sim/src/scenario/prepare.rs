@@ -228,7 +228,7 @@ impl Initial {
                 ));
             }
             if let Some(i) = v.iter().position(|x| !x.is_finite()) {
-                return Err(SpecError::new(format!("{name}[{i}]"), "is not finite"));
+                return Err(SpecError::new(format!("{name}[{i}]"), "not finite"));
             }
         }
         Ok(qd0)
