@@ -11,7 +11,7 @@ fn bad_dir() -> PathBuf {
 
 /// The two-link arm whose law asks for more than its 40 N m effort limits at the start.
 fn scenario() -> Scenario {
-    Scenario::from_file(&bad_dir().join("run_torque_limits.toml")).unwrap()
+    Scenario::from_file(bad_dir().join("run_torque_limits.toml")).unwrap()
 }
 
 fn prepare(s: &Scenario) -> Prepared {

@@ -96,7 +96,7 @@ fn check_rhs_keys(s: &serde_json::Value) {
 
 #[test]
 fn scenario_file_is_timed_with_its_own_settings() {
-    let path = repo("fixtures/paper-fig4.toml");
+    let path = repo("crates/optctl-sim/scenarios/paper-fig4.toml");
     let path = path.to_str().unwrap();
     let o = optctl(&["bench", "--scenario-file", path, "--runs", "2", "--json"]);
     assert!(o.status.success(), "{}", stderr(&o));
