@@ -22,9 +22,9 @@ pub mod symbolic;
 pub mod trig;
 pub mod two_link;
 pub mod urdf;
-mod urdf_check;
 pub mod urdf_dynamics;
 mod urdf_regressor;
+mod urdf_xml;
 
 pub use base_params::{BaseParamOptions, BaseParameters};
 pub use data::Data;

@@ -1,5 +1,10 @@
-//! Building a [`Model`] from a URDF (read with urdf-rs after the strict raw pass of
-//! [`crate::urdf_check`]).
+//! Building a [`Model`] from a URDF. The document is read in one checked pass over its XML
+//! (quick-xml) into the links and joints the dynamics use: robot name; per link the
+//! `<inertial>` origin, mass and inertia; per joint name, type, parent, child, origin,
+//! axis, limits, `<dynamics>` damping and friction and `<mimic>`. Visuals, collisions,
+//! materials, Gazebo and transmission elements and anything unknown are skipped (see the
+//! reader's module, `urdf_xml.rs`, for the defaults, the URDF 1.1/1.2 rules and the number
+//! checks).
 //!
 //! - Exactly one root link; revolute, continuous, prismatic and fixed joints; serial chains
 //!   and branched trees. Floating, planar, spherical and mimic joints are rejected.
@@ -24,7 +29,7 @@ use crate::error::ModelError;
 use crate::joint::{Axis, Joint, JointKind};
 use crate::model::{BodySpec, JointFriction, JointLimits, Model, check_rigid_body};
 use crate::spatial::{Inertia, Transform, rpy_to_matrix, skew};
-use crate::urdf_check::{RawFacts, check_raw};
+use crate::urdf_xml::{self, JointType, Robot, read_urdf};
 use nalgebra::{Matrix3, Vector3};
 use std::collections::HashMap;
 use std::path::Path;
@@ -48,27 +53,22 @@ impl Model<f64> {
 
     /// Loads a URDF document held in memory; errors name it `source`.
     pub fn from_urdf_str_named(xml: &str, source: &str) -> Result<Model<f64>, ModelError> {
-        let facts = check_raw(xml, source)?;
-        let robot = urdf_rs::read_from_string(xml).map_err(|e| ModelError::NotUrdf {
-            file: source.to_string(),
-            reason: e.to_string(),
-        })?;
-        build(&robot, &facts, source)
+        let robot = read_urdf(xml, source)?;
+        build(&robot, source)
     }
 }
 
-/// The inertia of one URDF link about its own frame origin, in its frame.
-fn link_inertia(link: &urdf_rs::Link) -> (f64, Inertia<f64>) {
-    let inl = &link.inertial;
-    let m = inl.mass.value;
-    let t = &inl.inertia;
-    let i_frame = Matrix3::new(
-        t.ixx, t.ixy, t.ixz, t.ixy, t.iyy, t.iyz, t.ixz, t.iyz, t.izz,
-    );
-    let r = rpy_to_matrix(*inl.origin.rpy);
+/// The inertia of one URDF link about its own frame origin, in its frame (a link without
+/// `<inertial>` has mass and inertia zero at the origin).
+fn link_inertia(link: &urdf_xml::Link) -> (f64, Inertia<f64>) {
+    let inl = link.inertial.unwrap_or_default();
+    let m = inl.mass;
+    let [ixx, ixy, ixz, iyy, iyz, izz] = inl.inertia;
+    let i_frame = Matrix3::new(ixx, ixy, ixz, ixy, iyy, iyz, ixz, iyz, izz);
+    let r = rpy_to_matrix(inl.origin.rpy);
     let ic = r * i_frame * r.transpose();
     let ic = (ic + ic.transpose()) * 0.5;
-    let c = Vector3::from(*inl.origin.xyz);
+    let c = Vector3::from(inl.origin.xyz);
     let s = skew(&c);
     (
         m,
@@ -80,11 +80,11 @@ fn link_inertia(link: &urdf_rs::Link) -> (f64, Inertia<f64>) {
     )
 }
 
-fn origin(pose: &urdf_rs::Pose) -> Transform<f64> {
-    Transform::new(rpy_to_matrix(*pose.rpy), Vector3::from(*pose.xyz))
+fn origin(pose: &urdf_xml::Pose) -> Transform<f64> {
+    Transform::new(rpy_to_matrix(pose.rpy), Vector3::from(pose.xyz))
 }
 
-fn build(robot: &urdf_rs::Robot, facts: &RawFacts, file: &str) -> Result<Model<f64>, ModelError> {
+fn build(robot: &Robot, file: &str) -> Result<Model<f64>, ModelError> {
     let f = || file.to_string();
     if robot.links.is_empty() {
         return Err(ModelError::NotUrdf {
@@ -117,7 +117,7 @@ fn build(robot: &urdf_rs::Robot, facts: &RawFacts, file: &str) -> Result<Model<f
     let mut parent_joint: Vec<Option<usize>> = vec![None; robot.links.len()];
     let mut children: Vec<Vec<usize>> = vec![Vec::new(); robot.links.len()];
     for (k, j) in robot.joints.iter().enumerate() {
-        use urdf_rs::JointType as J;
+        use JointType as J;
         let kind = match j.joint_type {
             J::Floating => Some("floating"),
             J::Planar => Some("planar"),
@@ -149,8 +149,8 @@ fn build(robot: &urdf_rs::Robot, facts: &RawFacts, file: &str) -> Result<Model<f
                     link: name.to_string(),
                 })
         };
-        let p = lookup(&j.parent.link, "parent")?;
-        let c = lookup(&j.child.link, "child")?;
+        let p = lookup(&j.parent, "parent")?;
+        let c = lookup(&j.child, "child")?;
         if let Some(other) = parent_joint[c] {
             return Err(ModelError::SeveralParents {
                 file: f(),
@@ -257,9 +257,9 @@ fn build(robot: &urdf_rs::Robot, facts: &RawFacts, file: &str) -> Result<Model<f
         // Children in document order: pushed in reverse so that the first pops first.
         for &k in children[visit.link].iter().rev() {
             let j = &robot.joints[k];
-            let c = link_index[j.child.link.as_str()];
+            let c = link_index[j.child.as_str()];
             let placement = pose.compose(&origin(&j.origin));
-            use urdf_rs::JointType as J;
+            use JointType as J;
             let kind = match j.joint_type {
                 J::Revolute | J::Continuous => JointKind::Revolute,
                 J::Prismatic => JointKind::Prismatic,
@@ -271,7 +271,7 @@ fn build(robot: &urdf_rs::Robot, facts: &RawFacts, file: &str) -> Result<Model<f
                     continue;
                 }
             };
-            let a = Vector3::from(*j.axis.xyz);
+            let a = Vector3::from(j.axis);
             // Scaled first: the squared norm of a huge axis overflows, of a tiny one
             // underflows.
             let scale = a.amax();
@@ -354,7 +354,13 @@ fn build(robot: &urdf_rs::Robot, facts: &RawFacts, file: &str) -> Result<Model<f
     );
     if let Some(i) = model.first_massless_joint() {
         let links = model.merged_links(i);
-        let missing = links.iter().all(|l| !facts.links_with_inertial.contains(l));
+        let with_inertial = |name: &String| {
+            robot
+                .links
+                .iter()
+                .any(|l| &l.name == name && l.inertial.is_some())
+        };
+        let missing = links.iter().all(|l| !with_inertial(l));
         let detail = if missing {
             format!(
                 "; {} no <inertial> element, which reads as mass 0",

@@ -312,18 +312,16 @@ fn non_finite_numbers() {
     assert_msg(&e, &["joint 'j' <origin>", "xyz=\"0 NaN 0\""]);
 }
 
-/// urdf-rs silently drops vector tokens that do not parse (here reading `[0, 0, 2]`),
-/// which is why optctl-dyn checks the raw XML first.
+/// A vector token that does not parse is an error, even when the tokens that do parse
+/// have the expected count (a filtering reader would take `0 0 1abc 2` as `[0, 0, 2]`).
 #[test]
-fn urdf_rs_alone_accepts_trailing_junk_in_vectors() {
+fn trailing_junk_in_vectors() {
     let xml = robot(
         &(link("a")
             + &link("b")
             + r#"<joint name="j" type="revolute"><parent link="a"/><child link="b"/>
             <origin xyz="0 0 1abc 2"/><limit effort="1" lower="-1" upper="1" velocity="1"/></joint>"#),
     );
-    let r = urdf_rs::read_from_string(&xml).unwrap();
-    assert_eq!(*r.joints[0].origin.xyz, [0.0, 0.0, 2.0]);
     let e = load(&xml);
     assert!(matches!(e, ModelError::BadNumber { .. }), "{e:?}");
     assert_msg(
