@@ -3,7 +3,7 @@
 //! `<inertial>` origin, mass and inertia; per joint name, type, parent, child, origin,
 //! axis, limits, `<dynamics>` damping and friction and `<mimic>`. Visuals, collisions,
 //! materials, Gazebo and transmission elements and anything unknown are skipped (see the
-//! reader's module, `urdf_xml.rs`, for the defaults, the URDF 1.1/1.2 rules and the number
+//! reader module, `urdf_xml/`, for the defaults, the URDF 1.1/1.2 rules and the number
 //! checks).
 //!
 //! - Exactly one root link; revolute, continuous, prismatic and fixed joints; serial chains
