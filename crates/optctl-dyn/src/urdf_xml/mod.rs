@@ -47,13 +47,14 @@ pub(crate) use types::{Inertial, JointDynamics, JointType, Limit, Link, Mimic, P
 /// entry per open element.
 pub(crate) const MAX_DEPTH: usize = 128;
 
-/// A link or joint being read, and the `<inertial>` of a link.
+/// A top-level `<link>` being read: its finished `<inertial>`, or the one still open.
 #[derive(Default)]
 struct LinkParts {
     inertial: Option<Inertial>,
     open_inertial: Option<InertialParts>,
 }
 
+/// The children of an open `<inertial>` read so far.
 #[derive(Default)]
 struct InertialParts {
     origin: Option<Pose>,
@@ -61,6 +62,7 @@ struct InertialParts {
     inertia: Option<[f64; 6]>,
 }
 
+/// The children of an open top-level `<joint>` read so far.
 #[derive(Default)]
 struct JointParts {
     origin: Option<Pose>,
@@ -72,6 +74,7 @@ struct JointParts {
     mimic: Option<Mimic>,
 }
 
+/// The top-level element open at depth 1 (with its name, and the joint's type).
 enum Open {
     Link(String, LinkParts),
     Joint(String, JointType, JointParts),
