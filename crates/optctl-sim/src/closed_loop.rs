@@ -231,7 +231,7 @@ impl ClosedLoop {
         }
     }
 
-    /// How often a torque was clipped to its limit, and the largest excess [N m]. The count
+    /// How often a torque was clipped to its limit, and the largest excess \[N m\]. The count
     /// is of accepted integrator steps (continuous-time control, see
     /// [`ClosedLoop::step_accepted`]) or of control samples (sampled-data mode) in which at
     /// least one joint was clipped, not of right-hand-side evaluations or joints; the

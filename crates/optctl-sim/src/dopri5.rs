@@ -49,9 +49,9 @@ pub struct Tolerances {
     pub rtol: f64,
     /// Absolute tolerance.
     pub atol: f64,
-    /// Largest step [s].
+    /// Largest step \[s\].
     pub h_max: f64,
-    /// Smallest step before reporting underflow [s].
+    /// Smallest step before reporting underflow \[s\].
     pub h_min: f64,
     /// Step budget for one `advance`.
     pub max_steps: usize,

@@ -9,44 +9,75 @@ pub enum SimError {
     /// A state or an output became NaN or infinite.
     #[error("simulation diverged at t = {t:.6} s: {quantity} is {value}")]
     NonFinite {
+        /// Simulation time of the check \[s\].
         t: f64,
+        /// Name of the offending state component or its derivative (`q[1]`, `qdd[0]`,
+        /// `thetahat rate[2]`, `J`, ...).
         quantity: String,
+        /// Its value (NaN or ±inf).
         value: f64,
     },
     /// A state grew beyond the blow-up bound.
     #[error("simulation diverged at t = {t:.6} s: |{quantity}| = {value:e} exceeds {limit:e}")]
     BlowUp {
+        /// Simulation time of the check \[s\].
         t: f64,
+        /// Name of the offending state component (`q[1]`, `qd[0]`, `thetahat[2]`, ...).
         quantity: String,
+        /// Its magnitude.
         value: f64,
+        /// The blow-up bound it exceeded.
         limit: f64,
     },
     /// The adaptive integrator could not meet the tolerance with a representable step.
     #[error("step size underflow at t = {t:.6} s (h = {h:e}): the tolerance cannot be met")]
-    StepUnderflow { t: f64, h: f64 },
+    StepUnderflow {
+        /// Time at which the step was rejected \[s\].
+        t: f64,
+        /// The step size that underflowed \[s\].
+        h: f64,
+    },
     /// The integrator exceeded its step budget.
     #[error(
         "too many steps ({steps}) before t = {t:.6} s; raise max_steps or loosen the tolerance"
     )]
-    TooManySteps { t: f64, steps: usize },
+    TooManySteps {
+        /// Time reached when the budget ran out \[s\].
+        t: f64,
+        /// Steps taken (the `max_steps` budget).
+        steps: usize,
+    },
     /// The plant's M(q) is not positive definite.
     #[error("at t = {t:.6} s the plant's inertia matrix M(q) is not positive definite")]
-    SingularInertia { t: f64 },
+    SingularInertia {
+        /// Time at which the plant's M(q) could not be factored \[s\].
+        t: f64,
+    },
     /// The controller could not evaluate its law.
     #[error(
         "at t = {t:.6} s the control law could not be evaluated (controller model M(q) not positive definite)"
     )]
-    ControllerFailed { t: f64 },
+    ControllerFailed {
+        /// Time of the failed control step \[s\].
+        t: f64,
+    },
     /// Invalid settings (step sizes, durations, rates, sizes).
     #[error("{0}")]
     Config(String),
     /// A scenario file is invalid.
     #[error("{file}: {reason}")]
-    Scenario { file: String, reason: String },
+    Scenario {
+        /// The scenario file (as given).
+        file: String,
+        /// Key and reason (see [`SpecError`]).
+        reason: String,
+    },
     /// Writing output failed.
     #[error("{path}: {source}")]
     Io {
+        /// The file or directory being written.
         path: String,
+        /// The underlying I/O error.
         source: std::io::Error,
     },
     /// An error from the control layer.

@@ -4,6 +4,7 @@
 //!
 //! Features: `plot` (default) writes the SVG/PNG figures with plotters and an embedded font
 //! (DejaVu Sans, license in `assets/fonts/`); without it a run writes CSV and JSON only.
+#![warn(missing_docs)]
 
 pub mod closed_loop;
 pub mod dopri5;

@@ -10,16 +10,22 @@ use crate::error::SimError;
 /// One time series: a legend name and (t, y) points.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Series {
+    /// Legend entry (a joint name, a parameter name, `V`, ...).
     pub name: String,
+    /// Samples (t \[s\], y), in logging order.
     pub points: Vec<(f64, f64)>,
 }
 
 /// One panel of a figure.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Panel {
+    /// Caption above the panel.
     pub title: String,
+    /// Horizontal axis label (usually `t [s]`).
     pub x_label: String,
+    /// Vertical axis label with the unit (`q [rad]`, `tau [N m]`, ...).
     pub y_label: String,
+    /// Curves drawn in this panel, coloured in turn from a palette of six.
     pub series: Vec<Series>,
 }
 

@@ -49,7 +49,7 @@ pub struct Scenario {
     /// Name used in titles.
     #[serde(default = "default_name")]
     pub name: String,
-    /// Simulated time [s].
+    /// Simulated time \[s\].
     pub duration: f64,
     /// Log samples per second.
     #[serde(default = "default_log_rate")]
@@ -82,7 +82,9 @@ fn default_log_rate() -> f64 {
 #[derive(Debug, Clone, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct Initial {
+    /// q(0), one value per joint \[rad or m\].
     pub q: Vec<f64>,
+    /// qdot(0) (zeros when absent).
     #[serde(default)]
     pub qd: Option<Vec<f64>>,
 }

@@ -14,8 +14,11 @@ use crate::rk4::Rk4;
 /// The integration method.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Integrator {
-    /// Classical RK4 with fixed step `h` [s].
-    Rk4 { h: f64 },
+    /// Classical RK4 with fixed step `h` \[s\].
+    Rk4 {
+        /// Step size \[s\].
+        h: f64,
+    },
     /// Dormand-Prince 5(4) with error control.
     Dopri5(Tolerances),
 }
@@ -23,13 +26,13 @@ pub enum Integrator {
 /// Settings of one run.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SimOptions {
-    /// Duration [s] (the run covers [0, t_end]).
+    /// Duration \[s\] (the run covers \[0, t_end\]).
     pub t_end: f64,
     /// Integration method.
     pub integrator: Integrator,
     /// Log samples per second.
     pub log_rate: f64,
-    /// Sampled-data mode: controller period [s] with zero-order hold.
+    /// Sampled-data mode: controller period \[s\] with zero-order hold.
     pub control_period: Option<f64>,
     /// A state entry beyond this magnitude stops the run as diverged.
     pub blowup: f64,
@@ -50,31 +53,46 @@ impl Default for SimOptions {
 /// One logged sample.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct LogRow {
+    /// Time \[s\].
     pub t: f64,
+    /// Joint positions q \[rad or m\].
     pub q: Vec<f64>,
+    /// Joint velocities qdot \[rad/s or m/s\].
     pub qd: Vec<f64>,
+    /// Reference position q_r of (4)-(5).
     pub q_r: Vec<f64>,
+    /// Applied torque tau \[N m or N\] (after torque limits, held in sampled-data mode).
     pub tau: Vec<f64>,
+    /// The control variable u of eq (11).
     pub u: Vec<f64>,
+    /// V of eq (28).
     #[serde(rename = "V")]
     pub v: f64,
+    /// V_X of eq (50) (= V without adaptation).
     #[serde(rename = "V_X")]
     pub v_x: f64,
+    /// J so far: integral of L(x~, u) of eq (16) (or (29)) for the actual u (11).
     #[serde(rename = "J")]
     pub j: f64,
+    /// Integral of the eq (52) integrand x~'Q x~ + (tau - G)'R(tau - G) (no 1/2 factors).
     #[serde(rename = "J_eq52")]
     pub j_eq52: f64,
     /// Integral of L(x~, u*) (left side of the bound (46)).
     #[serde(rename = "J_star")]
     pub j_star: f64,
+    /// L(x~, u) of eq (16) (or (29)) for the actual u (11).
     #[serde(rename = "L")]
     pub l: f64,
+    /// L(x~, u*) at the optimal control u* of (36)/(37).
     #[serde(rename = "L_star")]
     pub l_star: f64,
+    /// dV/dt along the motion.
     #[serde(rename = "dVdt")]
     pub dv_dt: f64,
+    /// dV_X/dt = dV/dt + theta~' K_theta thetahat' (eq 50).
     #[serde(rename = "dVXdt")]
     pub dvx_dt: f64,
+    /// Parameter estimates thetahat of (49) (empty for a fixed law).
     pub thetahat: Vec<f64>,
 }
 
@@ -82,9 +100,11 @@ pub struct LogRow {
 /// number, written by JSON as null, reads back as NaN).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Summary {
+    /// V(0) of eq (28).
     #[serde(rename = "V0")]
     #[serde(deserialize_with = "f64_or_nan")]
     pub v0: f64,
+    /// J of eq (15)-(16) (integral of L(x~, u)) at the end.
     #[serde(rename = "J_final")]
     #[serde(deserialize_with = "f64_or_nan")]
     pub j_final: f64,
@@ -96,15 +116,20 @@ pub struct Summary {
     #[serde(rename = "J_star_final")]
     #[serde(deserialize_with = "f64_or_nan")]
     pub j_star_final: f64,
+    /// Requested duration \[s\] ([`SimOptions::t_end`]).
     #[serde(deserialize_with = "f64_or_nan")]
     pub t_end: f64,
+    /// Largest dV/dt over the log samples (at most 0 by eq (33) with known parameters).
     #[serde(rename = "max_dVdt")]
     #[serde(deserialize_with = "f64_or_nan")]
     pub max_dv_dt: f64,
+    /// Largest dV_X/dt over the log samples (at most 0 under the adaptive law (48)-(49)).
     #[serde(rename = "max_dVXdt")]
     #[serde(deserialize_with = "f64_or_nan")]
     pub max_dvx_dt: f64,
+    /// thetahat of (49) at the end (None for a fixed law).
     pub thetahat_final: Option<Vec<f64>>,
+    /// Largest |tau_i| over the log samples \[N m or N\].
     #[serde(deserialize_with = "f64_or_nan")]
     pub max_abs_tau: f64,
     /// sqrt of the time average of |q - q_r|^2 over the log samples.
@@ -114,8 +139,11 @@ pub struct Summary {
     #[serde(rename = "max_abs_dVdt_plus_L")]
     #[serde(deserialize_with = "f64_or_nan")]
     pub max_abs_dv_dt_plus_l: f64,
+    /// Accepted integrator steps.
     pub steps_accepted: usize,
+    /// Rejected integrator steps (dopri5 only).
     pub steps_rejected: usize,
+    /// Right-hand-side evaluations of the closed-loop ODE.
     pub rhs_evaluations: usize,
     /// Accepted steps (control samples in sampled-data mode) with a clipped torque.
     pub torque_limit_hits: usize,
@@ -129,8 +157,11 @@ fn f64_or_nan<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
 /// A finished run.
 #[derive(Debug, Clone)]
 pub struct SimResult {
+    /// Samples at the log rate, from t = 0 to the end.
     pub log: Vec<LogRow>,
+    /// Scalars of the run (`summary.json`).
     pub summary: Summary,
+    /// Integrator step counts.
     pub stats: StepStats,
 }
 

@@ -1,4 +1,5 @@
 //! optctl: facade over the layers.
+#![warn(missing_docs)]
 pub use optctl_core as core;
 pub use optctl_ctrl as ctrl;
 pub use optctl_dyn as dynamics;

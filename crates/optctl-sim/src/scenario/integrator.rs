@@ -27,16 +27,19 @@ pub struct IntegratorSpec {
     #[serde(default)]
     pub method: Method,
     /// dopri5 tolerances and largest step (defaults of [`Tolerances`]).
+    /// Relative tolerance of dopri5 (default 1e-9).
     #[serde(default)]
     pub rtol: Option<f64>,
+    /// Absolute tolerance of dopri5 (default 1e-12).
     #[serde(default)]
     pub atol: Option<f64>,
+    /// Largest dopri5 step \[s\] (default 0.1).
     #[serde(default)]
     pub h_max: Option<f64>,
-    /// rk4 step [s].
+    /// rk4 step \[s\].
     #[serde(default)]
     pub h: Option<f64>,
-    /// Sampled-data mode: controller rate [Hz] with zero-order hold.
+    /// Sampled-data mode: controller rate \[Hz\] with zero-order hold.
     #[serde(default)]
     pub control_rate: Option<f64>,
     /// Clip torques to the URDF effort limits.
@@ -82,7 +85,7 @@ impl IntegratorSpec {
         }
     }
 
-    /// The run settings for `duration` [s] logged at `log_rate` [1/s], checked by
+    /// The run settings for `duration` \[s\] logged at `log_rate` \[1/s\], checked by
     /// [`validate`] and against the step budget: neither the largest step (`h` or
     /// `h_max`) nor the controller period may need more than `max_steps` steps.
     pub fn options(&self, duration: f64, log_rate: f64) -> Result<SimOptions, SpecError> {

@@ -71,13 +71,16 @@ pub struct TwoLinkSpec {
     /// "paper" (C = 1/2 Mdot, as printed) or "exact".
     #[serde(default)]
     pub coriolis: Coriolis,
-    /// Link masses [kg] and lengths [m].
+    /// Mass of link 1 \[kg\].
     #[serde(default = "default_m1")]
     pub m1: f64,
+    /// Mass of link 2 \[kg\].
     #[serde(default = "default_m2")]
     pub m2: f64,
+    /// Length of link 1 \[m\].
     #[serde(default = "default_l1")]
     pub l1: f64,
+    /// Length of link 2 \[m\].
     #[serde(default = "default_l2")]
     pub l2: f64,
     /// Multiply `link1.m` / `link2.m` (or `link1` / `link2`) by factors.
@@ -95,7 +98,7 @@ pub struct TwoLinkSpec {
 pub struct UrdfSpec {
     /// Path, relative to the scenario file.
     pub urdf: String,
-    /// Gravity in the root frame [m/s^2] (default [0, 0, -9.81]).
+    /// Gravity in the root frame \[m/s^2\] (default [0, 0, -9.81]).
     #[serde(default)]
     pub gravity: Option<[f64; 3]>,
     /// Multiply parameters (names or body names) by factors.
@@ -110,8 +113,11 @@ pub struct UrdfSpec {
 #[derive(Debug, Clone, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct Payload {
+    /// Body (URDF link, or `link1` / `link2`) carrying the mass.
     pub body: String,
+    /// Mass \[kg\].
     pub mass: f64,
+    /// Position in the body's joint frame \[m\] (default the origin).
     #[serde(default)]
     pub com: [f64; 3],
 }
@@ -183,7 +189,7 @@ impl BuiltModel {
         self.limits.len()
     }
 
-    /// Effort limit per joint [N m or N] (infinite where the model has none).
+    /// Effort limit per joint \[N m or N\] (infinite where the model has none).
     pub fn limits(&self) -> &[f64] {
         &self.limits
     }

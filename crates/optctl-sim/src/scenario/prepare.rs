@@ -28,14 +28,23 @@ pub struct Models {
 
 /// A scenario ready to run.
 pub struct Prepared {
+    /// The scenario's `name`.
     pub name: String,
+    /// Plant, control law (36)/(37) or (48)-(49), reference and monitors as one ODE.
     pub closed_loop: ClosedLoop,
+    /// Initial ODE state: q, qdot, reference state, thetahat(0), then the costs J = 0.
     pub x0: Vec<f64>,
+    /// Integrator, duration and logging settings of `[integrator]`.
     pub options: SimOptions,
+    /// The synthesis of Theorem 1 (T, P, K of (29)-(32)) from `[weights]`.
     pub design: Design,
+    /// Joint names of the plant, in the order of q.
     pub joint_names: Vec<String>,
+    /// Names of the adapted parameters thetahat of (49) (empty for a fixed law).
     pub theta_names: Vec<String>,
+    /// Per joint: prismatic (lengths in m) rather than revolute (rad).
     pub prismatic: Vec<bool>,
+    /// Whether the controller is the adaptive law (48)-(49).
     pub adaptive: bool,
 }
 

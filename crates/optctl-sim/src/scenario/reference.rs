@@ -15,52 +15,73 @@ use crate::error::SpecError;
 pub enum ReferenceSpec {
     /// q_r = q (zeros when absent).
     Hold {
+        /// Held position q_r \[rad or m per joint\].
         #[serde(default)]
         q: Option<Vec<f64>>,
     },
     /// q_r jumps from `before` (zeros) to `after` at `t_step` (0).
     Step {
+        /// Time of the jump \[s\].
         #[serde(default)]
         t_step: f64,
+        /// q_r before `t_step`.
         #[serde(default)]
         before: Option<Vec<f64>>,
+        /// q_r from `t_step` on.
         after: Vec<f64>,
     },
     /// offset + amplitude sin(2 pi f t + phase) per joint.
     Sine {
+        /// Per-joint offset (zeros when absent).
         #[serde(default)]
         offset: Option<Vec<f64>>,
+        /// Per-joint amplitude.
         amplitude: Vec<f64>,
+        /// Per-joint frequency f \[Hz\].
         freq_hz: Vec<f64>,
+        /// Per-joint phase \[rad\] (zeros when absent).
         #[serde(default)]
         phase: Option<Vec<f64>>,
     },
     /// Minimum-jerk move from q0 at t0 (0) to q1 at t1.
     Quintic {
+        /// Start position.
         q0: Vec<f64>,
+        /// End position.
         q1: Vec<f64>,
+        /// Start time \[s\].
         #[serde(default)]
         t0: f64,
+        /// End time \[s\]; q_r = q1 after it.
         t1: f64,
     },
     /// Clamped cubic spline through the rows `t, q1..qn` of a CSV file (relative to the
     /// scenario file).
-    Waypoints { file: String },
+    Waypoints {
+        /// CSV path, relative to the scenario file.
+        file: String,
+    },
     /// The reference model (4) driven by a step of r from `before` to `r` at `t_step`,
     /// q_r(0) = `q`.
     Model {
+        /// K_d of (4) (n x n), the velocity gain.
         #[serde(rename = "K_d")]
         kd: MatrixSpec,
+        /// K_p of (4) (n x n), the position gain.
         #[serde(rename = "K_p")]
         kp: MatrixSpec,
-        /// K_p when absent.
+        /// K_r of (4), the input gain; K_p when absent.
         #[serde(rename = "K_r", default)]
         kr: Option<MatrixSpec>,
+        /// Reference signal r of (4) after the step.
         r: Vec<f64>,
+        /// Time of the step of r \[s\].
         #[serde(default)]
         t_step: f64,
+        /// r before `t_step` (zeros when absent).
         #[serde(default)]
         before: Option<Vec<f64>>,
+        /// Initial q_r(0) of the model (zeros when absent); qdot_r(0) = 0.
         #[serde(default)]
         q: Option<Vec<f64>>,
     },

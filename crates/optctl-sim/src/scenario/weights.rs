@@ -11,8 +11,11 @@ use crate::error::SpecError;
 #[derive(Debug, Clone, Deserialize, PartialEq)]
 #[serde(untagged)]
 pub enum MatrixSpec {
+    /// `s`: the matrix s I.
     Scalar(f64),
+    /// `[d1, .., dn]`: diag(d1, .., dn).
     Diagonal(Vec<f64>),
+    /// `[[..], ..]`: the rows of a full matrix.
     Rows(Vec<Vec<f64>>),
 }
 
@@ -42,10 +45,13 @@ impl MatrixSpec {
 #[derive(Debug, Clone, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct Weights {
+    /// Q of L (16) / (29), weighting the error state x~ = (qdot~, q~) (2n x 2n).
     #[serde(rename = "Q")]
     pub q: MatrixSpec,
+    /// R of L (16) / (29), weighting the control u (n x n).
     #[serde(rename = "R")]
     pub r: MatrixSpec,
+    /// Cross weight S of (29) (n rows of 2n values); absent means S = 0, the case (16).
     #[serde(rename = "S", default)]
     pub s: Option<Vec<Vec<f64>>>,
 }

@@ -367,7 +367,7 @@ enum Timed<'a> {
     File(&'a Path),
 }
 
-/// One run of the closed loop: (total, simulate only) wall time [s], the summary and the
+/// One run of the closed loop: (total, simulate only) wall time \[s\], the summary and the
 /// run settings.
 fn scenario_once(
     which: &Timed<'_>,
