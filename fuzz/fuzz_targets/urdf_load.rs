@@ -41,7 +41,7 @@ fuzz_target!(|data: &[u8]| {
     dynamics.gravity(&q, &mut tau);
     finite("G", &tau, xml);
     let mut acc = vec![0.0; n];
-    if dynamics.forward_dynamics(&q, &qd, &tau, &mut acc) {
+    if dynamics.forward_dynamics(&q, &qd, &tau, &mut acc).is_ok() {
         finite("qdd", &acc, xml);
     }
     let p = dynamics.num_params();

@@ -289,7 +289,7 @@ pub fn check(runs: &[Run]) -> Vec<Claim> {
     let mut law = AdaptiveLaw::new(
         &f4.design,
         TwoLinkArm::paper(CoriolisVariant::PaperHalfMdot),
-        &["link2.m".into()],
+        &["link2.m"],
         DMatrix::from_element(1, 1, 3.0),
     );
     let mut d60 = f64::NAN;

@@ -13,12 +13,17 @@ use optctl_core::Design;
 use optctl_dyn::LinearInParameters;
 
 use crate::controller::Controller;
-use crate::error::CtrlError;
+use crate::error::{CtrlError, check_len, check_step};
 use crate::optimal::{LawScratch, check_dof};
 use crate::params::select_parameters;
 use crate::reference::RefSample;
 
 /// The adaptive law (48)-(49) on a controller model `D`.
+///
+/// Each step sets the controller model's unknown parameters to `thetahat`
+/// ([`LinearInParameters::set_param_values`]), so [`AdaptiveLaw::model`] reports the
+/// estimates of the last step.
+#[derive(Clone, Debug)]
 pub struct AdaptiveLaw<D: LinearInParameters> {
     model: D,
     t11: f64,
@@ -27,19 +32,14 @@ pub struct AdaptiveLaw<D: LinearInParameters> {
     t12: DMatrix<f64>,
     gain_tr: DMatrix<f64>,
     unknown: Vec<usize>,
-    /// Known parameter values of the controller model, zero at unknown indices.
-    theta_known: DVector<f64>,
     ktheta_inv: DMatrix<f64>,
     ktheta: DMatrix<f64>,
     s: LawScratch,
-    y: DMatrix<f64>,
-    psi: DMatrix<f64>,
-    psi0: DVector<f64>,
     a: Vec<f64>,
     z: Vec<f64>,
     g: DVector<f64>,
-    /// Torque and gradient of the direct algorithm
-    /// ([`optctl_dyn::Dynamics::inverse_dynamics_mdot_adapted`]).
+    /// Torque and adjoint product of the model's operator
+    /// ([`LinearInParameters::inverse_dynamics_mdot_adjoint`]).
     tau_model: Vec<f64>,
     grad: Vec<f64>,
 }
@@ -51,13 +51,14 @@ impl<D: LinearInParameters> AdaptiveLaw<D> {
     pub fn new(
         design: &Design,
         model: D,
-        unknown: &[String],
+        unknown: &[impl AsRef<str>],
         ktheta: DMatrix<f64>,
     ) -> Result<Self, CtrlError> {
+        let unknown: Vec<String> = unknown.iter().map(|u| u.as_ref().to_owned()).collect();
         let n = model.dof();
         check_dof(design, n)?;
         let t11 = design.scalar_t11.ok_or(CtrlError::NonScalarT11)?;
-        let idx = select_parameters(unknown, model.param_names(), model.body_names())?;
+        let idx = select_parameters(&unknown, model.param_names(), model.body_names())?;
         let p = idx.len();
         if ktheta.shape() != (p, p) {
             return Err(CtrlError::Dimension {
@@ -90,24 +91,15 @@ impl<D: LinearInParameters> AdaptiveLaw<D> {
             .ok_or_else(|| CtrlError::KthetaNotSpd {
                 reason: "singular".into(),
             })?;
-        let np = model.num_params();
-        let mut theta_known = DVector::from_column_slice(model.params());
-        for &i in &idx {
-            theta_known[i] = 0.0;
-        }
         Ok(Self {
             t11,
             t1_tr: design.t1().transpose(),
             t12: design.t12.clone(),
             gain_tr: design.gain.transpose(),
             unknown: idx,
-            theta_known,
             ktheta_inv,
             ktheta,
             s: LawScratch::new(n),
-            y: DMatrix::zeros(n, np),
-            psi: DMatrix::zeros(n, p),
-            psi0: DVector::zeros(n),
             a: vec![0.0; n],
             z: vec![0.0; n],
             g: DVector::zeros(p),
@@ -153,50 +145,14 @@ impl<D: LinearInParameters> AdaptiveLaw<D> {
         }
     }
 
-    /// tau of (48) and g = psi' z1 without forming psi, when the model has the direct
-    /// algorithm: with `a`, `z` scaled by `1/t11`, `psi thetahat + psi0 = t11 Yd theta`
-    /// for the model's parameters with the unknown ones set to thetahat, and
-    /// `psi' z1 = t11^2 Yd[:, unknown]' (z1 / t11)`
-    /// ([`optctl_dyn::Dynamics::inverse_dynamics_mdot_adapted`]).
-    fn direct(&mut self, q: &[f64], qd: &[f64], thetahat: &[f64], tau: &mut [f64]) -> bool {
-        let (t11, inv) = (self.t11, 1.0 / self.t11);
-        for i in 0..self.a.len() {
-            self.s.a[i] = self.a[i] * inv;
-            self.s.z[i] = self.z[i] * inv;
-        }
-        if !self.model.inverse_dynamics_mdot_adapted(
-            q,
-            qd,
-            &self.s.a,
-            &self.s.z,
-            &self.unknown,
-            thetahat,
-            &mut self.tau_model,
-            &mut self.grad,
-        ) {
-            return false;
-        }
-        for (i, t) in tau.iter_mut().enumerate() {
-            *t = self.tau_model[i] + self.s.u_star[i] * inv;
-        }
-        let t2 = t11 * t11;
-        for (g, d) in self.g.iter_mut().zip(&self.grad) {
-            *g = t2 * d;
-        }
-        true
-    }
-
-    /// psi and psi0 of eq (47) at the state (after [`AdaptiveLaw::inputs`]).
-    fn regress(&mut self, q: &[f64], qd: &[f64]) {
-        self.model
-            .regressor_paper(q, qd, &self.a, &self.z, self.t11, &mut self.y);
-        self.psi0.gemv(1.0, &self.y, &self.theta_known, 0.0);
-        for (k, &j) in self.unknown.iter().enumerate() {
-            self.psi.set_column(k, &self.y.column(j));
-        }
-    }
-
-    /// tau of (48) and thetahat' of (49).
+    /// tau of (48) and thetahat' of (49), without forming psi: with `a`, `z` scaled by
+    /// `1/t11`, `psi thetahat + psi0 = t11 D(q, qd, a / t11, z / t11)` for the model's
+    /// operator `D = M a + C qd + G - 1/2 Mdot z` with the unknown parameters set to
+    /// thetahat, and `psi' z1 = t11^2 Y[:, unknown]' (z1 / t11)` its adjoint product
+    /// ([`LinearInParameters::inverse_dynamics_mdot_adjoint`]).
+    ///
+    /// Fails when a slice has the wrong length (state, reference sample and `tau`: n;
+    /// `thetahat` and `dthetahat`: p), checked once per call.
     pub fn step(
         &mut self,
         q: &[f64],
@@ -205,21 +161,34 @@ impl<D: LinearInParameters> AdaptiveLaw<D> {
         thetahat: &[f64],
         tau: &mut [f64],
         dthetahat: &mut [f64],
-    ) {
+    ) -> Result<(), CtrlError> {
+        let (n, p) = (self.a.len(), self.unknown.len());
+        check_step(n, q, qd, r, tau)?;
+        check_len("thetahat", thetahat, p)?;
+        check_len("dthetahat", dthetahat, p)?;
         self.s.errors(q, qd, r, &self.t1_tr, &self.gain_tr);
         self.inputs(r);
-        let n = q.len();
-        if !self.direct(q, qd, thetahat, &mut tau[..n]) {
-            self.regress(q, qd);
-            for (i, t) in tau.iter_mut().enumerate().take(n) {
-                let mut acc = self.psi0[i] + self.s.u_star[i];
-                for (k, th) in thetahat.iter().enumerate() {
-                    acc += self.psi[(i, k)] * th;
-                }
-                *t = acc / self.t11;
-            }
-            // g = psi' z1.
-            self.g.gemv_tr(1.0, &self.psi, &self.s.z1, 0.0);
+        let (t11, inv) = (self.t11, 1.0 / self.t11);
+        for i in 0..n {
+            self.s.a[i] = self.a[i] * inv;
+            self.s.z[i] = self.z[i] * inv;
+        }
+        self.model.set_param_values(&self.unknown, thetahat)?;
+        self.model.inverse_dynamics_mdot_adjoint(
+            q,
+            qd,
+            &self.s.a,
+            &self.s.z,
+            &self.unknown,
+            &mut self.tau_model,
+            &mut self.grad,
+        )?;
+        for (i, t) in tau.iter_mut().enumerate() {
+            *t = self.tau_model[i] + self.s.u_star[i] * inv;
+        }
+        let t2 = t11 * t11;
+        for (g, d) in self.g.iter_mut().zip(&self.grad) {
+            *g = t2 * d;
         }
         // thetahat' = -K_theta^-1 g.
         for (k, d) in dthetahat.iter_mut().enumerate() {
@@ -229,6 +198,7 @@ impl<D: LinearInParameters> AdaptiveLaw<D> {
             }
             *d = acc;
         }
+        Ok(())
     }
 }
 
@@ -248,7 +218,6 @@ impl<D: LinearInParameters + Send> Controller for AdaptiveLaw<D> {
         tau: &mut [f64],
         dthetahat: &mut [f64],
     ) -> bool {
-        self.step(q, qd, r, thetahat, tau, dthetahat);
-        true
+        self.step(q, qd, r, thetahat, tau, dthetahat).is_ok()
     }
 }

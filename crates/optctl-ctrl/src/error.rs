@@ -40,6 +40,52 @@ pub enum CtrlError {
     /// A number is NaN or infinite.
     #[error("{name} contains a non-finite value at index {index}")]
     NonFinite { name: String, index: usize },
+    /// A slice handed to a law evaluation has the wrong length.
+    #[error("{name} has length {got}, the law needs {expected}")]
+    Length {
+        name: &'static str,
+        expected: usize,
+        got: usize,
+    },
+    /// `M(q)` of the controller model is not positive definite (general law (36)).
+    #[error("M(q) of the controller model is not positive definite (law (36) needs M^-1)")]
+    MassMatrixNotPositiveDefinite,
+    /// The controller model failed (e.g. `M(q)` not positive definite in law (36), or a
+    /// parameter override it refuses).
+    #[error("controller model: {0}")]
+    Model(#[from] optctl_dyn::DynError),
+}
+
+/// `Ok` if `v` has length `n`, else [`CtrlError::Length`] (no allocation on success).
+#[inline]
+pub(crate) fn check_len(name: &'static str, v: &[f64], n: usize) -> Result<(), CtrlError> {
+    if v.len() == n {
+        Ok(())
+    } else {
+        Err(CtrlError::Length {
+            name,
+            expected: n,
+            got: v.len(),
+        })
+    }
+}
+
+/// Checks the state, the reference sample and the torque of one law evaluation (lengths
+/// n), once per call.
+#[inline]
+pub(crate) fn check_step(
+    n: usize,
+    q: &[f64],
+    qd: &[f64],
+    r: &crate::reference::RefSample,
+    tau: &[f64],
+) -> Result<(), CtrlError> {
+    check_len("q", q, n)?;
+    check_len("qd", qd, n)?;
+    check_len("reference q_r", &r.q, n)?;
+    check_len("reference qd_r", &r.qd, n)?;
+    check_len("reference qdd_r", &r.qdd, n)?;
+    check_len("tau", tau, n)
 }
 
 /// Checks that `v` has length `n` and only finite entries.

@@ -15,7 +15,7 @@ use optctl_core::Design;
 use optctl_dyn::Dynamics;
 
 use crate::controller::Controller;
-use crate::error::CtrlError;
+use crate::error::{CtrlError, check_step};
 use crate::reference::RefSample;
 
 /// Preallocated vectors and matrices of one law evaluation.
@@ -29,7 +29,7 @@ pub(crate) struct LawScratch {
     pub w: DVector<f64>,
     pub v: DVector<f64>,
     pub bias: Vec<f64>,
-    /// Inputs of the direct torque algorithm ([`Dynamics::inverse_dynamics_mdot`]).
+    /// Inputs of the operator [`Dynamics::inverse_dynamics_mdot`].
     pub a: Vec<f64>,
     pub z: Vec<f64>,
 }
@@ -94,6 +94,7 @@ pub(crate) fn check_dof(design: &Design, dof: usize) -> Result<(), CtrlError> {
 }
 
 /// The optimal law (36)/(37) on a controller model `D`.
+#[derive(Clone, Debug)]
 pub struct OptimalLaw<D: Dynamics> {
     model: D,
     /// T1' and gain' (their columns are the rows of T1 and gain).
@@ -152,107 +153,113 @@ impl<D: Dynamics> OptimalLaw<D> {
         &self.model
     }
 
-    /// tau* of (36) or (37). Returns false when M(q) of the model is not positive
-    /// definite (general law only).
-    pub fn torque(&mut self, q: &[f64], qd: &[f64], r: &RefSample, tau: &mut [f64]) -> bool {
+    /// tau* of (36) or (37). Fails when a slice (state, reference sample, `tau`) does not
+    /// have length n, or (general law only) when `M(q)` of the model is not positive
+    /// definite.
+    ///
+    /// (37) is evaluated as `tau = D(q, qd, a, z) + u* / t11` with the model's operator
+    /// `D = M a + C qd + G - 1/2 Mdot z` ([`Dynamics::inverse_dynamics_mdot`]),
+    /// `a = qdd_r - T12 qd~ / t11` and `z = z1 / t11`.
+    pub fn torque(
+        &mut self,
+        q: &[f64],
+        qd: &[f64],
+        r: &RefSample,
+        tau: &mut [f64],
+    ) -> Result<(), CtrlError> {
+        let n = self.s.z1.len();
+        check_step(n, q, qd, r, tau)?;
+        let s = &mut self.s;
+        let Some(t11) = self.t11 else {
+            return self.general(q, qd, r, tau);
+        };
+        // With T11 = t11 I, z1 = t11 qd~ + T12 q~, and without S, u* = -R^-1 z1 (eq 23).
+        let inv = 1.0 / t11;
+        for i in 0..n {
+            s.x_tilde[i] = qd[i] - r.qd[i];
+            s.x_tilde[n + i] = q[i] - r.q[i];
+        }
+        let (qdt, qt) = s.x_tilde.as_slice().split_at(n);
+        for i in 0..n {
+            let row = self.t12_tr.column(i);
+            let (mut w, mut p) = (0.0, 0.0);
+            for ((t, a), b) in row.as_slice().iter().zip(qdt).zip(qt) {
+                w += t * a;
+                p += t * b;
+            }
+            let z1 = t11 * qdt[i] + p;
+            s.z1[i] = z1;
+            s.a[i] = r.qdd[i] - w * inv;
+            s.z[i] = z1 * inv;
+        }
+        for i in 0..n {
+            let mut u = 0.0;
+            match &self.r_inv_tr {
+                Some(ri) => {
+                    for (g, z) in ri.column(i).as_slice().iter().zip(s.z1.as_slice()) {
+                        u -= g * z;
+                    }
+                }
+                None => {
+                    for (g, x) in self
+                        .gain_tr
+                        .column(i)
+                        .as_slice()
+                        .iter()
+                        .zip(s.x_tilde.as_slice())
+                    {
+                        u -= g * x;
+                    }
+                }
+            }
+            s.u_star[i] = u;
+        }
+        self.model.inverse_dynamics_mdot(q, qd, &s.a, &s.z, tau);
+        for i in 0..n {
+            tau[i] += s.u_star[i] * inv;
+        }
+        Ok(())
+    }
+
+    /// The general law (36): `tau = M (qdd_r + T11^-1 (y - T12 qd~)) + C qd + G` with
+    /// `M y = u* - 1/2 Mdot z1` solved by Cholesky.
+    fn general(
+        &mut self,
+        q: &[f64],
+        qd: &[f64],
+        r: &RefSample,
+        tau: &mut [f64],
+    ) -> Result<(), CtrlError> {
         let n = q.len();
         let s = &mut self.s;
-        if let Some(t11) = self.t11 {
-            // (37) as tau = M a + C qd + G - 1/2 Mdot z + u*/t11 with a = qdd_r - T12 qd~/t11
-            // and z = z1/t11, in one pass when the model has the direct algorithm. With
-            // T11 = t11 I, z1 = t11 qd~ + T12 q~, and without S, u* = -R^-1 z1 (eq 23).
-            let inv = 1.0 / t11;
-            for i in 0..n {
-                s.x_tilde[i] = qd[i] - r.qd[i];
-                s.x_tilde[n + i] = q[i] - r.q[i];
-            }
-            let (qdt, qt) = s.x_tilde.as_slice().split_at(n);
-            for i in 0..n {
-                let row = self.t12_tr.column(i);
-                let (mut w, mut p) = (0.0, 0.0);
-                for ((t, a), b) in row.as_slice().iter().zip(qdt).zip(qt) {
-                    w += t * a;
-                    p += t * b;
-                }
-                let z1 = t11 * qdt[i] + p;
-                s.z1[i] = z1;
-                s.a[i] = r.qdd[i] - w * inv;
-                s.z[i] = z1 * inv;
-            }
-            for i in 0..n {
-                let mut u = 0.0;
-                match &self.r_inv_tr {
-                    Some(ri) => {
-                        for (g, z) in ri.column(i).as_slice().iter().zip(s.z1.as_slice()) {
-                            u -= g * z;
-                        }
-                    }
-                    None => {
-                        for (g, x) in self
-                            .gain_tr
-                            .column(i)
-                            .as_slice()
-                            .iter()
-                            .zip(s.x_tilde.as_slice())
-                        {
-                            u -= g * x;
-                        }
-                    }
-                }
-                s.u_star[i] = u;
-            }
-            if self.model.inverse_dynamics_mdot(q, qd, &s.a, &s.z, tau) {
-                for i in 0..n {
-                    tau[i] += s.u_star[i] * inv;
-                }
-                return true;
-            }
-        }
         s.errors(q, qd, r, &self.t1_tr, &self.gain_tr);
         self.model.mass_matrix(q, &mut s.m);
         self.model.mass_matrix_derivative(q, qd, &mut s.mdot);
         self.model.bias(q, qd, &mut s.bias);
         let qd_tilde = s.x_tilde.rows(0, n);
-        match self.t11 {
-            Some(t11) => {
-                // w = t11 qdd_r - T12 qd~ ; tau = (M w - 1/2 Mdot z1 + u*)/t11 + bias.
-                for i in 0..n {
-                    s.w[i] = t11 * r.qdd[i];
-                }
-                s.w.gemv(-1.0, &self.t12, &qd_tilde, 1.0);
-                s.v.copy_from(&s.u_star);
-                s.v.gemv(-0.5, &s.mdot, &s.z1, 1.0);
-                s.v.gemv(1.0, &s.m, &s.w, 1.0);
-                for i in 0..n {
-                    tau[i] = s.v[i] / t11 + s.bias[i];
-                }
-            }
-            None => {
-                // M y = u* - 1/2 Mdot z1.
-                s.w.copy_from(&s.u_star);
-                s.w.gemv(-0.5, &s.mdot, &s.z1, 1.0);
-                self.chol.copy_from(&s.m);
-                let storage = std::mem::replace(&mut self.chol, DMatrix::zeros(0, 0));
-                let Some(ch) = Cholesky::new(storage) else {
-                    self.chol = DMatrix::zeros(n, n);
-                    return false;
-                };
-                ch.solve_mut(&mut s.w);
-                self.chol = ch.unpack_dirty();
-                // v = y - T12 qd~ ; w = qdd_r + T11^-1 v ; tau = M w + bias.
-                s.v.copy_from(&s.w);
-                s.v.gemv(-1.0, &self.t12, &qd_tilde, 1.0);
-                for i in 0..n {
-                    s.w[i] = r.qdd[i];
-                }
-                s.w.gemv(1.0, &self.t11_inv, &s.v, 1.0);
-                s.v.gemv(1.0, &s.m, &s.w, 0.0);
-                for i in 0..n {
-                    tau[i] = s.v[i] + s.bias[i];
-                }
-            }
+        // M y = u* - 1/2 Mdot z1.
+        s.w.copy_from(&s.u_star);
+        s.w.gemv(-0.5, &s.mdot, &s.z1, 1.0);
+        self.chol.copy_from(&s.m);
+        let storage = std::mem::replace(&mut self.chol, DMatrix::zeros(0, 0));
+        let Some(ch) = Cholesky::new(storage) else {
+            self.chol = DMatrix::zeros(n, n);
+            return Err(CtrlError::MassMatrixNotPositiveDefinite);
+        };
+        ch.solve_mut(&mut s.w);
+        self.chol = ch.unpack_dirty();
+        // v = y - T12 qd~ ; w = qdd_r + T11^-1 v ; tau = M w + bias.
+        s.v.copy_from(&s.w);
+        s.v.gemv(-1.0, &self.t12, &qd_tilde, 1.0);
+        for i in 0..n {
+            s.w[i] = r.qdd[i];
         }
-        true
+        s.w.gemv(1.0, &self.t11_inv, &s.v, 1.0);
+        s.v.gemv(1.0, &s.m, &s.w, 0.0);
+        for i in 0..n {
+            tau[i] = s.v[i] + s.bias[i];
+        }
+        Ok(())
     }
 }
 
@@ -269,7 +276,7 @@ impl<D: Dynamics + Send> Controller for OptimalLaw<D> {
         tau: &mut [f64],
         _dthetahat: &mut [f64],
     ) -> bool {
-        self.torque(q, qd, r, tau)
+        self.torque(q, qd, r, tau).is_ok()
     }
 }
 

@@ -231,7 +231,7 @@ fn slotine_li_v_and_rate(
     let gamma = sl.gamma().clone();
     let kd = sl.kd().clone();
     let mut qdd = [0.0; 2];
-    assert!(plant.forward_dynamics(q, qd, &tau, &mut qdd));
+    assert!(plant.forward_dynamics(q, qd, &tau, &mut qdd).is_ok());
     let (mut m, mut mdot) = (DMatrix::zeros(2, 2), DMatrix::zeros(2, 2));
     plant.mass_matrix(q, &mut m);
     plant.mass_matrix_derivative(q, qd, &mut mdot);
@@ -287,7 +287,7 @@ fn pd_plus_error_dynamics_are_linear_with_the_exact_model() {
         let r = random_ref(&mut rng);
         let tau = torque(&mut pd, &q, &qd, &r, &[]);
         let mut qdd = [0.0; 2];
-        assert!(plant.forward_dynamics(&q, &qd, &tau, &mut qdd));
+        assert!(plant.forward_dynamics(&q, &qd, &tau, &mut qdd).is_ok());
         let (mut m, mut c) = (DMatrix::zeros(2, 2), DMatrix::zeros(2, 2));
         plant.mass_matrix(&q, &mut m);
         plant.coriolis_matrix(&q, &qd, &mut c);
@@ -384,6 +384,7 @@ impl Loop<'_> {
         assert!(
             self.plant
                 .forward_dynamics(&x[..2], &x[2..4], &tau, &mut qdd)
+                .is_ok()
         );
         dx[..2].copy_from_slice(&x[2..4]);
         dx[2..4].copy_from_slice(&qdd);

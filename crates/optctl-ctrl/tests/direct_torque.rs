@@ -1,14 +1,15 @@
 //! The laws (37) and (48)-(49) through the direct O(n) torque algorithm of URDF models
-//! (`Dynamics::inverse_dynamics_mdot`, `inverse_dynamics_mdot_columns`) give what the
-//! matrix path (M, Mdot, bias, full paper regressor) gives: the same URDF model behind a
-//! wrapper that does not provide the direct algorithm is the reference.
+//! (`Dynamics::inverse_dynamics_mdot`, `LinearInParameters::inverse_dynamics_mdot_adjoint`)
+//! give what the matrix path (M, Mdot, bias, full paper regressor) gives: the same URDF
+//! model behind a wrapper that evaluates the operator from its matrices is the reference.
 
-use nalgebra::DMatrix;
+use nalgebra::{DMatrix, DVector};
 use optctl_core::{Design, synthesize};
 use optctl_ctrl::{AdaptiveLaw, Controller, OptimalLaw, RefSample};
-use optctl_dyn::{Dynamics, LinearInParameters, UrdfDynamics};
+use optctl_dyn::{DynError, Dynamics, LinearInParameters, RneaMdotPass, UrdfDynamics};
 
-/// A model with only the required methods: the laws take their matrix path on it.
+/// A model whose operator and adjoint come from the matrices `M`, `Mdot`, the bias and the
+/// full paper regressor (the reference formulas).
 #[derive(Clone)]
 struct MatrixPath(UrdfDynamics);
 
@@ -37,8 +38,32 @@ impl Dynamics for MatrixPath {
     fn inverse_dynamics(&mut self, q: &[f64], qd: &[f64], qdd: &[f64], tau: &mut [f64]) {
         self.0.inverse_dynamics(q, qd, qdd, tau)
     }
-    fn forward_dynamics(&mut self, q: &[f64], qd: &[f64], tau: &[f64], qdd: &mut [f64]) -> bool {
+    fn forward_dynamics(
+        &mut self,
+        q: &[f64],
+        qd: &[f64],
+        tau: &[f64],
+        qdd: &mut [f64],
+    ) -> Result<(), DynError> {
         self.0.forward_dynamics(q, qd, tau, qdd)
+    }
+    /// `M a + (C qd + G) - 1/2 Mdot z` from the matrices.
+    fn inverse_dynamics_mdot(
+        &mut self,
+        q: &[f64],
+        qd: &[f64],
+        a: &[f64],
+        z: &[f64],
+        tau: &mut [f64],
+    ) {
+        let n = self.dof();
+        let (mut m, mut mdot, mut b) = (DMatrix::zeros(n, n), DMatrix::zeros(n, n), vec![0.0; n]);
+        self.0.mass_matrix(q, &mut m);
+        self.0.mass_matrix_derivative(q, qd, &mut mdot);
+        self.0.bias(q, qd, &mut b);
+        let (a, z) = (DVector::from_column_slice(a), DVector::from_column_slice(z));
+        let t = m * a - mdot * z * 0.5 + DVector::from_column_slice(&b);
+        tau.copy_from_slice(t.as_slice());
     }
 }
 
@@ -78,6 +103,29 @@ impl LinearInParameters for MatrixPath {
         y: &mut DMatrix<f64>,
     ) {
         self.0.regressor_paper(q, qd, a, z, t11, y)
+    }
+    fn set_param_values(&mut self, indices: &[usize], values: &[f64]) -> Result<(), DynError> {
+        self.0.set_param_values(indices, values)
+    }
+    /// The torque from the matrices, `Y' z` from the full paper regressor with `t11 = 1`.
+    fn inverse_dynamics_mdot_adjoint(
+        &mut self,
+        q: &[f64],
+        qd: &[f64],
+        a: &[f64],
+        z: &[f64],
+        cols: &[usize],
+        tau: &mut [f64],
+        grad: &mut [f64],
+    ) -> Result<(), DynError> {
+        self.inverse_dynamics_mdot(q, qd, a, z, tau);
+        let mut y = DMatrix::zeros(self.dof(), self.num_params());
+        self.0.regressor_paper(q, qd, a, z, 1.0, &mut y);
+        let g = y.transpose() * DVector::from_column_slice(z);
+        for (out, &c) in grad.iter_mut().zip(cols) {
+            *out = g[c];
+        }
+        Ok(())
     }
 }
 
@@ -170,8 +218,8 @@ fn optimal_law_37_direct_equals_matrix_path() {
                     qdd: rng.vec(n),
                 };
                 let (mut t1, mut t2) = (vec![0.0; n], vec![0.0; n]);
-                assert!(direct.torque(&q, &qd, &r, &mut t1));
-                assert!(matrix.torque(&q, &qd, &r, &mut t2));
+                assert!(direct.torque(&q, &qd, &r, &mut t1).is_ok());
+                assert!(matrix.torque(&q, &qd, &r, &mut t2).is_ok());
                 close(&t1, &t2, &format!("{robot} tau"));
             }
         }
@@ -230,10 +278,12 @@ fn adaptive_law_direct_equals_matrix_path() {
     }
 }
 
-/// `t11 Yd(q, qd, a / t11, z / t11)[:, cols]` of `inverse_dynamics_mdot_columns` are the
-/// columns of the paper regressor (47) `Y(q, qd, a, z; t11)`, and `Yd theta` its torque.
+/// The body regressors `Yd` of the direct pass (`RneaMdotPass::body_regressor`) and its
+/// adjoint product `Yd' z` (`LinearInParameters::inverse_dynamics_mdot_adjoint`) match the
+/// paper regressor (47): `t11 Yd(q, qd, a / t11, z / t11) = Y(q, qd, a, z; t11)`, and
+/// `Yd theta` is its torque.
 #[test]
-fn direct_columns_are_the_paper_regressor() {
+fn direct_regressor_and_adjoint_are_the_paper_regressor() {
     let mut rng = Rng(23);
     for robot in ROBOTS {
         let mut model = fixture(robot);
@@ -249,25 +299,62 @@ fn direct_columns_are_the_paper_regressor() {
                 model.regressor_paper(&q, &qd, &a, &z, t11, &mut y);
                 let (a1, z1): (Vec<f64>, Vec<f64>) =
                     a.iter().zip(&z).map(|(a, z)| (a / t11, z / t11)).unzip();
-                let mut tau = vec![0.0; n];
-                let mut yd = DMatrix::zeros(n, cols.len());
-                assert!(
-                    model
-                        .inverse_dynamics_mdot_columns(&q, &qd, &a1, &z1, &cols, &mut tau, &mut yd)
-                );
+                let mut yd = DMatrix::zeros(n, np);
+                let tau = {
+                    let (m, data) = model.parts_mut();
+                    let pass = RneaMdotPass::new(m, data, &q, &qd, &a1, &z1);
+                    for k in 0..n {
+                        pass.body_regressor(k, |i, row| {
+                            for (c, v) in row.iter().enumerate() {
+                                yd[(i, 10 * k + c)] = *v;
+                            }
+                        });
+                    }
+                    pass.torque().to_vec()
+                };
                 let scale = y.amax().max(1.0);
-                for (j, &c) in cols.iter().enumerate() {
+                for c in 0..np {
                     for i in 0..n {
-                        let (got, want) = (t11 * yd[(i, j)], y[(i, c)]);
+                        let (got, want) = (t11 * yd[(i, c)], y[(i, c)]);
                         assert!(
                             (got - want).abs() <= 1e-10 * scale,
                             "{robot} column {c} row {i}: {got} vs {want}"
                         );
                     }
                 }
-                let yt = &y * nalgebra::DVector::from_column_slice(&theta);
+                let yt = &y * DVector::from_column_slice(&theta);
                 let t: Vec<f64> = tau.iter().map(|x| t11 * x).collect();
                 close(&t, yt.as_slice(), &format!("{robot} Y theta"));
+                // Adjoint: Yd[:, cols]' z1, and the same torque.
+                let (mut tau2, mut grad) = (vec![0.0; n], vec![0.0; cols.len()]);
+                model
+                    .inverse_dynamics_mdot_adjoint(&q, &qd, &a1, &z1, &cols, &mut tau2, &mut grad)
+                    .unwrap();
+                close(&tau2, &tau, &format!("{robot} adjoint torque"));
+                let want: Vec<f64> = cols
+                    .iter()
+                    .map(|&c| (0..n).map(|i| yd[(i, c)] * z1[i]).sum())
+                    .collect();
+                close(&grad, &want, &format!("{robot} Y' z"));
+                // Bad column sets are errors, not panics.
+                assert!(
+                    model
+                        .inverse_dynamics_mdot_adjoint(
+                            &q,
+                            &qd,
+                            &a1,
+                            &z1,
+                            &[np],
+                            &mut tau2,
+                            &mut grad[..1]
+                        )
+                        .is_err()
+                );
+                assert!(
+                    model
+                        .inverse_dynamics_mdot_adjoint(&q, &qd, &a1, &z1, &cols, &mut tau2, &mut [])
+                        .is_err()
+                );
             }
         }
     }

@@ -195,7 +195,7 @@ fn law_error(
     let n = q.len();
     let mut qdd = vec![0.0; n];
     prop_assert!(
-        plant.forward_dynamics(q, qd, tau, &mut qdd),
+        plant.forward_dynamics(q, qd, tau, &mut qdd).is_ok(),
         "M not positive definite"
     );
     finite("qdd", &qdd)?;

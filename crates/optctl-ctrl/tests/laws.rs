@@ -62,7 +62,7 @@ fn closed_loop_monitor(
     dth: &[f64],
 ) -> optctl_ctrl::MonitorValues {
     let mut qdd = [0.0; 2];
-    assert!(plant.forward_dynamics(&p.q, &p.qd, tau, &mut qdd));
+    assert!(plant.forward_dynamics(&p.q, &p.qd, tau, &mut qdd).is_ok());
     let (mut m, mut mdot) = (DMatrix::zeros(2, 2), DMatrix::zeros(2, 2));
     let mut g = [0.0; 2];
     plant.mass_matrix(&p.q, &mut m);
@@ -88,7 +88,7 @@ fn general_law_36_gives_dv_dt_equal_minus_l_for_general_q() {
             let mut mon = Monitor::new(&design, None);
             for p in probes(&mut rng) {
                 let mut tau = [0.0; 2];
-                assert!(law.torque(&p.q, &p.qd, &p.r, &mut tau));
+                assert!(law.torque(&p.q, &p.qd, &p.r, &mut tau).is_ok());
                 let mv = closed_loop_monitor(&mut plant, &mut mon, &p, &tau, &[], &[]);
                 let scale = 1.0 + mv.lagrangian_star.abs();
                 assert!(
@@ -116,8 +116,8 @@ fn fast_law_37_equals_general_law_36_for_scalar_t11() {
     let mut rng = Lcg(11);
     for p in probes(&mut rng) {
         let (mut a, mut b) = ([0.0; 2], [0.0; 2]);
-        assert!(fast.torque(&p.q, &p.qd, &p.r, &mut a));
-        assert!(general.torque(&p.q, &p.qd, &p.r, &mut b));
+        assert!(fast.torque(&p.q, &p.qd, &p.r, &mut a).is_ok());
+        assert!(general.torque(&p.q, &p.qd, &p.r, &mut b).is_ok());
         assert!(
             (a[0] - b[0]).abs() < 1e-10 * (1.0 + a[0].abs()),
             "{a:?} vs {b:?}"
@@ -136,7 +136,7 @@ fn paper_law_59_at_rest_at_the_reference() {
     let r = RefSample::zeros(2);
     let h = std::f64::consts::FRAC_PI_2;
     let mut tau = [0.0; 2];
-    assert!(law.torque(&[h, h], &[0.0, 0.0], &r, &mut tau));
+    assert!(law.torque(&[h, h], &[0.0, 0.0], &r, &mut tau).is_ok());
     let mut arm = TwoLinkArm::paper(CoriolisVariant::PaperHalfMdot);
     let mut g = [0.0; 2];
     arm.gravity(&[h, h], &mut g);
@@ -155,7 +155,7 @@ fn adaptive_law_satisfies_theorem_3_identity_for_any_estimate() {
         let mut law = AdaptiveLaw::new(
             &design,
             TwoLinkArm::paper(variant),
-            &["link2.m".into()],
+            &["link2.m"],
             ktheta.clone(),
         )
         .unwrap();
@@ -178,7 +178,7 @@ fn adaptive_law_satisfies_theorem_3_identity_for_any_estimate() {
             // With the true parameter the adaptive law is the optimal law (eq 38).
             let (mut ta, mut to) = ([0.0; 2], [0.0; 2]);
             law.control(&p.q, &p.qd, &p.r, &[theta], &mut ta, &mut dth);
-            optimal.torque(&p.q, &p.qd, &p.r, &mut to);
+            optimal.torque(&p.q, &p.qd, &p.r, &mut to).unwrap();
             assert!((ta[0] - to[0]).abs() < 1e-9 * (1.0 + to[0].abs()));
             assert!((ta[1] - to[1]).abs() < 1e-9 * (1.0 + to[1].abs()));
         }
@@ -193,7 +193,7 @@ fn adaptive_law_rejects_non_scalar_t11_and_unknown_names() {
     let err = AdaptiveLaw::new(
         &design,
         TwoLinkArm::paper(CoriolisVariant::Exact),
-        &["link2.m".into()],
+        &["link2.m"],
         k.clone(),
     )
     .err()
@@ -207,7 +207,7 @@ fn adaptive_law_rejects_non_scalar_t11_and_unknown_names() {
     let err = AdaptiveLaw::new(
         &design,
         TwoLinkArm::paper(CoriolisVariant::Exact),
-        &["link2.n".into()],
+        &["link2.n"],
         k.clone(),
     )
     .err()
@@ -220,7 +220,7 @@ fn adaptive_law_rejects_non_scalar_t11_and_unknown_names() {
     let err = AdaptiveLaw::new(
         &design,
         TwoLinkArm::paper(CoriolisVariant::Exact),
-        &["link2".into()],
+        &["link2"],
         DMatrix::from_element(1, 1, -1.0),
     )
     .err()

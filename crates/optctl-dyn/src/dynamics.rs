@@ -3,10 +3,12 @@
 //! parameterization `Y theta` (eq 47 and the standard / Slotine-Li forms).
 //!
 //! Conventions for every method: slices have length `dof()` (the caller checks lengths at
-//! the boundary; a wrong length is a programming error and may panic), matrices are
+//! the boundary; a wrong length is a programming error and may panic; the methods that
+//! take index lists return [`DynError`] instead), matrices are
 //! `dof() x dof()` (or `dof() x num_params()` for regressors) and are overwritten, and no
 //! method allocates: implementors keep their own preallocated workspace, hence `&mut self`.
 
+use crate::error::DynError;
 use nalgebra::DMatrix;
 
 /// Rigid-body terms of eq (1) of Johansson (1990): `M(q) qdd + C(q, qd) qd + G(q) = tau`.
@@ -30,14 +32,21 @@ pub trait Dynamics {
     fn bias(&mut self, q: &[f64], qd: &[f64], out: &mut [f64]);
     /// Inverse dynamics `tau = M qdd + C qd + G`.
     fn inverse_dynamics(&mut self, q: &[f64], qd: &[f64], qdd: &[f64], tau: &mut [f64]);
-    /// Forward dynamics `qdd = M^-1 (tau - C qd - G)`. Returns false (and leaves `qdd`
-    /// unspecified) when `M(q)` is numerically not positive definite.
-    fn forward_dynamics(&mut self, q: &[f64], qd: &[f64], tau: &[f64], qdd: &mut [f64]) -> bool;
-    /// `tau = M(q) a + C(q, qd) qd + G(q) - 1/2 Mdot(q, qd) z` by a direct O(n) algorithm,
-    /// without forming `M` or `Mdot` (the torque of the laws (37) and (48) of Johansson
-    /// 1990, up to `u*`, with `a` and `z` scaled by `1/t11`). Returns false, leaving `tau`
-    /// unspecified, when the model has no such algorithm (the default); callers then
-    /// compose the torque from the matrices.
+    /// Forward dynamics `qdd = M^-1 (tau - C qd - G)`. Fails (leaving `qdd`
+    /// unspecified) with [`DynError::NotPositiveDefinite`] when `M(q)` is numerically not
+    /// positive definite.
+    fn forward_dynamics(
+        &mut self,
+        q: &[f64],
+        qd: &[f64],
+        tau: &[f64],
+        qdd: &mut [f64],
+    ) -> Result<(), DynError>;
+    /// The operator of the laws (37) and (48) of Johansson (1990):
+    /// `tau = M(q) a + C(q, qd) qd + G(q) - 1/2 Mdot(q, qd) z` (with `a = t11 qdd_r - T12
+    /// qd~` and `z = z1` scaled by `1/t11`, the torque (37) is this plus `u* / t11`). URDF
+    /// models evaluate it by a direct O(n) algorithm without forming `M` or `Mdot`
+    /// ([`crate::algorithms::rnea_mdot`]); analytic models from their matrices.
     fn inverse_dynamics_mdot(
         &mut self,
         q: &[f64],
@@ -45,49 +54,7 @@ pub trait Dynamics {
         a: &[f64],
         z: &[f64],
         tau: &mut [f64],
-    ) -> bool {
-        let _ = (q, qd, a, z, tau);
-        false
-    }
-    /// [`Dynamics::inverse_dynamics_mdot`] and, into `y` (`n x cols.len()`), the columns
-    /// `cols` of its regressor in the parameter layout of [`LinearInParameters`]:
-    /// `tau = Y(q, qd, a, z) theta`, so that `t11 Y(q, qd, a / t11, z / t11)` is the paper
-    /// regressor of eq (47). Returns false, leaving `tau` and `y` unspecified, when the
-    /// model has no such algorithm (the default).
-    #[allow(clippy::too_many_arguments)]
-    fn inverse_dynamics_mdot_columns(
-        &mut self,
-        q: &[f64],
-        qd: &[f64],
-        a: &[f64],
-        z: &[f64],
-        cols: &[usize],
-        tau: &mut [f64],
-        y: &mut DMatrix<f64>,
-    ) -> bool {
-        let _ = (q, qd, a, z, cols, tau, y);
-        false
-    }
-    /// [`Dynamics::inverse_dynamics_mdot`] for the model's parameters (layout of
-    /// [`LinearInParameters`]) with the entries `cols` replaced by `theta`, and
-    /// `grad = Y[:, cols]' z` for its regressor `Y` (`tau = Y theta`): the torque and the
-    /// gradient of the adaptive law (48)-(49) without forming `psi`. Returns false, leaving
-    /// `tau` and `grad` unspecified, when the model has no such algorithm (the default).
-    #[allow(clippy::too_many_arguments)]
-    fn inverse_dynamics_mdot_adapted(
-        &mut self,
-        q: &[f64],
-        qd: &[f64],
-        a: &[f64],
-        z: &[f64],
-        cols: &[usize],
-        theta: &[f64],
-        tau: &mut [f64],
-        grad: &mut [f64],
-    ) -> bool {
-        let _ = (q, qd, a, z, cols, theta, tau, grad);
-        false
-    }
+    );
 }
 
 /// Dynamics that are linear in a vector of physical parameters `theta`.
@@ -127,109 +94,145 @@ pub trait LinearInParameters: Dynamics {
         t11: f64,
         y: &mut DMatrix<f64>,
     );
-}
-
-/// Boxed models (e.g. chosen at run time from a scenario) are models too.
-impl<D: Dynamics + ?Sized> Dynamics for Box<D> {
-    fn dof(&self) -> usize {
-        (**self).dof()
-    }
-    fn joint_names(&self) -> &[String] {
-        (**self).joint_names()
-    }
-    fn mass_matrix(&mut self, q: &[f64], m: &mut DMatrix<f64>) {
-        (**self).mass_matrix(q, m)
-    }
-    fn coriolis_matrix(&mut self, q: &[f64], qd: &[f64], c: &mut DMatrix<f64>) {
-        (**self).coriolis_matrix(q, qd, c)
-    }
-    fn gravity(&mut self, q: &[f64], g: &mut [f64]) {
-        (**self).gravity(q, g)
-    }
-    fn mass_matrix_derivative(&mut self, q: &[f64], qd: &[f64], mdot: &mut DMatrix<f64>) {
-        (**self).mass_matrix_derivative(q, qd, mdot)
-    }
-    fn bias(&mut self, q: &[f64], qd: &[f64], out: &mut [f64]) {
-        (**self).bias(q, qd, out)
-    }
-    fn inverse_dynamics(&mut self, q: &[f64], qd: &[f64], qdd: &[f64], tau: &mut [f64]) {
-        (**self).inverse_dynamics(q, qd, qdd, tau)
-    }
-    fn forward_dynamics(&mut self, q: &[f64], qd: &[f64], tau: &[f64], qdd: &mut [f64]) -> bool {
-        (**self).forward_dynamics(q, qd, tau, qdd)
-    }
-    fn inverse_dynamics_mdot(
-        &mut self,
-        q: &[f64],
-        qd: &[f64],
-        a: &[f64],
-        z: &[f64],
-        tau: &mut [f64],
-    ) -> bool {
-        (**self).inverse_dynamics_mdot(q, qd, a, z, tau)
-    }
-    fn inverse_dynamics_mdot_columns(
+    /// A parameter override: the entries `indices` of theta become `values` for every
+    /// later evaluation (and [`LinearInParameters::params`]), without physical checks
+    /// (e.g. the estimates `thetahat` of the adaptive law (48)). Fails if the lengths
+    /// differ or an index is not below `num_params()`.
+    fn set_param_values(&mut self, indices: &[usize], values: &[f64]) -> Result<(), DynError>;
+    /// The operator [`Dynamics::inverse_dynamics_mdot`] into `tau`, and its adjoint
+    /// product `grad[j] = (Y' z)[cols[j]]` for its regressor `Y(q, qd, a, z)`
+    /// (`tau = Y theta`, so `t11 Y(q, qd, a / t11, z / t11)` is the paper regressor of eq
+    /// (47)): the gradient `psi' z1` of the adaptive law (49) without forming `psi`. Fails
+    /// if `grad` and `cols` differ in length or an index is not below `num_params()`.
+    #[allow(clippy::too_many_arguments)]
+    fn inverse_dynamics_mdot_adjoint(
         &mut self,
         q: &[f64],
         qd: &[f64],
         a: &[f64],
         z: &[f64],
         cols: &[usize],
-        tau: &mut [f64],
-        y: &mut DMatrix<f64>,
-    ) -> bool {
-        (**self).inverse_dynamics_mdot_columns(q, qd, a, z, cols, tau, y)
-    }
-    fn inverse_dynamics_mdot_adapted(
-        &mut self,
-        q: &[f64],
-        qd: &[f64],
-        a: &[f64],
-        z: &[f64],
-        cols: &[usize],
-        theta: &[f64],
         tau: &mut [f64],
         grad: &mut [f64],
-    ) -> bool {
-        (**self).inverse_dynamics_mdot_adapted(q, qd, a, z, cols, theta, tau, grad)
-    }
+    ) -> Result<(), DynError>;
 }
 
-impl<D: LinearInParameters + ?Sized> LinearInParameters for Box<D> {
-    fn num_params(&self) -> usize {
-        (**self).num_params()
-    }
-    fn param_names(&self) -> &[String] {
-        (**self).param_names()
-    }
-    fn body_names(&self) -> &[String] {
-        (**self).body_names()
-    }
-    fn params(&self) -> &[f64] {
-        (**self).params()
-    }
-    fn regressor_standard(&mut self, q: &[f64], qd: &[f64], qdd: &[f64], y: &mut DMatrix<f64>) {
-        (**self).regressor_standard(q, qd, qdd, y)
-    }
-    fn regressor_slotine_li(
-        &mut self,
-        q: &[f64],
-        qd: &[f64],
-        v: &[f64],
-        a: &[f64],
-        y: &mut DMatrix<f64>,
-    ) {
-        (**self).regressor_slotine_li(q, qd, v, a, y)
-    }
-    fn regressor_paper(
-        &mut self,
-        q: &[f64],
-        qd: &[f64],
-        a: &[f64],
-        z: &[f64],
-        t11: f64,
-        y: &mut DMatrix<f64>,
-    ) {
-        (**self).regressor_paper(q, qd, a, z, t11, y)
-    }
+/// Forwards every method of [`Dynamics`] and [`LinearInParameters`] through a pointer
+/// type (`Box<D>`, `&mut D`), so boxed models (chosen at run time) and borrowed models are
+/// models too.
+macro_rules! forward_dynamics_impls {
+    ($ty:ty) => {
+        impl<D: Dynamics + ?Sized> Dynamics for $ty {
+            fn dof(&self) -> usize {
+                (**self).dof()
+            }
+            fn joint_names(&self) -> &[String] {
+                (**self).joint_names()
+            }
+            fn mass_matrix(&mut self, q: &[f64], m: &mut DMatrix<f64>) {
+                (**self).mass_matrix(q, m)
+            }
+            fn coriolis_matrix(&mut self, q: &[f64], qd: &[f64], c: &mut DMatrix<f64>) {
+                (**self).coriolis_matrix(q, qd, c)
+            }
+            fn gravity(&mut self, q: &[f64], g: &mut [f64]) {
+                (**self).gravity(q, g)
+            }
+            fn mass_matrix_derivative(&mut self, q: &[f64], qd: &[f64], mdot: &mut DMatrix<f64>) {
+                (**self).mass_matrix_derivative(q, qd, mdot)
+            }
+            fn bias(&mut self, q: &[f64], qd: &[f64], out: &mut [f64]) {
+                (**self).bias(q, qd, out)
+            }
+            fn inverse_dynamics(&mut self, q: &[f64], qd: &[f64], qdd: &[f64], tau: &mut [f64]) {
+                (**self).inverse_dynamics(q, qd, qdd, tau)
+            }
+            fn forward_dynamics(
+                &mut self,
+                q: &[f64],
+                qd: &[f64],
+                tau: &[f64],
+                qdd: &mut [f64],
+            ) -> Result<(), DynError> {
+                (**self).forward_dynamics(q, qd, tau, qdd)
+            }
+            fn inverse_dynamics_mdot(
+                &mut self,
+                q: &[f64],
+                qd: &[f64],
+                a: &[f64],
+                z: &[f64],
+                tau: &mut [f64],
+            ) {
+                (**self).inverse_dynamics_mdot(q, qd, a, z, tau)
+            }
+        }
+
+        impl<D: LinearInParameters + ?Sized> LinearInParameters for $ty {
+            fn num_params(&self) -> usize {
+                (**self).num_params()
+            }
+            fn param_names(&self) -> &[String] {
+                (**self).param_names()
+            }
+            fn body_names(&self) -> &[String] {
+                (**self).body_names()
+            }
+            fn params(&self) -> &[f64] {
+                (**self).params()
+            }
+            fn regressor_standard(
+                &mut self,
+                q: &[f64],
+                qd: &[f64],
+                qdd: &[f64],
+                y: &mut DMatrix<f64>,
+            ) {
+                (**self).regressor_standard(q, qd, qdd, y)
+            }
+            fn regressor_slotine_li(
+                &mut self,
+                q: &[f64],
+                qd: &[f64],
+                v: &[f64],
+                a: &[f64],
+                y: &mut DMatrix<f64>,
+            ) {
+                (**self).regressor_slotine_li(q, qd, v, a, y)
+            }
+            fn regressor_paper(
+                &mut self,
+                q: &[f64],
+                qd: &[f64],
+                a: &[f64],
+                z: &[f64],
+                t11: f64,
+                y: &mut DMatrix<f64>,
+            ) {
+                (**self).regressor_paper(q, qd, a, z, t11, y)
+            }
+            fn set_param_values(
+                &mut self,
+                indices: &[usize],
+                values: &[f64],
+            ) -> Result<(), DynError> {
+                (**self).set_param_values(indices, values)
+            }
+            fn inverse_dynamics_mdot_adjoint(
+                &mut self,
+                q: &[f64],
+                qd: &[f64],
+                a: &[f64],
+                z: &[f64],
+                cols: &[usize],
+                tau: &mut [f64],
+                grad: &mut [f64],
+            ) -> Result<(), DynError> {
+                (**self).inverse_dynamics_mdot_adjoint(q, qd, a, z, cols, tau, grad)
+            }
+        }
+    };
 }
+
+forward_dynamics_impls!(Box<D>);
+forward_dynamics_impls!(&mut D);

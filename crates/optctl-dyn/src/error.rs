@@ -212,4 +212,55 @@ pub enum ModelError {
         /// What is wrong.
         reason: String,
     },
+    /// A parameter override lists a different number of indices and values.
+    #[error("parameter override has {indices} indices but {values} values")]
+    OverrideLength {
+        /// Number of indices.
+        indices: usize,
+        /// Number of values.
+        values: usize,
+    },
+    /// A parameter index beyond the model's parameter vector.
+    #[error("parameter index {index} is out of range (the model has {count} parameters)")]
+    ParamIndex {
+        /// The index.
+        index: usize,
+        /// Number of parameters.
+        count: usize,
+    },
+}
+
+/// Why a dynamics evaluation ([`crate::Dynamics`], [`crate::LinearInParameters`]) failed.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum DynError {
+    /// `M(q)` is numerically not positive definite (forward dynamics).
+    #[error(transparent)]
+    NotPositiveDefinite(#[from] crate::algorithms::NotPositiveDefinite),
+    /// A slice or matrix argument has the wrong size.
+    #[error("{name} has length {got}, expected {expected}")]
+    Length {
+        /// The argument.
+        name: &'static str,
+        /// Expected length.
+        expected: usize,
+        /// Given length.
+        got: usize,
+    },
+    /// A parameter override or column selection that does not fit the model.
+    #[error(transparent)]
+    Params(#[from] ModelError),
+}
+
+/// `Ok` if `s` has length `n`, else [`DynError::Length`] naming the argument.
+#[inline]
+pub fn check_length<T>(name: &'static str, s: &[T], n: usize) -> Result<(), DynError> {
+    if s.len() == n {
+        Ok(())
+    } else {
+        Err(DynError::Length {
+            name,
+            expected: n,
+            got: s.len(),
+        })
+    }
 }

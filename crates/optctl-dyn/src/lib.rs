@@ -9,6 +9,7 @@
 
 pub mod algorithms;
 pub mod base_params;
+pub mod coriolis_variant;
 pub mod data;
 pub mod dual;
 pub mod dynamics;
@@ -26,13 +27,18 @@ mod urdf_check;
 pub mod urdf_dynamics;
 mod urdf_regressor;
 
+pub use algorithms::{NotPositiveDefinite, RneaMdotPass};
 pub use base_params::{BaseParamOptions, BaseParameters};
+pub use coriolis_variant::CoriolisVariant;
 pub use data::Data;
 pub use dual::Dual;
 pub use dynamics::{Dynamics, LinearInParameters};
-pub use error::ModelError;
+pub use error::{DynError, ModelError};
 pub use model::{JointFriction, JointLimits, Model};
 pub use regressor::{ParamPartition, RegressorKind};
 pub use scalar::Scalar;
-pub use two_link::{CoriolisVariant, TwoLinkArm, TwoLinkParams};
+pub use two_link::{TwoLinkArm, TwoLinkParams};
+
+/// The linear algebra crate of every matrix in the API (`DMatrix`, `Vector3`).
+pub use nalgebra;
 pub use urdf_dynamics::UrdfDynamics;

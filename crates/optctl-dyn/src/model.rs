@@ -213,6 +213,37 @@ impl<T: Scalar> Model<T> {
         }
         Ok(())
     }
+    /// Replaces the parameters `indices` (layout of [`Model::params`]) by `values`, without
+    /// physical checks (a parameter override: e.g. the estimates `thetahat` of the adaptive
+    /// law (48)). Each affected body's inertia is rebuilt once from its ten parameters.
+    pub fn set_param_values(&mut self, indices: &[usize], values: &[T]) -> Result<(), ModelError> {
+        if values.len() != indices.len() {
+            return Err(ModelError::OverrideLength {
+                indices: indices.len(),
+                values: values.len(),
+            });
+        }
+        if let Some(&bad) = indices.iter().find(|&&c| c >= self.num_params()) {
+            return Err(ModelError::ParamIndex {
+                index: bad,
+                count: self.num_params(),
+            });
+        }
+        for j in 0..indices.len() {
+            let k = indices[j] / 10;
+            if indices[..j].iter().any(|&c| c / 10 == k) {
+                continue;
+            }
+            let mut p = self.inertias[k].to_params();
+            for (&c, &v) in indices.iter().zip(values).skip(j) {
+                if c / 10 == k {
+                    p[c % 10] = v;
+                }
+            }
+            self.inertias[k] = Inertia::from_params(&p);
+        }
+        Ok(())
+    }
 }
 
 impl Model<f64> {

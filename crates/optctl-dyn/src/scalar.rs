@@ -28,6 +28,31 @@ pub trait Scalar:
     fn sin(self) -> Self;
     /// cos(self).
     fn cos(self) -> Self;
+    /// `(sin self, cos self)` together. The default evaluates the two functions; `f64`
+    /// overrides it with the branch-free kernel of [`crate::trig`].
+    #[inline(always)]
+    fn sin_and_cos(self) -> (Self, Self) {
+        (self.sin(), self.cos())
+    }
+    /// Fills `sin[i]`, `cos[i]` with the sine and cosine of `q[i]` for the indices with
+    /// `needed(i)` (the revolute joints), over the common length of the slices. The
+    /// default evaluates only those; `f64` overrides it with one pass of the kernel of
+    /// [`crate::trig`] over every index (cheaper than branching, and it vectorizes).
+    #[inline(always)]
+    fn sin_cos_slice(
+        q: &[Self],
+        sin: &mut [Self],
+        cos: &mut [Self],
+        needed: impl Fn(usize) -> bool,
+    ) {
+        let n = q.len().min(sin.len()).min(cos.len());
+        for i in 0..n {
+            if needed(i) {
+                sin[i] = q[i].sin();
+                cos[i] = q[i].cos();
+            }
+        }
+    }
 }
 
 impl Scalar for f64 {
@@ -42,6 +67,14 @@ impl Scalar for f64 {
     #[inline(always)]
     fn cos(self) -> Self {
         f64::cos(self)
+    }
+    #[inline(always)]
+    fn sin_and_cos(self) -> (Self, Self) {
+        crate::trig::sin_cos_f64(self)
+    }
+    #[inline(always)]
+    fn sin_cos_slice(q: &[f64], sin: &mut [f64], cos: &mut [f64], _needed: impl Fn(usize) -> bool) {
+        crate::trig::sin_cos_into(q, sin, cos);
     }
 }
 

@@ -106,20 +106,70 @@ pub struct Force<T: Scalar> {
     pub lin: Vector3<T>,
 }
 
-impl<T: Scalar> Motion<T> {
-    /// `(ang, lin)`.
-    #[inline(always)]
-    pub fn new(ang: Vector3<T>, lin: Vector3<T>) -> Self {
-        Self { ang, lin }
-    }
-    /// The zero motion.
-    #[inline(always)]
-    pub fn zero() -> Self {
-        Self {
-            ang: Vector3::zeros(),
-            lin: Vector3::zeros(),
+/// The vector-space operations Motion and Force share: construction, zero, scaling and
+/// component-wise `+`, `+=`, `-` (one definition for both spatial vector types).
+macro_rules! spatial_vector_ops {
+    ($ty:ident, $what:literal) => {
+        impl<T: Scalar> $ty<T> {
+            /// `(ang, lin)`.
+            #[inline(always)]
+            pub fn new(ang: Vector3<T>, lin: Vector3<T>) -> Self {
+                Self { ang, lin }
+            }
+            #[doc = concat!("The zero ", $what, ".")]
+            #[inline(always)]
+            pub fn zero() -> Self {
+                Self {
+                    ang: Vector3::zeros(),
+                    lin: Vector3::zeros(),
+                }
+            }
+            /// `s * self`.
+            #[inline(always)]
+            pub fn scale(&self, s: T) -> Self {
+                Self {
+                    ang: self.ang * s,
+                    lin: self.lin * s,
+                }
+            }
         }
-    }
+
+        impl<T: Scalar> std::ops::Add for $ty<T> {
+            type Output = $ty<T>;
+            #[inline(always)]
+            fn add(self, o: $ty<T>) -> $ty<T> {
+                $ty {
+                    ang: self.ang + o.ang,
+                    lin: self.lin + o.lin,
+                }
+            }
+        }
+
+        impl<T: Scalar> std::ops::AddAssign for $ty<T> {
+            #[inline(always)]
+            fn add_assign(&mut self, o: $ty<T>) {
+                self.ang += o.ang;
+                self.lin += o.lin;
+            }
+        }
+
+        impl<T: Scalar> std::ops::Sub for $ty<T> {
+            type Output = $ty<T>;
+            #[inline(always)]
+            fn sub(self, o: $ty<T>) -> $ty<T> {
+                $ty {
+                    ang: self.ang - o.ang,
+                    lin: self.lin - o.lin,
+                }
+            }
+        }
+    };
+}
+
+spatial_vector_ops!(Motion, "motion");
+spatial_vector_ops!(Force, "force");
+
+impl<T: Scalar> Motion<T> {
     /// Spatial cross product on motions, `self x m` (Featherstone eq 2.31).
     #[inline(always)]
     pub fn cross_motion(&self, m: &Motion<T>) -> Motion<T> {
@@ -140,98 +190,6 @@ impl<T: Scalar> Motion<T> {
     #[inline(always)]
     pub fn dot(&self, f: &Force<T>) -> T {
         dot(&self.ang, &f.ang) + dot(&self.lin, &f.lin)
-    }
-    /// `s * self`.
-    #[inline(always)]
-    pub fn scale(&self, s: T) -> Motion<T> {
-        Motion {
-            ang: self.ang * s,
-            lin: self.lin * s,
-        }
-    }
-}
-
-impl<T: Scalar> std::ops::Add for Motion<T> {
-    type Output = Motion<T>;
-    #[inline(always)]
-    fn add(self, o: Motion<T>) -> Motion<T> {
-        Motion {
-            ang: self.ang + o.ang,
-            lin: self.lin + o.lin,
-        }
-    }
-}
-
-impl<T: Scalar> std::ops::AddAssign for Motion<T> {
-    #[inline(always)]
-    fn add_assign(&mut self, o: Motion<T>) {
-        self.ang += o.ang;
-        self.lin += o.lin;
-    }
-}
-
-impl<T: Scalar> std::ops::Sub for Motion<T> {
-    type Output = Motion<T>;
-    #[inline(always)]
-    fn sub(self, o: Motion<T>) -> Motion<T> {
-        Motion {
-            ang: self.ang - o.ang,
-            lin: self.lin - o.lin,
-        }
-    }
-}
-
-impl<T: Scalar> Force<T> {
-    /// `(ang, lin)`.
-    #[inline(always)]
-    pub fn new(ang: Vector3<T>, lin: Vector3<T>) -> Self {
-        Self { ang, lin }
-    }
-    /// The zero force.
-    #[inline(always)]
-    pub fn zero() -> Self {
-        Self {
-            ang: Vector3::zeros(),
-            lin: Vector3::zeros(),
-        }
-    }
-    /// `s * self`.
-    #[inline(always)]
-    pub fn scale(&self, s: T) -> Force<T> {
-        Force {
-            ang: self.ang * s,
-            lin: self.lin * s,
-        }
-    }
-}
-
-impl<T: Scalar> std::ops::Add for Force<T> {
-    type Output = Force<T>;
-    #[inline(always)]
-    fn add(self, o: Force<T>) -> Force<T> {
-        Force {
-            ang: self.ang + o.ang,
-            lin: self.lin + o.lin,
-        }
-    }
-}
-
-impl<T: Scalar> std::ops::AddAssign for Force<T> {
-    #[inline(always)]
-    fn add_assign(&mut self, o: Force<T>) {
-        self.ang += o.ang;
-        self.lin += o.lin;
-    }
-}
-
-impl<T: Scalar> std::ops::Sub for Force<T> {
-    type Output = Force<T>;
-    #[inline(always)]
-    fn sub(self, o: Force<T>) -> Force<T> {
-        Force {
-            ang: self.ang - o.ang,
-            lin: self.lin - o.lin,
-        }
     }
 }
 
@@ -378,6 +336,158 @@ impl<T: Scalar> Inertia<T> {
     }
 }
 
+impl<T: Scalar> Inertia<T> {
+    /// The rate `Ydot = v x* Y - Y v x` of this (root-frame) inertia moving with twist `v`
+    /// (Pinocchio's `Inertia::variation`; Featherstone RBDA eq 2.68 for a moving body).
+    /// With `Y = (m, h, I)` and `v = (w, u)`:
+    /// `Ydot (x_ang, x_lin) = (s x_ang + p x x_lin, x_ang x p)`, where
+    /// `s = [w]x I - I [w]x - [u]x [h]x - [h]x [u]x` (symmetric) and `p = m u + w x h` is
+    /// the linear momentum. `[w]x I - I [w]x = A + A'` for `A = [w]x I` (columns
+    /// `w x I_col`), and `[u]x [h]x + [h]x [u]x = h u' + u h' - 2 (u.h) 1`.
+    #[inline(always)]
+    pub fn variation(&self, v: &Motion<T>) -> InertiaRate<T> {
+        let (w, u, h, i) = (&v.ang, &v.lin, &self.h, &self.i);
+        let c0 = cross(w, &Vector3::new(i.m11, i.m21, i.m31));
+        let c1 = cross(w, &Vector3::new(i.m12, i.m22, i.m32));
+        let c2 = cross(w, &Vector3::new(i.m13, i.m23, i.m33));
+        let uh = dot(u, h);
+        let d = uh + uh;
+        let xx = (c0.x + c0.x) + (d - (h.x * u.x + u.x * h.x));
+        let yy = (c1.y + c1.y) + (d - (h.y * u.y + u.y * h.y));
+        let zz = (c2.z + c2.z) + (d - (h.z * u.z + u.z * h.z));
+        let xy = c1.x + c0.y - (h.x * u.y + u.x * h.y);
+        let xz = c2.x + c0.z - (h.x * u.z + u.x * h.z);
+        let yz = c2.y + c1.z - (h.y * u.z + u.y * h.z);
+        InertiaRate {
+            s: Matrix3::new(xx, xy, xz, xy, yy, yz, xz, yz, zz),
+            p: *u * self.mass + cross(w, h),
+        }
+    }
+}
+
+/// The rate `Ydot = v x* Y - Y v x` of a spatial inertia (see [`Inertia::variation`]),
+/// stored as its symmetric angular block `s` and the linear momentum `p`:
+/// `Ydot (x_ang, x_lin) = (s x_ang + p x x_lin, x_ang x p)`. Rates of the bodies of a
+/// subtree add up to the rate of its composite inertia.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct InertiaRate<T: Scalar> {
+    /// The (angular, angular) block (symmetric).
+    pub s: Matrix3<T>,
+    /// The linear momentum.
+    pub p: Vector3<T>,
+}
+
+impl<T: Scalar> InertiaRate<T> {
+    /// Zero.
+    #[inline(always)]
+    pub fn zero() -> Self {
+        InertiaRate {
+            s: Matrix3::zeros(),
+            p: Vector3::zeros(),
+        }
+    }
+
+    /// `Ydot x`.
+    #[inline(always)]
+    pub fn apply(&self, x: &Motion<T>) -> Force<T> {
+        Force {
+            ang: mat_vec(&self.s, &x.ang) + cross(&self.p, &x.lin),
+            lin: cross(&x.ang, &self.p),
+        }
+    }
+
+    /// The Coriolis factor `B = 1/2 (Ydot + [. x* (Y v)])` of the body, given its angular
+    /// momentum `l` (the angular part of `Y v`); see [`CoriolisFactor`].
+    #[inline(always)]
+    pub fn coriolis_factor(&self, l: &Vector3<T>) -> CoriolisFactor<T> {
+        let half = T::from_f64(0.5);
+        let s = &self.s;
+        let (lx, ly, lz) = (l.x * half, l.y * half, l.z * half);
+        let (xx, yy, zz) = (s.m11 * half, s.m22 * half, s.m33 * half);
+        let (xy, xz, yz) = (s.m12 * half, s.m13 * half, s.m23 * half);
+        // 1/2 s - 1/2 [l]x
+        let aa = Matrix3::new(
+            xx,
+            xy + lz,
+            xz - ly,
+            xy - lz,
+            yy,
+            yz + lx,
+            xz + ly,
+            yz - lx,
+            zz,
+        );
+        CoriolisFactor { aa, p: self.p }
+    }
+}
+
+impl<T: Scalar> std::ops::AddAssign for InertiaRate<T> {
+    #[inline(always)]
+    fn add_assign(&mut self, o: InertiaRate<T>) {
+        self.s += o.s;
+        self.p += o.p;
+    }
+}
+
+/// The body-level Coriolis factor `B(Y, v)` with
+/// `B x = 1/2 [v x* (Y x) - Y (v x x) + x x* (Y v)] = 1/2 (Ydot x + x x* (Y v))` for a
+/// rigid body of inertia `Y` moving with twist `v` (root frame; Pinocchio's
+/// `computeCoriolisMatrix`). Its linear-input columns vanish and its (linear out, angular
+/// in) block is `-[p]x` with `p` the linear momentum, so it is stored as the angular block
+/// `aa = 1/2 (s - [l]x)` (`s` of [`InertiaRate`], `l` the angular momentum) and `p`:
+/// `B (x_ang, x_lin) = (aa x_ang, x_ang x p)`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CoriolisFactor<T: Scalar> {
+    /// The (angular out, angular in) block.
+    pub aa: Matrix3<T>,
+    /// The linear momentum `p`.
+    pub p: Vector3<T>,
+}
+
+impl<T: Scalar> CoriolisFactor<T> {
+    /// The zero factor.
+    #[inline(always)]
+    pub fn zero() -> Self {
+        CoriolisFactor {
+            aa: Matrix3::zeros(),
+            p: Vector3::zeros(),
+        }
+    }
+
+    /// `B(Y, v)` from the rate [`Inertia::variation`] and the angular momentum of `Y v`.
+    #[inline(always)]
+    pub fn new(y: &Inertia<T>, v: &Motion<T>) -> Self {
+        let l = mat_vec(&y.i, &v.ang) + cross(&y.h, &v.lin);
+        y.variation(v).coriolis_factor(&l)
+    }
+
+    /// `B x`.
+    #[inline(always)]
+    pub fn apply(&self, x: &Motion<T>) -> Force<T> {
+        Force {
+            ang: mat_vec(&self.aa, &x.ang),
+            lin: cross(&x.ang, &self.p),
+        }
+    }
+
+    /// The row `x' B` as a motion-pairing force `r` with `r . y = x . (B y)`.
+    #[inline(always)]
+    pub fn apply_transposed(&self, x: &Motion<T>) -> Force<T> {
+        Force {
+            ang: mat_tr_vec(&self.aa, &x.ang) + cross(&self.p, &x.lin),
+            lin: Vector3::zeros(),
+        }
+    }
+}
+
+impl<T: Scalar> std::ops::AddAssign for CoriolisFactor<T> {
+    #[inline(always)]
+    fn add_assign(&mut self, o: CoriolisFactor<T>) {
+        self.aa += o.aa;
+        self.p += o.p;
+    }
+}
+
 impl<T: Scalar> std::ops::Add for Inertia<T> {
     type Output = Inertia<T>;
     #[inline(always)]
@@ -421,81 +531,4 @@ pub fn rpy_to_matrix(rpy: [f64; 3]) -> Matrix3<f64> {
 pub fn skew<T: Scalar>(a: &Vector3<T>) -> Matrix3<T> {
     let z = T::zero();
     Matrix3::new(z, -a.z, a.y, a.z, z, -a.x, -a.y, a.x, z)
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn tf() -> Transform<f64> {
-        Transform::new(
-            rpy_to_matrix([0.3, -0.7, 1.1]),
-            Vector3::new(0.2, -0.5, 0.9),
-        )
-    }
-
-    fn inertia() -> Inertia<f64> {
-        let c = Vector3::new(0.1, -0.2, 0.3);
-        let m = 2.5;
-        let ic = Matrix3::new(0.3, 0.01, -0.02, 0.01, 0.25, 0.03, -0.02, 0.03, 0.2);
-        Inertia {
-            mass: m,
-            h: c * m,
-            i: ic - skew(&c) * skew(&c) * m,
-        }
-    }
-
-    #[test]
-    fn motion_force_duality_is_preserved() {
-        let x = tf();
-        let m = Motion::new(Vector3::new(0.3, 0.1, -0.4), Vector3::new(1.0, 2.0, -0.5));
-        let f = Force::new(Vector3::new(-0.2, 0.7, 0.1), Vector3::new(0.5, -1.0, 2.0));
-        let p1 = x.act_motion(&m).dot(&x.act_force(&f));
-        assert!((p1 - m.dot(&f)).abs() < 1e-14);
-        let back = x.inv_act_motion(&x.act_motion(&m));
-        assert!((back.ang - m.ang).norm() + (back.lin - m.lin).norm() < 1e-14);
-        let fb = x.inv_act_force(&x.act_force(&f));
-        assert!((fb.ang - f.ang).norm() + (fb.lin - f.lin).norm() < 1e-14);
-    }
-
-    #[test]
-    fn inertia_transform_matches_momentum_transform() {
-        // (X I X^-1) v = X (I (X^-1 v))
-        let x = tf();
-        let i = inertia();
-        let v = Motion::new(Vector3::new(0.3, 0.1, -0.4), Vector3::new(1.0, 2.0, -0.5));
-        let lhs = x.act_inertia(&i).mul_motion(&v);
-        let rhs = x.act_force(&i.mul_motion(&x.inv_act_motion(&v)));
-        assert!((lhs.ang - rhs.ang).norm() + (lhs.lin - rhs.lin).norm() < 1e-13);
-    }
-
-    #[test]
-    fn rpy_is_extrinsic_xyz() {
-        let r = rpy_to_matrix([0.4, 0.0, 0.0]);
-        assert!(
-            (r * Vector3::new(0.0, 1.0, 0.0) - Vector3::new(0.0, 0.4f64.cos(), 0.4f64.sin()))
-                .norm()
-                < 1e-15
-        );
-        let r = rpy_to_matrix([0.1, 0.2, 0.3]);
-        let rx = rpy_to_matrix([0.1, 0.0, 0.0]);
-        let ry = rpy_to_matrix([0.0, 0.2, 0.0]);
-        let rz = rpy_to_matrix([0.0, 0.0, 0.3]);
-        assert!((r - rz * ry * rx).norm() < 1e-15);
-    }
-
-    #[test]
-    fn symmetric_rotation_matches_the_product() {
-        let r = rpy_to_matrix([0.3, -0.7, 1.1]);
-        let s = Matrix3::new(0.3, 0.01, -0.02, 0.01, 0.25, 0.03, -0.02, 0.03, 0.2);
-        let direct = r * s * r.transpose();
-        assert!((rotate_symmetric(&r, &s) - direct).norm() < 1e-15);
-    }
-
-    #[test]
-    fn params_round_trip() {
-        let i = inertia();
-        let j = Inertia::from_params(&i.to_params());
-        assert_eq!(i, j);
-    }
 }

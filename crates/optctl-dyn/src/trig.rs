@@ -12,16 +12,11 @@
 //! that the independent evaluations pipeline (or vectorize) ahead of the recursions.
 
 use crate::scalar::Scalar;
-use std::any::Any;
 
-/// `(sin q, cos q)`.
+/// `(sin q, cos q)` for any scalar ([`Scalar::sin_and_cos`]: the kernel for `f64`).
 #[inline(always)]
 pub fn sin_cos<T: Scalar>(q: T) -> (T, T) {
-    if let Some(x) = (&q as &dyn Any).downcast_ref::<f64>() {
-        let (s, c) = sin_cos_f64(*x);
-        return (T::from_f64(s), T::from_f64(c));
-    }
-    (q.sin(), q.cos())
+    q.sin_and_cos()
 }
 
 const PIO2_1: f64 = 1.570_796_326_734_125_6; // first 33 bits of pi/2
@@ -44,33 +39,21 @@ pub fn sin_cos_f64(x: f64) -> (f64, f64) {
 
 /// Fills `sin[i], cos[i]` with the sine and cosine of `q[i]`: a loop over the branch-free
 /// kernel (which the compiler can vectorize), then a fix-up of huge or non-finite angles.
+/// (Other scalars: [`Scalar::sin_cos_slice`].)
 #[inline]
-pub fn sin_cos_into<T: Scalar>(q: &[T], sin: &mut [T], cos: &mut [T]) {
+pub fn sin_cos_into(q: &[f64], sin: &mut [f64], cos: &mut [f64]) {
     let n = q.len().min(sin.len()).min(cos.len());
     let (q, sin, cos) = (&q[..n], &mut sin[..n], &mut cos[..n]);
-    if std::any::TypeId::of::<T>() != std::any::TypeId::of::<f64>() {
-        for i in 0..n {
-            sin[i] = q[i].sin();
-            cos[i] = q[i].cos();
-        }
-        return;
-    }
-    let as_f64 = |x: &T| {
-        (x as &dyn Any)
-            .downcast_ref::<f64>()
-            .copied()
-            .unwrap_or(0.0)
-    };
     for i in 0..n {
-        let (s, c) = kernel(as_f64(&q[i]));
-        sin[i] = T::from_f64(s);
-        cos[i] = T::from_f64(c);
+        let (s, c) = kernel(q[i]);
+        sin[i] = s;
+        cos[i] = c;
     }
     for i in 0..n {
-        let x = as_f64(&q[i]);
+        let x = q[i];
         if !(x.abs() < KERNEL_LIMIT) {
-            sin[i] = T::from_f64(x.sin());
-            cos[i] = T::from_f64(x.cos());
+            sin[i] = x.sin();
+            cos[i] = x.cos();
         }
     }
 }
@@ -158,7 +141,7 @@ mod tests {
         assert_eq!(c, d.cos());
         let q = [d, crate::dual::Dual::new(-2.0, 0.5)];
         let (mut sv, mut cv) = ([d; 2], [d; 2]);
-        sin_cos_into(&q, &mut sv, &mut cv);
+        Scalar::sin_cos_slice(&q, &mut sv, &mut cv, |_| true);
         assert_eq!(sv, [q[0].sin(), q[1].sin()]);
         assert_eq!(cv, [q[0].cos(), q[1].cos()]);
     }

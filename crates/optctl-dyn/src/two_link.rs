@@ -16,17 +16,11 @@
 //! evaluated with a unit mass on one link. With `theta = m2` unknown the paper regressor
 //! gives exactly eqs (57)-(58).
 
+use crate::algorithms::NotPositiveDefinite;
+pub use crate::coriolis_variant::CoriolisVariant;
 use crate::dynamics::{Dynamics, LinearInParameters};
+use crate::error::{DynError, ModelError};
 use nalgebra::DMatrix;
-
-/// Which Coriolis matrix the analytic two-link model uses.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum CoriolisVariant {
-    /// `C = 1/2 Mdot`, as printed in eq (55) of the paper.
-    PaperHalfMdot,
-    /// The exact, Christoffel-consistent Coriolis matrix of the point-mass double pendulum.
-    Exact,
-}
 
 /// Physical constants of the two-link arm of Fig. 2.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -202,19 +196,51 @@ impl Dynamics for TwoLinkArm {
             tau[i] = mqdd[i] + cqd[i] + t.g[i];
         }
     }
-    fn forward_dynamics(&mut self, q: &[f64], qd: &[f64], tau: &[f64], qdd: &mut [f64]) -> bool {
+    fn forward_dynamics(
+        &mut self,
+        q: &[f64],
+        qd: &[f64],
+        tau: &[f64],
+        qdd: &mut [f64],
+    ) -> Result<(), DynError> {
         let t = self.nominal(q, qd);
         let cqd = mat_vec(&t.c, qd);
         let rhs = [tau[0] - cqd[0] - t.g[0], tau[1] - cqd[1] - t.g[1]];
         let m = &t.m;
         let det = m[0][0] * m[1][1] - m[0][1] * m[1][0];
         if !(m[0][0] > 0.0 && det > f64::EPSILON * m[0][0] * m[1][1].abs()) {
-            return false;
+            let (joint, pivot) = if m[0][0] > 0.0 {
+                (1, det / m[0][0])
+            } else {
+                (0, m[0][0])
+            };
+            return Err(NotPositiveDefinite { joint, pivot }.into());
         }
         qdd[0] = (m[1][1] * rhs[0] - m[0][1] * rhs[1]) / det;
         qdd[1] = (m[0][0] * rhs[1] - m[1][0] * rhs[0]) / det;
-        true
+        Ok(())
     }
+    /// From the matrices: `M a + C qd + G - 1/2 Mdot z`.
+    fn inverse_dynamics_mdot(
+        &mut self,
+        q: &[f64],
+        qd: &[f64],
+        a: &[f64],
+        z: &[f64],
+        tau: &mut [f64],
+    ) {
+        let t = self.nominal(q, qd);
+        tau.copy_from_slice(&mdot_operator(&t, qd, a, z));
+    }
+}
+
+/// `M a + C qd + G - 1/2 Mdot z` from the terms.
+fn mdot_operator(t: &Terms, qd: &[f64], a: &[f64], z: &[f64]) -> [f64; 2] {
+    let (ma, mdz, cq) = (mat_vec(&t.m, a), mat_vec(&t.mdot, z), mat_vec(&t.c, qd));
+    [
+        ma[0] + cq[0] + t.g[0] - 0.5 * mdz[0],
+        ma[1] + cq[1] + t.g[1] - 0.5 * mdz[1],
+    ]
 }
 
 impl LinearInParameters for TwoLinkArm {
@@ -265,5 +291,47 @@ impl LinearInParameters for TwoLinkArm {
                 ma[1] - 0.5 * mdz[1] + t11 * (cq[1] + t.g[1]),
             ]
         });
+    }
+    fn set_param_values(&mut self, indices: &[usize], values: &[f64]) -> Result<(), DynError> {
+        if indices.len() != values.len() {
+            return Err(ModelError::OverrideLength {
+                indices: indices.len(),
+                values: values.len(),
+            }
+            .into());
+        }
+        if let Some(&index) = indices.iter().find(|&&c| c >= 2) {
+            return Err(ModelError::ParamIndex { index, count: 2 }.into());
+        }
+        for (&c, &v) in indices.iter().zip(values) {
+            self.theta[c] = v;
+        }
+        self.p.m1 = self.theta[0];
+        self.p.m2 = self.theta[1];
+        Ok(())
+    }
+    /// Column `j` of `Y` is the operator with a unit mass on link `j` (the terms are
+    /// linear and homogeneous in the masses); `tau` uses the model's masses.
+    fn inverse_dynamics_mdot_adjoint(
+        &mut self,
+        q: &[f64],
+        qd: &[f64],
+        a: &[f64],
+        z: &[f64],
+        cols: &[usize],
+        tau: &mut [f64],
+        grad: &mut [f64],
+    ) -> Result<(), DynError> {
+        crate::error::check_length("grad", grad, cols.len())?;
+        if let Some(&index) = cols.iter().find(|&&c| c >= 2) {
+            return Err(ModelError::ParamIndex { index, count: 2 }.into());
+        }
+        self.inverse_dynamics_mdot(q, qd, a, z, tau);
+        for (g, &c) in grad.iter_mut().zip(cols) {
+            let (m1, m2) = if c == 0 { (1.0, 0.0) } else { (0.0, 1.0) };
+            let col = mdot_operator(&self.terms(m1, m2, q, qd), qd, a, z);
+            *g = col[0] * z[0] + col[1] * z[1];
+        }
+        Ok(())
     }
 }

@@ -1,14 +1,20 @@
 //! [`Dynamics`] for a URDF model: the model and its `f64` workspace together.
 
-use crate::algorithms;
+use crate::algorithms::{self, RneaMdotPass};
+use crate::coriolis_variant::CoriolisVariant;
 use crate::data::Data;
 use crate::dynamics::Dynamics;
-use crate::error::ModelError;
+use crate::error::{DynError, ModelError};
 use crate::model::Model;
+use crate::regressor::{RegressorInput, regressor};
 use nalgebra::DMatrix;
 use std::path::Path;
 
 /// A URDF multibody model with its workspace, implementing [`Dynamics`] without allocating.
+///
+/// With [`CoriolisVariant::PaperHalfMdot`] (see [`UrdfDynamics::with_coriolis`]) the model
+/// uses `C = 1/2 Mdot` in every term of eq (1), as the paper's example model does; the
+/// default is the Christoffel-consistent `C`.
 #[derive(Clone, Debug)]
 pub struct UrdfDynamics {
     model: Model<f64>,
@@ -16,14 +22,34 @@ pub struct UrdfDynamics {
     /// The model's inertial parameters (layout of [`Model::params`]), kept so
     /// `LinearInParameters::params` can lend them.
     theta: Vec<f64>,
+    coriolis: CoriolisVariant,
+    /// Regressor storage (`n x 10 n`) of the adjoint of the `C = 1/2 Mdot` variant (empty
+    /// for the Christoffel-consistent one).
+    y: DMatrix<f64>,
 }
 
 impl UrdfDynamics {
-    /// Wraps a model (builds its workspace).
+    /// Wraps a model (builds its workspace), with the Christoffel-consistent `C`.
     pub fn new(model: Model<f64>) -> Self {
         let data = Data::new(&model);
         let theta = model.params();
-        UrdfDynamics { model, data, theta }
+        UrdfDynamics {
+            model,
+            data,
+            theta,
+            coriolis: CoriolisVariant::Exact,
+            y: DMatrix::zeros(0, 0),
+        }
+    }
+    /// The same model with the Coriolis matrix `coriolis`.
+    pub fn with_coriolis(mut self, coriolis: CoriolisVariant) -> Self {
+        self.coriolis = coriolis;
+        let n = self.model.dof();
+        self.y = match coriolis {
+            CoriolisVariant::Exact => DMatrix::zeros(0, 0),
+            CoriolisVariant::PaperHalfMdot => DMatrix::zeros(n, 10 * n),
+        };
+        self
     }
     /// Loads a URDF file.
     pub fn from_urdf_file(path: impl AsRef<Path>) -> Result<Self, ModelError> {
@@ -32,6 +58,10 @@ impl UrdfDynamics {
     /// Loads a URDF document held in memory.
     pub fn from_urdf_str(xml: &str) -> Result<Self, ModelError> {
         Ok(Self::new(Model::from_urdf_str(xml)?))
+    }
+    /// The Coriolis variant.
+    pub fn coriolis(&self) -> CoriolisVariant {
+        self.coriolis
     }
     /// The model's inertial parameters theta (layout of [`Model::params`]).
     pub fn params(&self) -> &[f64] {
@@ -57,6 +87,35 @@ impl UrdfDynamics {
     pub fn kinetic_energy(&mut self, q: &[f64], qd: &[f64]) -> f64 {
         algorithms::kinetic_energy(&self.model, &mut self.data, q, qd)
     }
+    /// Applies a parameter override to the model (see
+    /// [`crate::LinearInParameters::set_param_values`]).
+    pub(crate) fn override_params(
+        &mut self,
+        indices: &[usize],
+        values: &[f64],
+    ) -> Result<(), DynError> {
+        self.model.set_param_values(indices, values)?;
+        for (&c, &v) in indices.iter().zip(values) {
+            self.theta[c] = v;
+        }
+        Ok(())
+    }
+    /// `out = M(q) acc + 1/2 Mdot(q, qd) (qd - z) + G(q)`: eq (1)'s terms of the paper's
+    /// `C = 1/2 Mdot` model (`acc = 0` or `z = 0` for the bias and inverse dynamics), in
+    /// `data.m`, `data.mdot`, `data.g`.
+    fn half_mdot_terms(&mut self, q: &[f64], qd: &[f64], acc: &[f64], z: &[f64], out: &mut [f64]) {
+        let (model, data) = (&self.model, &mut self.data);
+        algorithms::mass_matrix_derivative(model, data, q, qd);
+        algorithms::gravity(model, data, q);
+        let n = model.dof();
+        for i in 0..n {
+            let mut s = data.g[i];
+            for j in 0..n {
+                s += data.m[(i, j)] * acc[j] + 0.5 * data.mdot[(i, j)] * (qd[j] - z[j]);
+            }
+            out[i] = s;
+        }
+    }
 }
 
 impl Dynamics for UrdfDynamics {
@@ -70,12 +129,14 @@ impl Dynamics for UrdfDynamics {
         m.copy_from(algorithms::crba(&self.model, &mut self.data, q));
     }
     fn coriolis_matrix(&mut self, q: &[f64], qd: &[f64], c: &mut DMatrix<f64>) {
-        c.copy_from(algorithms::coriolis_matrix(
-            &self.model,
-            &mut self.data,
-            q,
-            qd,
-        ));
+        let (model, data) = (&self.model, &mut self.data);
+        match self.coriolis {
+            CoriolisVariant::Exact => c.copy_from(algorithms::coriolis_matrix(model, data, q, qd)),
+            CoriolisVariant::PaperHalfMdot => {
+                c.copy_from(algorithms::mass_matrix_derivative(model, data, q, qd));
+                *c *= 0.5;
+            }
+        }
     }
     fn gravity(&mut self, q: &[f64], g: &mut [f64]) {
         g.copy_from_slice(algorithms::gravity(&self.model, &mut self.data, q));
@@ -89,19 +150,60 @@ impl Dynamics for UrdfDynamics {
         ));
     }
     fn bias(&mut self, q: &[f64], qd: &[f64], out: &mut [f64]) {
-        out.copy_from_slice(algorithms::bias(&self.model, &mut self.data, q, qd));
+        match self.coriolis {
+            CoriolisVariant::Exact => {
+                out.copy_from_slice(algorithms::bias(&self.model, &mut self.data, q, qd))
+            }
+            CoriolisVariant::PaperHalfMdot => {
+                let mut zero = std::mem::take(&mut self.data.qdd);
+                zero.fill(0.0);
+                self.half_mdot_terms(q, qd, &zero, &zero, out);
+                self.data.qdd = zero;
+            }
+        }
     }
     fn inverse_dynamics(&mut self, q: &[f64], qd: &[f64], qdd: &[f64], tau: &mut [f64]) {
-        tau.copy_from_slice(algorithms::rnea(&self.model, &mut self.data, q, qd, qdd));
-    }
-    fn forward_dynamics(&mut self, q: &[f64], qd: &[f64], tau: &[f64], qdd: &mut [f64]) -> bool {
-        match algorithms::forward_dynamics(&self.model, &mut self.data, q, qd, tau) {
-            Ok(x) => {
-                qdd.copy_from_slice(x);
-                true
+        match self.coriolis {
+            CoriolisVariant::Exact => {
+                tau.copy_from_slice(algorithms::rnea(&self.model, &mut self.data, q, qd, qdd))
             }
-            Err(_) => false,
+            CoriolisVariant::PaperHalfMdot => {
+                let mut zero = std::mem::take(&mut self.data.qdd);
+                zero.fill(0.0);
+                self.half_mdot_terms(q, qd, qdd, &zero, tau);
+                self.data.qdd = zero;
+            }
         }
+    }
+    fn forward_dynamics(
+        &mut self,
+        q: &[f64],
+        qd: &[f64],
+        tau: &[f64],
+        qdd: &mut [f64],
+    ) -> Result<(), DynError> {
+        let x = match self.coriolis {
+            CoriolisVariant::Exact => {
+                algorithms::forward_dynamics(&self.model, &mut self.data, q, qd, tau)?
+            }
+            CoriolisVariant::PaperHalfMdot => {
+                let n = self.model.dof();
+                crate::error::check_length("tau", tau, n)?;
+                // qdd = M^-1 (tau - 1/2 Mdot qd - G), buffers lent by the workspace.
+                let mut b = std::mem::take(&mut self.data.qdd);
+                let mut rhs = std::mem::take(&mut self.data.tau);
+                b.fill(0.0);
+                self.half_mdot_terms(q, qd, &b, &b, &mut rhs);
+                for i in 0..n {
+                    b[i] = tau[i] - rhs[i];
+                }
+                self.data.tau = rhs;
+                self.data.qdd = b;
+                algorithms::solve_mass_matrix(&self.model, &mut self.data)?
+            }
+        };
+        qdd.copy_from_slice(x);
+        Ok(())
     }
     fn inverse_dynamics_mdot(
         &mut self,
@@ -110,97 +212,57 @@ impl Dynamics for UrdfDynamics {
         a: &[f64],
         z: &[f64],
         tau: &mut [f64],
-    ) -> bool {
-        tau.copy_from_slice(algorithms::rnea_mdot(
-            &self.model,
-            &mut self.data,
-            q,
-            qd,
-            a,
-            z,
-        ));
-        true
-    }
-    fn inverse_dynamics_mdot_columns(
-        &mut self,
-        q: &[f64],
-        qd: &[f64],
-        a: &[f64],
-        z: &[f64],
-        cols: &[usize],
-        tau: &mut [f64],
-        y: &mut DMatrix<f64>,
-    ) -> bool {
-        let n = self.model.dof();
-        assert!(
-            y.nrows() == n && y.ncols() == cols.len(),
-            "regressor columns are {} x {}, expected {n} x {}",
-            y.nrows(),
-            y.ncols(),
-            cols.len()
-        );
-        assert!(
-            cols.iter().all(|&c| c < 10 * n),
-            "parameter index out of range (the model has {} parameters)",
-            10 * n
-        );
-        tau.copy_from_slice(algorithms::rnea_mdot(
-            &self.model,
-            &mut self.data,
-            q,
-            qd,
-            a,
-            z,
-        ));
-        y.fill(0.0);
-        let ys = y.as_mut_slice();
-        // Parameters are ten per body: column c belongs to body c / 10. Each body once, at
-        // its first column; its ten columns in order (a whole body) are copied as a block.
-        for j in 0..cols.len() {
-            let k = cols[j] / 10;
-            if cols[..j].iter().any(|&c| c / 10 == k) {
-                continue;
-            }
-            let block = cols.len() >= j + 10 && (0..10).all(|c| cols[j + c] == 10 * k + c);
-            algorithms::rnea_mdot_body_regressor(&self.model, &self.data, k, |i, row| {
-                let mut rest = j;
-                if block {
-                    for (c, v) in row.iter().enumerate() {
-                        ys[(j + c) * n + i] = *v;
-                    }
-                    rest = j + 10;
-                }
-                for (jj, &c) in cols.iter().enumerate().skip(rest) {
-                    if c / 10 == k {
-                        ys[jj * n + i] = row[c % 10];
-                    }
-                }
-            });
+    ) {
+        match self.coriolis {
+            CoriolisVariant::Exact => tau.copy_from_slice(algorithms::rnea_mdot(
+                &self.model,
+                &mut self.data,
+                q,
+                qd,
+                a,
+                z,
+            )),
+            CoriolisVariant::PaperHalfMdot => self.half_mdot_terms(q, qd, a, z, tau),
         }
-        true
     }
-    fn inverse_dynamics_mdot_adapted(
+}
+
+impl UrdfDynamics {
+    /// [`crate::LinearInParameters::inverse_dynamics_mdot_adjoint`] (Christoffel-consistent
+    /// `C`: the direct pass; `C = 1/2 Mdot`: from the regressor columns).
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn adjoint(
         &mut self,
         q: &[f64],
         qd: &[f64],
         a: &[f64],
         z: &[f64],
         cols: &[usize],
-        theta: &[f64],
         tau: &mut [f64],
         grad: &mut [f64],
-    ) -> bool {
-        tau.copy_from_slice(algorithms::rnea_mdot_adapted(
-            &self.model,
-            &mut self.data,
-            q,
-            qd,
-            a,
-            z,
-            cols,
-            theta,
-            grad,
-        ));
-        true
+    ) -> Result<(), DynError> {
+        let np = self.model.num_params();
+        crate::error::check_length("grad", grad, cols.len())?;
+        if let Some(&index) = cols.iter().find(|&&c| c >= np) {
+            return Err(ModelError::ParamIndex { index, count: np }.into());
+        }
+        if self.coriolis == CoriolisVariant::PaperHalfMdot {
+            // tau = Y theta and Y' z from the regressor of the C = 1/2 Mdot model.
+            let input = RegressorInput::Paper { a, z, t11: 1.0 };
+            let y = &mut self.y;
+            regressor(&self.model, &mut self.data, q, qd, input, self.coriolis, y);
+            for (i, t) in tau.iter_mut().enumerate() {
+                *t = (0..np).map(|c| y[(i, c)] * self.theta[c]).sum();
+            }
+            for (g, &c) in grad.iter_mut().zip(cols) {
+                *g = (0..z.len()).map(|i| y[(i, c)] * z[i]).sum();
+            }
+            return Ok(());
+        }
+        let pass = RneaMdotPass::with_adjoint(&self.model, &mut self.data, q, qd, a, z);
+        tau.copy_from_slice(pass.torque());
+        let done = pass.adjoint(cols, grad);
+        debug_assert!(done, "lengths and indices were checked");
+        Ok(())
     }
 }

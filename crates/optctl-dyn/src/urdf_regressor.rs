@@ -2,7 +2,8 @@
 //! model's own workspace, without allocating.
 
 use crate::dynamics::LinearInParameters;
-use crate::regressor::{regressor_paper, regressor_slotine_li, regressor_standard};
+use crate::error::DynError;
+use crate::regressor::{RegressorInput, regressor};
 use crate::urdf_dynamics::UrdfDynamics;
 use nalgebra::DMatrix;
 
@@ -21,8 +22,9 @@ impl LinearInParameters for UrdfDynamics {
         UrdfDynamics::params(self)
     }
     fn regressor_standard(&mut self, q: &[f64], qd: &[f64], qdd: &[f64], y: &mut DMatrix<f64>) {
+        let c = self.coriolis();
         let (model, data) = self.parts_mut();
-        regressor_standard(model, data, q, qd, qdd, y);
+        regressor(model, data, q, qd, RegressorInput::Standard { qdd }, c, y);
     }
     fn regressor_slotine_li(
         &mut self,
@@ -32,8 +34,9 @@ impl LinearInParameters for UrdfDynamics {
         a: &[f64],
         y: &mut DMatrix<f64>,
     ) {
+        let c = self.coriolis();
         let (model, data) = self.parts_mut();
-        regressor_slotine_li(model, data, q, qd, v, a, y);
+        regressor(model, data, q, qd, RegressorInput::SlotineLi { v, a }, c, y);
     }
     fn regressor_paper(
         &mut self,
@@ -44,7 +47,31 @@ impl LinearInParameters for UrdfDynamics {
         t11: f64,
         y: &mut DMatrix<f64>,
     ) {
+        let c = self.coriolis();
         let (model, data) = self.parts_mut();
-        regressor_paper(model, data, q, qd, a, z, t11, y);
+        regressor(
+            model,
+            data,
+            q,
+            qd,
+            RegressorInput::Paper { a, z, t11 },
+            c,
+            y,
+        );
+    }
+    fn set_param_values(&mut self, indices: &[usize], values: &[f64]) -> Result<(), DynError> {
+        self.override_params(indices, values)
+    }
+    fn inverse_dynamics_mdot_adjoint(
+        &mut self,
+        q: &[f64],
+        qd: &[f64],
+        a: &[f64],
+        z: &[f64],
+        cols: &[usize],
+        tau: &mut [f64],
+        grad: &mut [f64],
+    ) -> Result<(), DynError> {
+        self.adjoint(q, qd, a, z, cols, tau, grad)
     }
 }

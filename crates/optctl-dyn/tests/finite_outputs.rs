@@ -321,7 +321,7 @@ proptest! {
 
         // Forward dynamics through the trait.
         let mut qdd = vec![0.0; k];
-        prop_assert!(dynamics.forward_dynamics(&q, &qd, &tau, &mut qdd));
+        prop_assert!(dynamics.forward_dynamics(&q, &qd, &tau, &mut qdd).is_ok());
         all_finite("qdd", &qdd)?;
     }
 }

@@ -120,7 +120,7 @@ fn check(name: &str, xml: &str) {
         "{name}: |Y theta - tau| = {err:e}"
     );
     let mut qdd2 = vec![0.0; N];
-    assert!(dynamics.forward_dynamics(&q, &qd, &tau, &mut qdd2));
+    assert!(dynamics.forward_dynamics(&q, &qd, &tau, &mut qdd2).is_ok());
 
     let total = t0.elapsed();
     println!(

@@ -99,7 +99,7 @@ fn algorithms_do_not_allocate() {
             dynamics.gravity(&q, &mut v);
             dynamics.bias(&q, &qd, &mut v);
             dynamics.inverse_dynamics(&q, &qd, &qdd, &mut v);
-            assert!(dynamics.forward_dynamics(&q, &qd, &tau, &mut v));
+            assert!(dynamics.forward_dynamics(&q, &qd, &tau, &mut v).is_ok());
         });
         assert_eq!(count, 0, "{path}: UrdfDynamics allocated");
     }
@@ -131,7 +131,7 @@ fn urdf_dynamics_agrees_with_the_algorithms() {
     dynamics.inverse_dynamics(&q, &qd, &qdd, &mut v);
     assert_eq!(v, rnea(&model, &mut data, &q, &qd, &qdd));
     let tau = v.clone();
-    assert!(dynamics.forward_dynamics(&q, &qd, &tau, &mut v));
+    assert!(dynamics.forward_dynamics(&q, &qd, &tau, &mut v).is_ok());
     for (a, b) in v.iter().zip(&qdd) {
         assert!((a - b).abs() < 1e-10);
     }
@@ -150,5 +150,9 @@ fn forward_dynamics_reports_a_singular_inertia_matrix() {
     model.set_params(&theta).unwrap();
     let mut dynamics = UrdfDynamics::new(model);
     let mut qdd = vec![0.0; n];
-    assert!(!dynamics.forward_dynamics(&vec![0.0; n], &vec![0.0; n], &vec![1.0; n], &mut qdd));
+    assert!(
+        dynamics
+            .forward_dynamics(&vec![0.0; n], &vec![0.0; n], &vec![1.0; n], &mut qdd)
+            .is_err()
+    );
 }

@@ -132,7 +132,7 @@ fn forward_dynamics_inverts_inverse_dynamics() {
             let mut tau = [0.0; 2];
             arm.inverse_dynamics(&q, &qd, &qdd, &mut tau);
             let mut back = [0.0; 2];
-            assert!(arm.forward_dynamics(&q, &qd, &tau, &mut back));
+            assert!(arm.forward_dynamics(&q, &qd, &tau, &mut back).is_ok());
             assert!((back[0] - qdd[0]).abs() < 1e-12 && (back[1] - qdd[1]).abs() < 1e-12);
         }
     }

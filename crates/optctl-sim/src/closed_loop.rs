@@ -276,7 +276,11 @@ impl OdeSystem for ClosedLoop {
         self.control(t, x)?;
         let (q, rest) = x.split_at(n);
         let qd = &rest[..n];
-        if !self.plant.forward_dynamics(q, qd, &self.tau, &mut self.qdd) {
+        if self
+            .plant
+            .forward_dynamics(q, qd, &self.tau, &mut self.qdd)
+            .is_err()
+        {
             return Err(SimError::SingularInertia { t });
         }
         self.plant.mass_matrix(q, &mut self.m);

@@ -25,13 +25,8 @@ fn run(variant: CoriolisVariant, adaptive: bool, integrator: Integrator) -> SimR
     let (controller, ktheta, th0, th_true): (Box<dyn Controller>, _, Vec<f64>, Vec<f64>) =
         if adaptive {
             let k = DMatrix::from_element(1, 1, 3.0);
-            let law = AdaptiveLaw::new(
-                &d,
-                TwoLinkArm::paper(variant),
-                &["link2.m".into()],
-                k.clone(),
-            )
-            .unwrap();
+            let law =
+                AdaptiveLaw::new(&d, TwoLinkArm::paper(variant), &["link2.m"], k.clone()).unwrap();
             (Box::new(law), Some(k), vec![1.0], vec![10.0])
         } else {
             (

@@ -12,8 +12,8 @@ use nalgebra::DMatrix;
 use optctl_core::synthesize;
 use optctl_ctrl::{AdaptiveLaw, Controller, OptimalLaw, RefSample};
 use optctl_dyn::algorithms::{
-    bias, coriolis_matrix, crba, forward_dynamics, gravity, mass_matrix_derivative, rnea,
-    rnea_mdot, rnea_mdot_adapted,
+    RneaMdotPass, bias, coriolis_matrix, crba, forward_dynamics, gravity, mass_matrix_derivative,
+    rnea, rnea_mdot,
 };
 use optctl_dyn::regressor::{regressor_paper, regressor_slotine_li, regressor_standard};
 use optctl_dyn::{Dynamics, LinearInParameters, UrdfDynamics};
@@ -190,11 +190,16 @@ fn dynamics_algorithms_do_not_allocate() {
     let adapted = [3, 10 * n - 1, 10 * n - 4, 25];
     let theta = [0.5, -0.1, 0.02, 0.3];
     let mut grad = [0.0; 4];
-    audit.check("algorithms::rnea_mdot_adapted", |k| {
+    let mut adapted_model = model.clone();
+    audit.check("Model::set_param_values", |_| {
+        adapted_model
+            .set_param_values(&adapted, &theta)
+            .expect("valid override");
+    });
+    audit.check("algorithms::RneaMdotPass::with_adjoint + adjoint", |k| {
         let s = st.get(k);
-        rnea_mdot_adapted(
-            model, data, &s[0], &s[1], &s[2], &s[3], &adapted, &theta, &mut grad,
-        );
+        let pass = RneaMdotPass::with_adjoint(&adapted_model, data, &s[0], &s[1], &s[2], &s[3]);
+        assert!(pass.adjoint(&adapted, &mut grad));
     });
     audit.check("algorithms::forward_dynamics", |k| {
         let s = st.get(k);
@@ -228,45 +233,52 @@ fn dynamics_algorithms_do_not_allocate() {
     });
     audit.check("Dynamics::inverse_dynamics_mdot", |k| {
         let s = st.get(k);
-        assert!(dynamics.inverse_dynamics_mdot(&s[0], &s[1], &s[2], &s[3], &mut v));
+        dynamics.inverse_dynamics_mdot(&s[0], &s[1], &s[2], &s[3], &mut v);
     });
     let last: Vec<usize> = (10 * (n - 1)..10 * n).collect();
-    let scattered = [3, 10 * n - 1, 25, 0];
-    let mut y_last = DMatrix::zeros(n, last.len());
-    let mut y_scattered = DMatrix::zeros(n, scattered.len());
-    audit.check("Dynamics::inverse_dynamics_mdot_columns (last body)", |k| {
-        let s = st.get(k);
-        assert!(dynamics.inverse_dynamics_mdot_columns(
-            &s[0],
-            &s[1],
-            &s[2],
-            &s[3],
-            &last,
-            &mut v,
-            &mut y_last
-        ));
+    let mut grad_last = vec![0.0; last.len()];
+    // The override is not physical: on a copy, so the other checks keep a valid model.
+    let mut overridden = dynamics.clone();
+    audit.check("LinearInParameters::set_param_values", |_| {
+        overridden
+            .set_param_values(&adapted, &theta)
+            .expect("valid override");
     });
-    audit.check("Dynamics::inverse_dynamics_mdot_columns (scattered)", |k| {
-        let s = st.get(k);
-        assert!(dynamics.inverse_dynamics_mdot_columns(
-            &s[0],
-            &s[1],
-            &s[2],
-            &s[3],
-            &scattered,
-            &mut v,
-            &mut y_scattered
-        ));
-    });
-    audit.check("Dynamics::inverse_dynamics_mdot_adapted", |k| {
-        let s = st.get(k);
-        assert!(dynamics.inverse_dynamics_mdot_adapted(
-            &s[0], &s[1], &s[2], &s[3], &adapted, &theta, &mut v, &mut grad
-        ));
-    });
+    audit.check(
+        "LinearInParameters::inverse_dynamics_mdot_adjoint (last body)",
+        |k| {
+            let s = st.get(k);
+            dynamics
+                .inverse_dynamics_mdot_adjoint(
+                    &s[0],
+                    &s[1],
+                    &s[2],
+                    &s[3],
+                    &last,
+                    &mut v,
+                    &mut grad_last,
+                )
+                .expect("valid columns");
+        },
+    );
+    audit.check(
+        "LinearInParameters::inverse_dynamics_mdot_adjoint (scattered)",
+        |k| {
+            let s = st.get(k);
+            dynamics
+                .inverse_dynamics_mdot_adjoint(
+                    &s[0], &s[1], &s[2], &s[3], &adapted, &mut v, &mut grad,
+                )
+                .expect("valid columns");
+        },
+    );
     audit.check("Dynamics::forward_dynamics", |k| {
         let s = st.get(k);
-        assert!(dynamics.forward_dynamics(&s[0], &s[1], &tau[k % tau.len()], &mut v));
+        assert!(
+            dynamics
+                .forward_dynamics(&s[0], &s[1], &tau[k % tau.len()], &mut v)
+                .is_ok()
+        );
     });
     audit.finish();
 }
@@ -323,14 +335,21 @@ fn control_laws_do_not_allocate() {
     let mut law = OptimalLaw::new(&d, dynamics.clone()).expect("optimal law");
     audit.check("OptimalLaw::torque (37)", |k| {
         let s = st.get(k);
-        assert!(law.torque(&s[0], &s[1], &refs[k % refs.len()], &mut tau));
+        assert!(
+            law.torque(&s[0], &s[1], &refs[k % refs.len()], &mut tau)
+                .is_ok()
+        );
     });
     let mut general = OptimalLaw::new(&d, dynamics.clone())
         .expect("optimal law")
         .force_general();
     audit.check("OptimalLaw::torque (36)", |k| {
         let s = st.get(k);
-        assert!(general.torque(&s[0], &s[1], &refs[k % refs.len()], &mut tau));
+        assert!(
+            general
+                .torque(&s[0], &s[1], &refs[k % refs.len()], &mut tau)
+                .is_ok()
+        );
     });
 
     let last = dynamics.body_names().last().cloned().expect("a body");

@@ -36,6 +36,19 @@ pub fn forward_dynamics<'a>(
         data.qdd[i] = tau[i] - data.tau[i];
     }
     crba(model, data, q);
+    solve_mass_matrix(model, data)
+}
+
+/// Solves `M x = b` in place for the `M` in `data.m` and `b` in `data.qdd` (the `M^-1 b`
+/// of forward dynamics and of law (36)): the tree-sparse Cholesky factorization `M = L' L`
+/// (Featherstone, RBDA sec. 6.5: `L_ij` nonzero only for `j` an ancestor of `i`, no
+/// fill-in) computed in place in `data.chol`, and two triangular solves. Result in
+/// `data.qdd`.
+pub fn solve_mass_matrix<'a>(
+    model: &Model<f64>,
+    data: &'a mut Data<f64>,
+) -> Result<&'a [f64], NotPositiveDefinite> {
+    let n = model.dof();
     data.chol.copy_from(&data.m);
     let h = &mut data.chol;
     let parents = model.parents();

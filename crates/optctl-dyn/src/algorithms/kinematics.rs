@@ -1,4 +1,5 @@
-//! Forward kinematics of the body frames.
+//! Forward kinematics of the body frames, and the root-frame velocity pass shared by the
+//! Coriolis matrix and `Mdot`.
 
 use super::check_len;
 use crate::data::Data;
@@ -6,24 +7,18 @@ use crate::joint::JointKind;
 use crate::model::Model;
 use crate::scalar::Scalar;
 use crate::spatial::Transform;
-use std::any::TypeId;
 
-/// Fills `data.sin`, `data.cos` with `sin q_i`, `cos q_i` for the revolute joints (for
-/// `f64` for all joints, in one pass that pipelines ahead of the recursions).
+/// Fills `data.sin`, `data.cos` with `sin q_i`, `cos q_i` for the revolute joints
+/// ([`Scalar::sin_cos_slice`]: for `f64` all joints, in one pass that pipelines ahead of
+/// the recursions).
 #[inline(always)]
 pub(crate) fn joint_sin_cos<T: Scalar>(model: &Model<T>, data: &mut Data<T>, q: &[T]) {
     let n = model.dof();
     check_len("q", q, n);
-    if TypeId::of::<T>() == TypeId::of::<f64>() {
-        crate::trig::sin_cos_into(q, &mut data.sin, &mut data.cos);
-    } else {
-        for i in 0..n {
-            if model.joints[i].kind == JointKind::Revolute {
-                data.sin[i] = q[i].sin();
-                data.cos[i] = q[i].cos();
-            }
-        }
-    }
+    let joints = &model.joints;
+    T::sin_cos_slice(q, &mut data.sin, &mut data.cos, |i| {
+        joints[i].kind == JointKind::Revolute
+    });
 }
 
 /// `pXi(q_i)` from the sines and cosines of [`joint_sin_cos`].
@@ -50,5 +45,32 @@ pub fn forward_kinematics<T: Scalar>(model: &Model<T>, data: &mut Data<T>, q: &[
             Some(p) => data.o_x[p].compose(&x),
             None => x,
         };
+    }
+}
+
+/// The root-frame forward pass of the Coriolis matrix and `Mdot` (Pinocchio's
+/// `computeCoriolisMatrix` / `computeJointJacobiansTimeVariation` forward step): forward
+/// kinematics, then per body `J_i = 0Xi S_i` (`data.oj`), the twist `ov_i = ov_p + J_i
+/// qd_i` (`data.ov`), `dJ_i = ov_i x J_i` (`data.odj`), the body inertia `Y_i = 0Xi I_i`
+/// (`data.oycrb`, to be accumulated by the caller's backward pass) and its rate
+/// `Ydot_i = Y_i.variation(ov_i)` (`data.oydot`).
+#[inline(always)]
+pub(crate) fn world_velocities<T: Scalar>(model: &Model<T>, data: &mut Data<T>, q: &[T], qd: &[T]) {
+    let n = model.dof();
+    check_len("qd", qd, n);
+    forward_kinematics(model, data, q);
+    for i in 0..n {
+        let x = data.o_x[i];
+        let ji = model.joints[i].subspace_in(&x);
+        let vi = match model.parents[i] {
+            Some(p) => data.ov[p] + ji.scale(qd[i]),
+            None => ji.scale(qd[i]),
+        };
+        let y = x.act_inertia(&model.inertias[i]);
+        data.ov[i] = vi;
+        data.oj[i] = ji;
+        data.odj[i] = vi.cross_motion(&ji);
+        data.oycrb[i] = y;
+        data.oydot[i] = y.variation(&vi);
     }
 }

@@ -45,20 +45,20 @@ pub mod energy;
 pub mod forward;
 pub mod gravity;
 pub mod kinematics;
-pub mod law;
 pub mod mdot;
 pub mod rnea;
+pub mod rnea_mdot;
 
 pub use bias::bias;
 pub use coriolis::coriolis_matrix;
 pub use crba::crba;
 pub use energy::{kinetic_energy, potential_energy};
-pub use forward::{NotPositiveDefinite, forward_dynamics};
+pub use forward::{NotPositiveDefinite, forward_dynamics, solve_mass_matrix};
 pub use gravity::gravity;
 pub use kinematics::forward_kinematics;
-pub use law::{rnea_mdot, rnea_mdot_adapted, rnea_mdot_body_regressor};
 pub use mdot::mass_matrix_derivative;
 pub use rnea::rnea;
+pub use rnea_mdot::{RneaMdotPass, rnea_mdot};
 
 #[inline(always)]
 pub(crate) fn check_len<T>(name: &str, s: &[T], n: usize) {

@@ -11,37 +11,8 @@
 
 use crate::joint::{Axis, Joint, JointKind};
 use crate::scalar::Scalar;
-use crate::spatial::Motion;
-
-/// A 3-vector as a plain array (the hot paths below are written out component by
-/// component).
-pub type V3<T> = [T; 3];
-
-#[inline(always)]
-fn v3<T: Scalar>(v: &nalgebra::Vector3<T>) -> V3<T> {
-    [v.x, v.y, v.z]
-}
-
-#[inline(always)]
-fn dot3<T: Scalar>(a: &V3<T>, b: &V3<T>) -> T {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-
-#[inline(always)]
-fn cross3<T: Scalar>(a: &V3<T>, b: &V3<T>) -> V3<T> {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
-}
-
-#[inline(always)]
-fn add3<T: Scalar>(a: &mut V3<T>, b: &V3<T>) {
-    a[0] += b[0];
-    a[1] += b[1];
-    a[2] += b[2];
-}
+use crate::spatial::{Motion, cross, dot};
+use nalgebra::Vector3;
 
 /// The 6 x 10 body regressor `Y_b` with `f = Y_b theta_k` (Atkeson-An-Hollerbach form,
 /// spatial-vector notation), stored by rows: `ang[r][p]` is the moment component `r` of
@@ -63,7 +34,7 @@ impl<T: Scalar> BodyRegressor<T> {
     #[inline(always)]
     pub fn inertia_times(x: &Motion<T>) -> Self {
         let z = T::zero();
-        let (a, l) = (v3(&x.ang), v3(&x.lin));
+        let (a, l) = (x.ang, x.lin);
         BodyRegressor {
             ang: [
                 [z, z, l[2], -l[1], a[0], a[1], z, a[2], z, z],
@@ -81,9 +52,9 @@ impl<T: Scalar> BodyRegressor<T> {
     /// Adds `u x L_j(x)` to the rotational-inertia columns (`L_j` has one or two
     /// nonzeros).
     #[inline(always)]
-    fn add_cross_inertia(&mut self, u: &V3<T>, x: &V3<T>) {
-        let [u0, u1, u2] = *u;
-        let [x0, x1, x2] = *x;
+    fn add_cross_inertia(&mut self, u: &Vector3<T>, x: &Vector3<T>) {
+        let (u0, u1, u2) = (u.x, u.y, u.z);
+        let (x0, x1, x2) = (x.x, x.y, x.z);
         let (r0, r1, r2) = (u1 * x0, u2 * x0, u0 * x0);
         let (s0, s1, s2) = (u1 * x1, u2 * x1, u0 * x1);
         let (t0, t1, t2) = (u1 * x2, u2 * x2, u0 * x2);
@@ -113,11 +84,11 @@ impl<T: Scalar> BodyRegressor<T> {
     /// columns `(u_ang x L_j(x_ang), 0)`.
     #[inline(always)]
     pub fn add_cross(&mut self, u: &Motion<T>, x: &Motion<T>) {
-        let (ua, ul, xa, xl) = (v3(&u.ang), v3(&u.lin), v3(&x.ang), v3(&x.lin));
-        let ma = cross3(&ul, &xl);
-        let ml = cross3(&ua, &xl);
-        let d_ang = dot3(&ua, &xl) - dot3(&ul, &xa);
-        let d_lin = dot3(&ua, &xa);
+        let (ua, ul, xa, xl) = (u.ang, u.lin, x.ang, x.lin);
+        let ma = cross(&ul, &xl);
+        let ml = cross(&ua, &xl);
+        let d_ang = dot(&ua, &xl) - dot(&ul, &xa);
+        let d_lin = dot(&ua, &xa);
         for r in 0..3 {
             self.ang[r][0] += ma[r];
             self.lin[r][0] += ml[r];
@@ -135,9 +106,9 @@ impl<T: Scalar> BodyRegressor<T> {
     /// whose terms pair up: no angular mass part, antisymmetric and symmetric `h` blocks).
     #[inline(always)]
     pub fn add_cross_self(&mut self, v: &Motion<T>) {
-        let (w, u) = (v3(&v.ang), v3(&v.lin));
-        let ml = cross3(&w, &u);
-        let d = dot3(&w, &w);
+        let (w, u) = (v.ang, v.lin);
+        let ml = cross(&w, &u);
+        let d = dot(&w, &w);
         // ang[r][1 + j] += w_r u_j - u_r w_j, lin[r][1 + j] += w_r w_j - d delta_rj.
         let a01 = w[0] * u[1] - u[0] * w[1];
         let a02 = w[0] * u[2] - u[0] * w[2];
@@ -189,7 +160,7 @@ impl<T: Scalar> BodyRegressor<T> {
     /// contribution of this body's parameters to that joint's torque.
     #[inline(always)]
     pub fn project(&self, s: &Motion<T>) -> [T; 10] {
-        let (sa, sl) = (v3(&s.ang), v3(&s.lin));
+        let (sa, sl) = (s.ang, s.lin);
         let (a, l) = (&self.ang, &self.lin);
         let mut out = [T::zero(); 10];
         for p in 0..10 {
@@ -207,15 +178,14 @@ impl<T: Scalar> BodyRegressor<T> {
 /// `sym(s, x) = [s0 x0, s0 x1 + s1 x0, s1 x1, s0 x2 + s2 x0, s1 x2 + s2 x1, s2 x2]`.
 #[inline(always)]
 pub fn inertia_pairing<T: Scalar>(s: &Motion<T>, x: &Motion<T>) -> [T; 10] {
-    let (sa, sl, xa, xl) = (v3(&s.ang), v3(&s.lin), v3(&x.ang), v3(&x.lin));
-    let mut h = cross3(&xl, &sa);
-    add3(&mut h, &cross3(&sl, &xa));
-    let (a, b) = (&sa, &xa);
+    let (sa, sl, xa, xl) = (&s.ang, &s.lin, &x.ang, &x.lin);
+    let h = cross(xl, sa) + cross(sl, xa);
+    let (a, b) = (sa, xa);
     [
-        dot3(&sl, &xl),
-        h[0],
-        h[1],
-        h[2],
+        dot(sl, xl),
+        h.x,
+        h.y,
+        h.z,
         a[0] * b[0],
         a[0] * b[1] + a[1] * b[0],
         a[1] * b[1],

@@ -1,10 +1,10 @@
 //! The regressor of the paper's adaptive law.
 
 use super::recursive::{RegressorInput, regressor};
+use crate::coriolis_variant::CoriolisVariant;
 use crate::data::Data;
 use crate::model::Model;
 use crate::scalar::Scalar;
-use crate::two_link::CoriolisVariant;
 use nalgebra::DMatrix;
 
 /// The regressor of eq (47) of Johansson (1990), `Y(q, qd, a, z; t11)` with

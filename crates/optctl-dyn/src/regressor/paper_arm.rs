@@ -12,10 +12,11 @@
 //! those combinations of the URDF columns.
 
 use super::symbolic::{RegressorKind, SymbolicRegressor, evaluate_symbolic, input_vars};
+use crate::coriolis_variant::CoriolisVariant;
 use crate::error::ModelError;
 use crate::model::Model;
 use crate::symbolic::Sym;
-use crate::two_link::{CoriolisVariant, TwoLinkParams};
+use crate::two_link::TwoLinkParams;
 
 /// The rotational inertia (kg m^2, each principal moment, about the centre of mass) given
 /// to the point masses in [`paper_two_link_urdf`] (URDF bodies need a positive definite

@@ -30,82 +30,13 @@
 
 use super::body::{BodyRegressor, inertia_pairing};
 use crate::algorithms::check_len;
+use crate::coriolis_variant::CoriolisVariant;
 use crate::data::Data;
 use crate::joint::{Joint, JointKind};
 use crate::model::Model;
 use crate::scalar::Scalar;
-use crate::spatial::{Motion, Transform, cross, mat_mul, mat_tr_vec, mat_vec};
-use crate::two_link::CoriolisVariant;
+use crate::spatial::{Motion, Transform, mat_tr_vec};
 use nalgebra::{DMatrix, Vector3};
-
-// Spatial arithmetic written out component by component for the hot loop.
-
-#[inline(always)]
-fn vadd<T: Scalar>(a: &Vector3<T>, b: &Vector3<T>) -> Vector3<T> {
-    Vector3::new(a.x + b.x, a.y + b.y, a.z + b.z)
-}
-
-#[inline(always)]
-fn vsub<T: Scalar>(a: &Vector3<T>, b: &Vector3<T>) -> Vector3<T> {
-    Vector3::new(a.x - b.x, a.y - b.y, a.z - b.z)
-}
-
-#[inline(always)]
-fn vscale<T: Scalar>(a: &Vector3<T>, s: T) -> Vector3<T> {
-    Vector3::new(a.x * s, a.y * s, a.z * s)
-}
-
-#[inline(always)]
-fn madd<T: Scalar>(a: &Motion<T>, b: &Motion<T>) -> Motion<T> {
-    Motion {
-        ang: vadd(&a.ang, &b.ang),
-        lin: vadd(&a.lin, &b.lin),
-    }
-}
-
-#[inline(always)]
-fn msub<T: Scalar>(a: &Motion<T>, b: &Motion<T>) -> Motion<T> {
-    Motion {
-        ang: vsub(&a.ang, &b.ang),
-        lin: vsub(&a.lin, &b.lin),
-    }
-}
-
-#[inline(always)]
-fn mscale<T: Scalar>(a: &Motion<T>, s: T) -> Motion<T> {
-    Motion {
-        ang: vscale(&a.ang, s),
-        lin: vscale(&a.lin, s),
-    }
-}
-
-/// `a x b` on motions (Featherstone eq 2.31).
-#[inline(always)]
-fn mcross<T: Scalar>(a: &Motion<T>, b: &Motion<T>) -> Motion<T> {
-    Motion {
-        ang: cross(&a.ang, &b.ang),
-        lin: vadd(&cross(&a.ang, &b.lin), &cross(&a.lin, &b.ang)),
-    }
-}
-
-/// `X.inv_act_motion(m)`: a motion from the coordinates of the frame `X` is given in to
-/// those of the frame it places.
-#[inline(always)]
-fn inv_act<T: Scalar>(x: &Transform<T>, m: &Motion<T>) -> Motion<T> {
-    Motion {
-        ang: mat_tr_vec(&x.rot, &m.ang),
-        lin: mat_tr_vec(&x.rot, &vsub(&m.lin, &cross(&x.trans, &m.ang))),
-    }
-}
-
-/// `a * b` for poses.
-#[inline(always)]
-fn compose<T: Scalar>(a: &Transform<T>, b: &Transform<T>) -> Transform<T> {
-    Transform {
-        rot: mat_mul(&a.rot, &b.rot),
-        trans: vadd(&mat_vec(&a.rot, &b.trans), &a.trans),
-    }
-}
 
 /// The arguments of one regressor evaluation (besides `q`, `qd`), by kind.
 #[derive(Clone, Copy, Debug)]
@@ -179,10 +110,7 @@ fn subspace_seen_from<T: Scalar>(joint: &Joint<T>, pose: &Transform<T>) -> Motio
         JointKind::Revolute => {
             // -R' (t x a)
             let c = mat_tr_vec(r, &ax.cross_from(&pose.trans, T::one()));
-            Motion {
-                ang: ra,
-                lin: Vector3::new(-c.x, -c.y, -c.z),
-            }
+            Motion { ang: ra, lin: -c }
         }
         JointKind::Prismatic => Motion {
             ang: Vector3::zeros(),
@@ -216,7 +144,7 @@ fn add_half<T: Scalar>(row: &mut [T; 10], extra: &[T; 10]) {
 /// bodies outside the subtree of a joint are zero). The derivation is in the module
 /// documentation.
 ///
-/// Overwrites `data.li_x`, `data.v`, `data.a`, `data.j` and `data.dj`. Panics if a slice
+/// Overwrites `data.li_x`, `data.v` and the workspace `data.regressor`. Panics if a slice
 /// length differs from `model.dof()` or `y` is not `n x 10 n` (programming errors).
 pub fn regressor<T: Scalar>(
     model: &Model<T>,
@@ -317,7 +245,7 @@ fn run<T: Scalar>(
         let x = joint.transform(q[k]);
         let parent = model.parents[k];
         let vk = match parent {
-            Some(p) => madd(&inv_act(&x, &data.v[p]), &joint.motion(qd[k])),
+            Some(p) => x.inv_act_motion(&data.v[p]) + joint.motion(qd[k]),
             None => joint.motion(qd[k]),
         };
         // Second velocity-like twist (W or U) and the joint rate multiplying dJ_k.
@@ -331,22 +259,17 @@ fn run<T: Scalar>(
         };
         let second = if has_second {
             match parent {
-                Some(p) => madd(&inv_act(&x, &data.j[p]), &joint.motion(second_rate)),
+                Some(p) => x.inv_act_motion(&data.regressor.second[p]) + joint.motion(second_rate),
                 None => joint.motion(second_rate),
             }
         } else {
             Motion::zero()
         };
-        let bp = madd(
-            &madd(
-                &match parent {
-                    Some(p) => inv_act(&x, &data.a[p]),
-                    None => inv_act(&x, &a0),
-                },
-                &joint.motion(acc[k]),
-            ),
-            &joint.cross_motion(&vk, rate),
-        );
+        let bp = (match parent {
+            Some(p) => x.inv_act_motion(&data.regressor.bp[p]),
+            None => x.inv_act_motion(&a0),
+        } + joint.motion(acc[k]))
+            + joint.cross_motion(&vk, rate);
         let yb = match vel {
             Velocity::Qd => {
                 // I b' + v x* I v
@@ -356,24 +279,24 @@ fn run<T: Scalar>(
             }
             Velocity::Free(_) => {
                 // I (b' - 1/2 v x W) + v x* I (W/2) + W x* I (v/2)
-                let b = msub(&bp, &mscale(&mcross(&vk, &second), half));
+                let b = bp - vk.cross_motion(&second).scale(half);
                 let mut yb = BodyRegressor::inertia_times(&b);
-                yb.add_cross(&vk, &mscale(&second, half));
-                yb.add_cross(&second, &mscale(&vk, half));
+                yb.add_cross(&vk, &second.scale(half));
+                yb.add_cross(&second, &vk.scale(half));
                 yb
             }
             Velocity::Scaled { lambda, .. } => {
                 // I (b' - 1/2 v x U) + v x* I (lambda v + U/2)
-                let b = msub(&bp, &mscale(&mcross(&vk, &second), half));
+                let b = bp - vk.cross_motion(&second).scale(half);
                 let mut yb = BodyRegressor::inertia_times(&b);
-                yb.add_cross(&vk, &madd(&mscale(&vk, lambda), &mscale(&second, half)));
+                yb.add_cross(&vk, &(vk.scale(lambda) + second.scale(half)));
                 yb
             }
         };
         data.li_x[k] = x;
         data.v[k] = vk;
-        data.a[k] = bp;
-        data.j[k] = second;
+        data.regressor.bp[k] = bp;
+        data.regressor.second[k] = second;
         // Diagonal block: s_kk = S_k, d_kk = v_k x S_k.
         let mut row = yb.project_own(joint);
         if has_u {
@@ -382,37 +305,37 @@ fn run<T: Scalar>(
         }
         put(out, n, k, k, &row);
         let Some(p) = parent else { continue };
-        // data.dj[i] holds s_ip = pXi S_i for the strict ancestors i of the body processed
+        // data.regressor.axes[i] holds s_ip = pXi S_i for the strict ancestors i of the body processed
         // last; after the first child of p that body is no longer p: recompute them by
         // composing the parent transforms from p to the root.
         if p + 1 != k {
             let mut pose = data.li_x[p];
             let mut a = model.parents[p];
             while let Some(i) = a {
-                data.dj[i] = subspace_seen_from(&model.joints[i], &pose);
+                data.regressor.axes[i] = subspace_seen_from(&model.joints[i], &pose);
                 a = model.parents[i];
                 if a.is_some() {
-                    pose = compose(&data.li_x[i], &pose);
+                    pose = data.li_x[i].compose(&pose);
                 }
             }
         }
         // Ancestors i of k, from p to the root: s_ik = kXp s_ip, and d_ik = w_i x s_ik with
         // w_i = kXi v_i = v_k - sum of s_jk qd_j over the joints j below i.
-        let mut w = msub(&vk, &joint.motion(qd[k]));
+        let mut w = vk - joint.motion(qd[k]);
         let mut i = p;
         let mut s = subspace_seen_from(&model.joints[p], &x);
         loop {
-            data.dj[i] = s;
+            data.regressor.axes[i] = s;
             let mut row = yb.project(&s);
             if has_u {
-                add_half(&mut row, &inertia_pairing(&mcross(&w, &s), &second));
-                w = msub(&w, &mscale(&s, qd[i]));
+                add_half(&mut row, &inertia_pairing(&w.cross_motion(&s), &second));
+                w = w - s.scale(qd[i]);
             }
             put(out, n, i, k, &row);
             match model.parents[i] {
                 Some(a) => {
                     i = a;
-                    s = inv_act(&x, &data.dj[i]);
+                    s = x.inv_act_motion(&data.regressor.axes[i]);
                 }
                 None => break,
             }

@@ -1,10 +1,10 @@
 //! The Slotine-Li regressor.
 
 use super::recursive::{RegressorInput, regressor};
+use crate::coriolis_variant::CoriolisVariant;
 use crate::data::Data;
 use crate::model::Model;
 use crate::scalar::Scalar;
-use crate::two_link::CoriolisVariant;
 use nalgebra::DMatrix;
 
 /// Slotine-Li regressor `Y(q, qd, v, a)` with `M(q) a + C(q, qd) v + G(q) = Y theta`

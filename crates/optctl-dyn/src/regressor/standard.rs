@@ -1,10 +1,10 @@
 //! The standard joint-torque regressor.
 
 use super::recursive::{RegressorInput, regressor};
+use crate::coriolis_variant::CoriolisVariant;
 use crate::data::Data;
 use crate::model::Model;
 use crate::scalar::Scalar;
-use crate::two_link::CoriolisVariant;
 use nalgebra::DMatrix;
 
 /// Standard regressor `Y(q, qd, qdd)` with `M(q) qdd + C(q, qd) qd + G(q) = Y theta`

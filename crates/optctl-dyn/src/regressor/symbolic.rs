@@ -8,10 +8,10 @@
 //! live in the current thread's symbolic arena (see [`crate::symbolic`]).
 
 use super::recursive::{RegressorInput, regressor};
+use crate::coriolis_variant::CoriolisVariant;
 use crate::data::Data;
 use crate::model::Model;
 use crate::symbolic::{RustFunction, Sym, UnboundVariable};
-use crate::two_link::CoriolisVariant;
 use nalgebra::DMatrix;
 use std::fmt;
 use std::str::FromStr;

@@ -353,7 +353,7 @@ fn bench_robot(urdf: &Path, samples: usize) -> Result<(UrdfDynamics, Vec<Stat>),
         let mut law = optimal;
         let mut tau = vec![0.0; n];
         algs.push(Box::new(Alg(move |k| {
-            black_box(law.torque(&st.q[k], &st.qd[k], &st.r[k], &mut tau));
+            let _ = black_box(law.torque(&st.q[k], &st.qd[k], &st.r[k], &mut tau));
             black_box(&tau);
         })));
     }

@@ -1,11 +1,14 @@
-//! The torque of the optimal law (37) without forming `M` or `Mdot`.
+//! The direct torque `M a + C qd + G - 1/2 Mdot z` (the operator of the optimal law (37)
+//! and the adaptive law (48) of Johansson 1990) without forming `M` or `Mdot`, its body
+//! regressors and its adjoint product `Y' z`.
 
 use super::check_len;
 use super::kinematics::{joint_sin_cos, joint_transform};
 use crate::data::Data;
 use crate::model::Model;
+use crate::regressor::body::inertia_pairing;
 use crate::scalar::Scalar;
-use crate::spatial::{Force, Inertia, Motion, cross, dot};
+use crate::spatial::{Force, Motion};
 
 /// `tau = M(q) a + C(q, qd) qd + G(q) - 1/2 Mdot(q, qd) z` in one forward and one backward
 /// pass (O(n), no matrix): with `a = t11 qdd_r - T12 qd~` and `z = z1` scaled by `1/t11`,
@@ -25,8 +28,9 @@ use crate::spatial::{Force, Inertia, Motion, cross, dot};
 /// `beta_k = b_k - v_k x u_k` has the cheaper recursion `beta_k = kXp beta_p + S_k a_k +
 /// (kXp u_p) x S_k qd_k` (`v_k - kXp v_p = S_k qd_k`), so `f_k = I_k beta_k + v_k x* I_k u_k`.
 ///
-/// Result in `data.tau`; overwrites `sin`, `cos`, `li_x`, `v`, `a` (with `beta`), `j` (with
-/// `u`), `f` and `df` (with the momenta `h`).
+/// Result in `data.tau`; overwrites the kinematics, `v`, `f` and the workspace
+/// `data.rnea_mdot` (`u`, `beta`, `h`). For the body regressors or the adjoint product of
+/// the same evaluation use [`RneaMdotPass`].
 pub fn rnea_mdot<'a, T: Scalar>(
     model: &Model<T>,
     data: &'a mut Data<T>,
@@ -35,71 +39,162 @@ pub fn rnea_mdot<'a, T: Scalar>(
     a: &[T],
     z: &[T],
 ) -> &'a [T] {
-    rnea_mdot_impl(model, data, q, qd, a, z, &[], &[], &mut []);
+    run::<T, false>(model, data, q, qd, a, z);
     &data.tau
 }
 
-/// [`rnea_mdot`] for the model's parameters with the entries `cols` (indices into
-/// [`Model::params`], ten per body) replaced by `theta`, and the gradient
-/// `grad[j] = d (z' tau) / d theta[j]`, i.e. `Y[:, cols]' z` for the regressor `Y` of that
-/// torque (`tau = Y theta`). This is what the adaptive law (48)-(49) needs: with
-/// `a`, `z` scaled by `1/t11`, `t11 tau` is `psi thetahat + psi0` of eq (47) and
-/// `t11^2 grad` is `psi' z1`, without forming `psi`.
-///
-/// For a body `k` whose parameters are adapted, `z' tau` depends on them through
-/// `sum_i z_i (s_ik . f_k - d_ik . h_k) = V_k . f_k - dV_k . h_k` (see
-/// [`rnea_mdot_body_regressor`]): `V_k = sum_i z_i s_ik = 2 (v_k - u_k)` is the twist of the
-/// joint rates `z` and `dV_k = kXp dV_p + v_k x S_k z_k` its derivative, one more forward
-/// recursion. Besides the fields of [`rnea_mdot`] overwrites `dj` (with `dV`).
-///
-/// Panics if `cols`, `theta` and `grad` differ in length or an index is out of range.
-#[allow(clippy::too_many_arguments)]
-pub fn rnea_mdot_adapted<'a, T: Scalar>(
-    model: &Model<T>,
-    data: &'a mut Data<T>,
-    q: &[T],
-    qd: &[T],
-    a: &[T],
-    z: &[T],
-    cols: &[usize],
-    theta: &[T],
-    grad: &mut [T],
-) -> &'a [T] {
-    let np = 10 * model.dof();
-    assert!(
-        theta.len() == cols.len() && grad.len() == cols.len(),
-        "{} parameter indices, {} values and {} gradient entries",
-        cols.len(),
-        theta.len(),
-        grad.len()
-    );
-    assert!(
-        cols.iter().all(|&c| c < np),
-        "parameter index out of range (the model has {np} parameters)"
-    );
-    rnea_mdot_impl(model, data, q, qd, a, z, cols, theta, grad);
-    &data.tau
+/// One evaluation of [`rnea_mdot`] whose results stay readable: the torque, the body
+/// regressors `Y_k` of that torque and, for a pass built by [`RneaMdotPass::with_adjoint`],
+/// the adjoint product `Y' z`. The pass borrows the model and the workspace, so no other
+/// algorithm can overwrite the forward-pass results it reads.
+#[derive(Debug)]
+pub struct RneaMdotPass<'a, T: Scalar> {
+    model: &'a Model<T>,
+    data: &'a Data<T>,
+    adjoint: bool,
 }
 
-#[allow(clippy::too_many_arguments)]
+impl<'a, T: Scalar> RneaMdotPass<'a, T> {
+    /// Runs [`rnea_mdot`] (panics on a slice length other than `model.dof()`).
+    pub fn new(
+        model: &'a Model<T>,
+        data: &'a mut Data<T>,
+        q: &[T],
+        qd: &[T],
+        a: &[T],
+        z: &[T],
+    ) -> Self {
+        run::<T, false>(model, data, q, qd, a, z);
+        RneaMdotPass {
+            model,
+            data,
+            adjoint: false,
+        }
+    }
+
+    /// Runs [`rnea_mdot`] with one more forward recursion, `dV_k = kXp dV_p + v_k x S_k
+    /// z_k` (the derivative of the twist `V_k` of the joint rates `z`, into
+    /// `data.rnea_mdot.dv`), which [`RneaMdotPass::adjoint`] needs.
+    pub fn with_adjoint(
+        model: &'a Model<T>,
+        data: &'a mut Data<T>,
+        q: &[T],
+        qd: &[T],
+        a: &[T],
+        z: &[T],
+    ) -> Self {
+        run::<T, true>(model, data, q, qd, a, z);
+        RneaMdotPass {
+            model,
+            data,
+            adjoint: true,
+        }
+    }
+
+    /// The torque `M a + C qd + G - 1/2 Mdot z`.
+    pub fn torque(&self) -> &'a [T] {
+        &self.data.tau
+    }
+
+    /// The regressor of the torque with respect to the ten parameters of body `k`
+    /// (layout of [`Model::params`]): `tau = sum_k Y_k theta_k`, `Y_k` nonzero only in the
+    /// rows of `k` and its ancestors. Calls `row(i, &Y_k[i, ..])` for those rows `i` (`k`
+    /// first, then up to the root); the other rows are zero. Panics if `k >= dof`.
+    ///
+    /// With `beta_k` and `w = v_k - u_k` (see [`rnea_mdot`]), body `k` contributes
+    /// `s . f_k - d . h_k` to row `i`, where `s = kXi S_i` and `d = kXi (v_i x S_i)`; by
+    /// `s . (v x* f) = -(v x s) . f` that is `s . I beta - (v_k x s) . I u_k - d . I w`,
+    /// three pairings linear in the parameters ([`inertia_pairing`]).
+    pub fn body_regressor(&self, k: usize, mut row: impl FnMut(usize, &[T; 10])) {
+        let (model, data) = (self.model, self.data);
+        let one = T::one();
+        let ws = &data.rnea_mdot;
+        let (v, u, beta) = (data.v[k], ws.u[k], ws.beta[k]);
+        let w = v - u;
+        let mut emit = |i: usize, s: &Motion<T>, d: &Motion<T>| {
+            let mut r = inertia_pairing(s, &beta);
+            let r1 = inertia_pairing(&v.cross_motion(s), &u);
+            let r2 = inertia_pairing(d, &w);
+            for c in 0..10 {
+                r[c] = r[c] - r1[c] - r2[c];
+            }
+            row(i, &r);
+        };
+        let joint = &model.joints[k];
+        emit(k, &joint.motion(one), &joint.cross_motion(&v, one));
+        // Pose of body k in the frame of ancestor i, composed on the way to the root.
+        let mut pose = data.li_x[k];
+        let mut next = model.parents[k];
+        while let Some(i) = next {
+            let ji = &model.joints[i];
+            let s = pose.inv_act_motion(&ji.motion(one));
+            let d = pose.inv_act_motion(&ji.cross_motion(&data.v[i], one));
+            emit(i, &s, &d);
+            next = model.parents[i];
+            if next.is_some() {
+                pose = data.li_x[i].compose(&pose);
+            }
+        }
+    }
+
+    /// The adjoint product `grad[j] = (Y' z)[cols[j]] = d (z' tau) / d theta[cols[j]]`
+    /// for the regressor `Y` of the torque (`tau = Y theta`, `theta` in the layout of
+    /// [`Model::params`]) and the `z` of this pass. With `a`, `z` scaled by `1/t11`,
+    /// `t11^2 grad` is `psi' z1` of the adaptive law (49), without forming `psi`.
+    ///
+    /// For body `k`, `z' tau` depends on its parameters through
+    /// `sum_i z_i (s_ik . f_k - d_ik . h_k) = V_k . f_k - dV_k . h_k` (see
+    /// [`RneaMdotPass::body_regressor`]): `V_k = sum_i z_i s_ik = 2 (v_k - u_k)`, and
+    /// `dV_k` comes from the extra recursion of [`RneaMdotPass::with_adjoint`].
+    ///
+    /// Returns false (leaving `grad` unspecified) if the pass was not built by
+    /// [`RneaMdotPass::with_adjoint`], `cols` and `grad` differ in length or an index is
+    /// not below `10 dof`.
+    #[must_use]
+    pub fn adjoint(&self, cols: &[usize], grad: &mut [T]) -> bool {
+        let np = 10 * self.model.dof();
+        if !self.adjoint || grad.len() != cols.len() || cols.iter().any(|&c| c >= np) {
+            return false;
+        }
+        let (data, ws) = (self.data, &self.data.rnea_mdot);
+        // Each body once (at its first column).
+        for j in 0..cols.len() {
+            let k = cols[j] / 10;
+            if cols[..j].iter().any(|&c| c / 10 == k) {
+                continue;
+            }
+            let (v, u, beta, dv) = (data.v[k], ws.u[k], ws.beta[k], ws.dv[k]);
+            let w = v - u;
+            let big_v = w + w;
+            let g0 = inertia_pairing(&big_v, &beta);
+            let g1 = inertia_pairing(&v.cross_motion(&big_v), &u);
+            let g2 = inertia_pairing(&dv, &w);
+            for (jj, &c) in cols.iter().enumerate().skip(j) {
+                if c / 10 == k {
+                    let e = c % 10;
+                    grad[jj] = g0[e] - g1[e] - g2[e];
+                }
+            }
+        }
+        true
+    }
+}
+
+/// The passes of [`rnea_mdot`]; `ADJOINT` adds the `dV` recursion.
 #[inline(always)]
-fn rnea_mdot_impl<T: Scalar>(
+fn run<T: Scalar, const ADJOINT: bool>(
     model: &Model<T>,
     data: &mut Data<T>,
     q: &[T],
     qd: &[T],
     a: &[T],
     z: &[T],
-    cols: &[usize],
-    theta: &[T],
-    grad: &mut [T],
 ) {
     let n = model.dof();
     check_len("qd", qd, n);
     check_len("a", a, n);
     check_len("z", z, n);
     joint_sin_cos(model, data, q);
-    let adapted = !cols.is_empty();
     let half = T::from_f64(0.5);
     let a0 = Motion {
         ang: nalgebra::Vector3::zeros(),
@@ -111,146 +206,46 @@ fn rnea_mdot_impl<T: Scalar>(
         let s = qd[i] - z[i] * half;
         let vj = joint.motion(qd[i]);
         let uj = joint.motion(s);
+        let ws = &mut data.rnea_mdot;
         // beta = b - v x u by its own recursion (see the docs of `rnea_mdot`).
         let (v, u, mut b) = match model.parents[i] {
             Some(p) => {
                 let v = x.inv_act_motion(&data.v[p]) + vj;
-                let up = x.inv_act_motion(&data.j[p]);
-                let b = x.inv_act_motion(&data.a[p]) + joint.cross_motion(&up, qd[i]);
+                let up = x.inv_act_motion(&ws.u[p]);
+                let b = x.inv_act_motion(&ws.beta[p]) + joint.cross_motion(&up, qd[i]);
                 (v, up + uj, b)
             }
             // v = S qd is parallel to u = S s: beta = b.
             None => (vj, uj, x.inv_act_motion(&a0)),
         };
         b += joint.motion(a[i]);
-        let own;
-        let inertia = if adapted && cols.iter().any(|&c| c / 10 == i) {
-            let mut p = model.inertias[i].to_params();
-            for (&c, &th) in cols.iter().zip(theta) {
-                if c / 10 == i {
-                    p[c % 10] = th;
-                }
-            }
-            own = Inertia::from_params(&p);
-            &own
-        } else {
-            &model.inertias[i]
-        };
-        if adapted {
+        let inertia = &model.inertias[i];
+        if ADJOINT {
             let dv = joint.cross_motion(&v, z[i]);
-            data.dj[i] = match model.parents[i] {
-                Some(p) => x.inv_act_motion(&data.dj[p]) + dv,
+            ws.dv[i] = match model.parents[i] {
+                Some(p) => x.inv_act_motion(&ws.dv[p]) + dv,
                 None => dv,
             };
         }
         let iu = inertia.mul_motion(&u);
-        data.df[i] = inertia.mul_motion(&(v - u));
+        ws.h[i] = inertia.mul_motion(&(v - u));
         data.f[i] = inertia.mul_motion(&b) + v.cross_force(&iu);
         data.li_x[i] = x;
         data.v[i] = v;
-        data.j[i] = u;
-        data.a[i] = b;
+        ws.u[i] = u;
+        ws.beta[i] = b;
     }
     for i in (0..n).rev() {
         let joint = &model.joints[i];
         let f: Force<T> = data.f[i];
-        let h: Force<T> = data.df[i];
+        let h: Force<T> = data.rnea_mdot.h[i];
         data.tau[i] = joint.project(&f) - joint.cross_motion(&data.v[i], T::one()).dot(&h);
         if let Some(p) = model.parents[i] {
             let x = &data.li_x[i];
             let fp = x.act_force(&f);
             let hp = x.act_force(&h);
             data.f[p] += fp;
-            data.df[p] += hp;
-        }
-    }
-    // Gradients, each adapted body once (at its first column).
-    for j in 0..cols.len() {
-        let k = cols[j] / 10;
-        if cols[..j].iter().any(|&c| c / 10 == k) {
-            continue;
-        }
-        let (v, u, beta, dv) = (data.v[k], data.j[k], data.a[k], data.dj[k]);
-        let w = v - u;
-        let big_v = w + w;
-        let g0 = pairing(&big_v, &beta);
-        let g1 = pairing(&v.cross_motion(&big_v), &u);
-        let g2 = pairing(&dv, &w);
-        for (jj, &c) in cols.iter().enumerate().skip(j) {
-            if c / 10 == k {
-                let e = c % 10;
-                grad[jj] = g0[e] - g1[e] - g2[e];
-            }
-        }
-    }
-}
-
-/// `m . (I_c x)` for the ten unit-parameter inertias `I_c` (layout of
-/// [`Model::params`]): the pairing of a motion `m` with the body force `I x` as a linear
-/// function of the body's parameters. With `I x = (Ibar x_ang + h x x_lin, m x_lin - h x
-/// x_ang)`: mass `m_lin . x_lin`; first moments `x_lin x m_ang + m_lin x x_ang`; inertia
-/// entries `m_ang . L_c(x_ang)`.
-#[inline(always)]
-fn pairing<T: Scalar>(m: &Motion<T>, x: &Motion<T>) -> [T; 10] {
-    let (ma, ml, xa, xl) = (&m.ang, &m.lin, &x.ang, &x.lin);
-    let h = cross(xl, ma) + cross(ml, xa);
-    [
-        dot(ml, xl),
-        h.x,
-        h.y,
-        h.z,
-        ma.x * xa.x,
-        ma.x * xa.y + ma.y * xa.x,
-        ma.y * xa.y,
-        ma.x * xa.z + ma.z * xa.x,
-        ma.y * xa.z + ma.z * xa.y,
-        ma.z * xa.z,
-    ]
-}
-
-/// The regressor of the torque of [`rnea_mdot`] with respect to the ten parameters of body
-/// `k` (layout of [`Model::params`]): `tau = sum_k Y_k theta_k`, `Y_k` nonzero only in the
-/// rows of `k` and its ancestors. Calls `row(i, &Y_k[i, ..])` for those rows `i` (`k` first,
-/// then up to the root); the other rows are zero.
-///
-/// Reads the forward-pass results of [`rnea_mdot`] from `data`, so it must follow a call of
-/// [`rnea_mdot`] on the same `model` and `data` (with no other algorithm in between).
-///
-/// With `beta_k` and `w = v_k - u_k` (see [`rnea_mdot`]), body `k`
-/// contributes `s . f_k - d . h_k` to row `i`, where `s = kXi S_i` and `d = kXi (v_i x S_i)`;
-/// by `s . (v x* f) = -(v x s) . f` that is
-/// `s . I beta - (v_k x s) . I u_k - d . I w`, three pairings linear in the parameters.
-pub fn rnea_mdot_body_regressor<T: Scalar>(
-    model: &Model<T>,
-    data: &Data<T>,
-    k: usize,
-    mut row: impl FnMut(usize, &[T; 10]),
-) {
-    let one = T::one();
-    let (v, u, beta) = (data.v[k], data.j[k], data.a[k]);
-    let w = v - u;
-    let mut emit = |i: usize, s: &Motion<T>, d: &Motion<T>| {
-        let mut r = pairing(s, &beta);
-        let r1 = pairing(&v.cross_motion(s), &u);
-        let r2 = pairing(d, &w);
-        for c in 0..10 {
-            r[c] = r[c] - r1[c] - r2[c];
-        }
-        row(i, &r);
-    };
-    let joint = &model.joints[k];
-    emit(k, &joint.motion(one), &joint.cross_motion(&v, one));
-    // Pose of body k in the frame of ancestor i, composed on the way to the root.
-    let mut pose = data.li_x[k];
-    let mut next = model.parents[k];
-    while let Some(i) = next {
-        let ji = &model.joints[i];
-        let s = pose.inv_act_motion(&ji.motion(one));
-        let d = pose.inv_act_motion(&ji.cross_motion(&data.v[i], one));
-        emit(i, &s, &d);
-        next = model.parents[i];
-        if next.is_some() {
-            pose = data.li_x[i].compose(&pose);
+            data.rnea_mdot.h[p] += hp;
         }
     }
 }
@@ -323,10 +318,11 @@ mod tests {
                 })
                 .collect();
             let (q, qd, a, z) = (&x[0], &x[1], &x[2], &x[3]);
-            let tau = rnea_mdot(&model, &mut data, q, qd, a, z).to_vec();
+            let pass = RneaMdotPass::new(&model, &mut data, q, qd, a, z);
+            let tau = pass.torque().to_vec();
             let mut y = vec![vec![0.0; 10 * n]; n];
             for k in 0..n {
-                rnea_mdot_body_regressor(&model, &data, k, |i, r| {
+                pass.body_regressor(k, |i, r| {
                     y[i][10 * k..10 * k + 10].copy_from_slice(r);
                 });
             }
@@ -385,9 +381,12 @@ mod tests {
             for cols in [last, scattered] {
                 let theta: Vec<f64> = (0..cols.len()).map(|j| 0.3 + 0.1 * j as f64).collect();
                 let mut grad = vec![0.0; cols.len()];
-                let tau =
-                    rnea_mdot_adapted(&model, &mut data, q, qd, a, z, &cols, &theta, &mut grad)
-                        .to_vec();
+                let mut adapted = model.clone();
+                adapted.set_param_values(&cols, &theta).unwrap();
+                let pass = RneaMdotPass::with_adjoint(&adapted, &mut data, q, qd, a, z);
+                let tau = pass.torque().to_vec();
+                assert!(pass.adjoint(&cols, &mut grad));
+                assert!(!pass.adjoint(&cols, &mut grad[1..]));
                 let mut th = model.params();
                 for (&c, &t) in cols.iter().zip(&theta) {
                     th[c] = t;
@@ -400,8 +399,10 @@ mod tests {
                     assert!((tau[i] - want[i]).abs() <= 1e-12 * want[i].abs().max(1.0));
                 }
                 let mut y = vec![vec![0.0; 10 * n]; n];
+                let pass = RneaMdotPass::new(&m2, &mut d2, q, qd, a, z);
+                assert!(!pass.adjoint(&cols, &mut grad));
                 for k in 0..n {
-                    rnea_mdot_body_regressor(&m2, &d2, k, |i, r| {
+                    pass.body_regressor(k, |i, r| {
                         y[i][10 * k..10 * k + 10].copy_from_slice(r);
                     });
                 }
