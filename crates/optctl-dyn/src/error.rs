@@ -212,6 +212,14 @@ pub enum ModelError {
         /// What is wrong.
         reason: String,
     },
+    /// A body handed to [`crate::ModelBuilder`] that does not fit the tree.
+    #[error("model '{model}' (built in code): {reason}")]
+    Builder {
+        /// The model's name.
+        model: String,
+        /// What is wrong, naming the body or joint.
+        reason: String,
+    },
     /// A parameter override lists a different number of indices and values.
     #[error("parameter override has {indices} indices but {values} values")]
     OverrideLength {

@@ -9,6 +9,7 @@
 
 pub mod algorithms;
 pub mod base_params;
+pub mod builder;
 pub mod coriolis_variant;
 pub mod data;
 pub mod dual;
@@ -29,6 +30,7 @@ mod urdf_regressor;
 
 pub use algorithms::{NotPositiveDefinite, RneaMdotPass};
 pub use base_params::{BaseParamOptions, BaseParameters};
+pub use builder::{BodySpec, ModelBuilder};
 pub use coriolis_variant::CoriolisVariant;
 pub use data::Data;
 pub use dual::Dual;

@@ -84,18 +84,7 @@ pub struct Model<T: Scalar = f64> {
     pub(crate) friction: Vec<JointFriction>,
 }
 
-/// One moving body as the URDF loader hands it to [`Model::from_bodies`].
-#[derive(Clone, Debug)]
-pub(crate) struct BodySpec {
-    pub joint_name: String,
-    pub body_name: String,
-    pub merged_links: Vec<String>,
-    pub parent: Option<usize>,
-    pub joint: Joint<f64>,
-    pub inertia: Inertia<f64>,
-    pub limits: JointLimits,
-    pub friction: JointFriction,
-}
+pub use crate::builder::BodySpec;
 
 impl<T: Scalar> Model<T> {
     /// Number of joints (= moving bodies) n.
@@ -248,7 +237,8 @@ impl<T: Scalar> Model<T> {
 
 impl Model<f64> {
     /// Assembles a model from bodies in depth-first order (parents before children,
-    /// subtrees contiguous). The caller has validated the data.
+    /// subtrees contiguous). The caller has validated the data ([`crate::ModelBuilder`]
+    /// is the public, checked path).
     pub(crate) fn from_bodies(
         name: String,
         source: String,

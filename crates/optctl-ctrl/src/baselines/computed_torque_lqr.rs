@@ -28,6 +28,7 @@ use crate::error::CtrlError;
 use crate::reference::RefSample;
 
 /// Computed torque + LQR on a controller model `D`.
+#[derive(Clone, Debug)]
 pub struct ComputedTorqueLqr<D: Dynamics> {
     model: D,
     /// K_lqr, n x 2n, acting on x~ = (qd~, q~).

@@ -20,6 +20,7 @@ use crate::reference::RefSample;
 
 /// PD + gravity compensation (optionally PD+ with model feedforward) on a controller
 /// model `D`.
+#[derive(Clone, Debug)]
 pub struct PdGravity<D: Dynamics> {
     model: D,
     kp: DMatrix<f64>,

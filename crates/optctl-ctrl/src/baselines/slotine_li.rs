@@ -36,6 +36,7 @@ use crate::params::select_parameters;
 use crate::reference::RefSample;
 
 /// The Slotine-Li adaptive law on a controller model `D`.
+#[derive(Clone, Debug)]
 pub struct SlotineLi<D: LinearInParameters> {
     model: D,
     lambda: DMatrix<f64>,
