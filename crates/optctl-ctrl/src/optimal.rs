@@ -81,6 +81,19 @@ impl LawScratch {
     }
 }
 
+/// `T11^-1` of the design (law (36) and the baselines' linearizations).
+pub(crate) fn t11_inverse(design: &Design) -> Result<DMatrix<f64>, CtrlError> {
+    design
+        .t11
+        .clone()
+        .try_inverse()
+        .ok_or_else(|| CtrlError::Dimension {
+            name: "T11".into(),
+            expected: "an invertible matrix".into(),
+            got: "a singular one".into(),
+        })
+}
+
 /// Checks that the design and the model agree on n.
 pub(crate) fn check_dof(design: &Design, dof: usize) -> Result<(), CtrlError> {
     if design.n != dof {
@@ -119,15 +132,7 @@ impl<D: Dynamics> OptimalLaw<D> {
     pub fn new(design: &Design, model: D) -> Result<Self, CtrlError> {
         let n = model.dof();
         check_dof(design, n)?;
-        let t11_inv = design
-            .t11
-            .clone()
-            .try_inverse()
-            .ok_or_else(|| CtrlError::Dimension {
-                name: "T11".into(),
-                expected: "an invertible matrix".into(),
-                got: "a singular one".into(),
-            })?;
+        let t11_inv = t11_inverse(design)?;
         Ok(Self {
             model,
             t1_tr: design.t1().transpose(),

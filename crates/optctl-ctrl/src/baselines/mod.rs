@@ -71,15 +71,7 @@ pub(crate) fn inverses(
         });
     }
     check_finite("M0", m0)?;
-    let t11_inv = design
-        .t11
-        .clone()
-        .try_inverse()
-        .ok_or_else(|| CtrlError::Dimension {
-            name: "T11".into(),
-            expected: "an invertible matrix".into(),
-            got: "a singular one".into(),
-        })?;
+    let t11_inv = crate::optimal::t11_inverse(design)?;
     let m0_inv =
         m0.clone()
             .cholesky()

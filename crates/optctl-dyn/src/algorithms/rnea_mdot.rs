@@ -296,27 +296,33 @@ mod tests {
         }
     }
 
+    /// Trees with revolute, prismatic and branching joints.
+    const TREES: [&str; 3] = [
+        "panda_arm.urdf",
+        "urdf-extra/branched_mixed.urdf",
+        "urdf-extra/serial_prismatic.urdf",
+    ];
+
+    fn load(urdf: &str) -> Model {
+        let path = format!("{}/../../fixtures/{urdf}", env!("CARGO_MANIFEST_DIR"));
+        Model::from_urdf_file(&path).expect("fixture loads")
+    }
+
+    /// Four input vectors `x[r][i] = f(i, r)` (q, qd, a, z).
+    fn inputs(n: usize, f: impl Fn(usize, usize) -> f64) -> Vec<Vec<f64>> {
+        (0..4).map(|r| (0..n).map(|i| f(i, r)).collect()).collect()
+    }
+
     /// `sum_k Y_k theta_k` is the torque, and each block is the derivative of the torque
     /// with respect to that body's parameters (the torque is linear in them).
     #[test]
     fn body_regressors_sum_to_the_torque() {
-        for urdf in [
-            "panda_arm.urdf",
-            "urdf-extra/branched_mixed.urdf",
-            "urdf-extra/serial_prismatic.urdf",
-        ] {
-            let path = format!("{}/../../fixtures/{urdf}", env!("CARGO_MANIFEST_DIR"));
-            let model = Model::from_urdf_file(&path).expect("fixture loads");
+        for urdf in TREES {
+            let model = load(urdf);
             let mut data = Data::new(&model);
             let n = model.dof();
             let theta = model.params();
-            let x: Vec<Vec<f64>> = (0..4)
-                .map(|r| {
-                    (0..n)
-                        .map(|i| ((3 * i + 7 * r) as f64 * 0.37).sin() * 1.5)
-                        .collect()
-                })
-                .collect();
+            let x = inputs(n, |i, r| ((3 * i + 7 * r) as f64 * 0.37).sin() * 1.5);
             let (q, qd, a, z) = (&x[0], &x[1], &x[2], &x[3]);
             let pass = RneaMdotPass::new(&model, &mut data, q, qd, a, z);
             let tau = pass.torque().to_vec();
@@ -359,22 +365,11 @@ mod tests {
     /// gradient is `Y[:, cols]' z` from the body regressors.
     #[test]
     fn adapted_torque_and_gradient() {
-        for urdf in [
-            "panda_arm.urdf",
-            "urdf-extra/branched_mixed.urdf",
-            "urdf-extra/serial_prismatic.urdf",
-        ] {
-            let path = format!("{}/../../fixtures/{urdf}", env!("CARGO_MANIFEST_DIR"));
-            let model = Model::from_urdf_file(&path).expect("fixture loads");
+        for urdf in TREES {
+            let model = load(urdf);
             let mut data = Data::new(&model);
             let n = model.dof();
-            let x: Vec<Vec<f64>> = (0..4)
-                .map(|r| {
-                    (0..n)
-                        .map(|i| ((5 * i + 3 * r) as f64 * 0.41).cos() * 1.7)
-                        .collect()
-                })
-                .collect();
+            let x = inputs(n, |i, r| ((5 * i + 3 * r) as f64 * 0.41).cos() * 1.7);
             let (q, qd, a, z) = (&x[0], &x[1], &x[2], &x[3]);
             let last: Vec<usize> = (10 * (n - 1)..10 * n).collect();
             let scattered = vec![10 * (n - 1) + 4, 3, 10 * (n / 2) + 7, 0, 10 * (n / 2)];
