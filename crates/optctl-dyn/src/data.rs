@@ -52,7 +52,7 @@ pub struct Data<T: Scalar = f64> {
     /// `Ic_i dJ_i + Bc_i J_i`, root frame: the force whose pairing with `J_j` is the
     /// Coriolis entry `C_ji` of an ancestor `j` (Coriolis matrix).
     pub ocf: Vec<Force<T>>,
-    /// Workspace of the direct torque [`crate::algorithms::rnea_mdot`].
+    /// Workspace of the direct torque [`crate::algorithms::rnea_mdot()`].
     pub rnea_mdot: RneaMdotWorkspace<T>,
     /// Workspace of the recursive regressor ([`crate::regressor::regressor`]).
     pub regressor: RegressorWorkspace<T>,
@@ -73,7 +73,7 @@ pub struct Data<T: Scalar = f64> {
 }
 
 /// The body quantities of the direct torque `M a + C qd + G - 1/2 Mdot z`
-/// ([`crate::algorithms::rnea_mdot`]), all in the body frame.
+/// ([`crate::algorithms::rnea_mdot()`]), all in the body frame.
 #[derive(Clone, Debug)]
 pub struct RneaMdotWorkspace<T: Scalar = f64> {
     /// `u_k = v_k - V_k / 2`, with `V_k` the twist of the joint rates `z`.

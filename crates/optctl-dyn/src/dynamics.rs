@@ -46,7 +46,7 @@ pub trait Dynamics {
     /// `tau = M(q) a + C(q, qd) qd + G(q) - 1/2 Mdot(q, qd) z` (with `a = t11 qdd_r - T12
     /// qd~` and `z = z1` scaled by `1/t11`, the torque (37) is this plus `u* / t11`). URDF
     /// models evaluate it by a direct O(n) algorithm without forming `M` or `Mdot`
-    /// ([`crate::algorithms::rnea_mdot`]); analytic models from their matrices.
+    /// ([`crate::algorithms::rnea_mdot()`]); analytic models from their matrices.
     fn inverse_dynamics_mdot(
         &mut self,
         q: &[f64],

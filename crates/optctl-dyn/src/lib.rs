@@ -1,11 +1,19 @@
 //! optctl-dyn: multibody models for the optimal and adaptive motion control of
-//! Johansson (IEEE TAC 1990): the rigid-body terms of eq (1) from any fixed-base URDF,
-//! and the paper's analytic two-link arm (eqs 53-58).
+//! Johansson (IEEE TAC 1990): the rigid-body terms of eq (1) from any fixed-base URDF
+//! or a model built in code, and the paper's analytic two-link arm (eqs 53-58).
 //!
-//! URDF models: [`Model`] (immutable, built once by [`Model::from_urdf_file`]) and a
-//! [`Data`] workspace passed to the algorithms of [`algorithms`] (RNEA, CRBA, Coriolis
-//! matrix, gravity, `Mdot`, bias, forward dynamics, energies), all generic over
-//! [`Scalar`]; [`UrdfDynamics`] packages both behind the [`Dynamics`] trait.
+//! - [`Model`] (immutable, built once by [`Model::from_urdf_file`] or [`ModelBuilder`])
+//!   and a [`Data`] workspace passed to the algorithms of [`algorithms`] (RNEA, CRBA,
+//!   Coriolis matrix, gravity, `Mdot`, bias, forward dynamics, energies, and the direct
+//!   torque `M a + C qd + G - 1/2 Mdot z` of the laws with its regressor and adjoint,
+//!   [`RneaMdotPass`]), all generic over [`Scalar`];
+//! - the [`Dynamics`] / [`LinearInParameters`] traits the controllers stand on, for
+//!   [`UrdfDynamics`] (a model with its workspace, either [`CoriolisVariant`]) and the
+//!   analytic [`two_link::TwoLinkArm`]; failures are [`DynError`] / [`ModelError`];
+//! - helpers in named modules: [`spatial`] (the spatial algebra), [`regressor`],
+//!   [`symbolic`] (code generation), [`trig`] (the `sin`/`cos` kernel), [`base_params`].
+//!
+//! [`nalgebra`] is re-exported: every matrix of the API is one of its types.
 
 pub mod algorithms;
 pub mod base_params;

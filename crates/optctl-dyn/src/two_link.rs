@@ -25,13 +25,13 @@ use nalgebra::DMatrix;
 /// Physical constants of the two-link arm of Fig. 2.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TwoLinkParams {
-    /// Point mass at the end of link 1 [kg].
+    /// Point mass at the end of link 1 \[kg\].
     pub m1: f64,
-    /// Point mass at the end of link 2 (the load) [kg].
+    /// Point mass at the end of link 2 (the load) \[kg\].
     pub m2: f64,
-    /// Length of link 1 [m].
+    /// Length of link 1 \[m\].
     pub l1: f64,
-    /// Length of link 2 [m].
+    /// Length of link 2 \[m\].
     pub l2: f64,
     /// Gravitational acceleration [m/s^2].
     pub g: f64,

@@ -1,5 +1,5 @@
 //! Building a [`Model`] from a URDF (read with urdf-rs after the strict raw pass of
-//! [`crate::urdf_check`]).
+//! `urdf_check`).
 //!
 //! - Exactly one root link; revolute, continuous, prismatic and fixed joints; serial chains
 //!   and branched trees. Floating, planar, spherical and mimic joints are rejected.
