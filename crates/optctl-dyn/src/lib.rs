@@ -36,7 +36,7 @@ mod urdf_check;
 pub mod urdf_dynamics;
 mod urdf_regressor;
 
-pub use algorithms::{NotPositiveDefinite, RneaMdotPass};
+pub use algorithms::{NotPositiveDefinite, RneaMdotAdjoint, RneaMdotPass};
 pub use base_params::{BaseParamOptions, BaseParameters};
 pub use builder::{BodySpec, ModelBuilder};
 pub use coriolis_variant::CoriolisVariant;

@@ -1,6 +1,6 @@
 //! [`Dynamics`] for a URDF model: the model and its `f64` workspace together.
 
-use crate::algorithms::{self, RneaMdotPass};
+use crate::algorithms::{self, RneaMdotAdjoint};
 use crate::coriolis_variant::CoriolisVariant;
 use crate::data::Data;
 use crate::dynamics::Dynamics;
@@ -259,10 +259,8 @@ impl UrdfDynamics {
             }
             return Ok(());
         }
-        let pass = RneaMdotPass::with_adjoint(&self.model, &mut self.data, q, qd, a, z);
+        let pass = RneaMdotAdjoint::new(&self.model, &mut self.data, q, qd, a, z);
         tau.copy_from_slice(pass.torque());
-        let done = pass.adjoint(cols, grad);
-        debug_assert!(done, "lengths and indices were checked");
-        Ok(())
+        pass.adjoint(cols, grad)
     }
 }

@@ -12,8 +12,8 @@ use nalgebra::DMatrix;
 use optctl_core::synthesize;
 use optctl_ctrl::{AdaptiveLaw, Controller, OptimalLaw, RefSample};
 use optctl_dyn::algorithms::{
-    RneaMdotPass, bias, coriolis_matrix, crba, forward_dynamics, gravity, mass_matrix_derivative,
-    rnea, rnea_mdot,
+    RneaMdotAdjoint, bias, coriolis_matrix, crba, forward_dynamics, gravity,
+    mass_matrix_derivative, rnea, rnea_mdot,
 };
 use optctl_dyn::regressor::{regressor_paper, regressor_slotine_li, regressor_standard};
 use optctl_dyn::{Dynamics, LinearInParameters, UrdfDynamics};
@@ -196,10 +196,10 @@ fn dynamics_algorithms_do_not_allocate() {
             .set_param_values(&adapted, &theta)
             .expect("valid override");
     });
-    audit.check("algorithms::RneaMdotPass::with_adjoint + adjoint", |k| {
+    audit.check("algorithms::RneaMdotAdjoint::new + adjoint", |k| {
         let s = st.get(k);
-        let pass = RneaMdotPass::with_adjoint(&adapted_model, data, &s[0], &s[1], &s[2], &s[3]);
-        assert!(pass.adjoint(&adapted, &mut grad));
+        let pass = RneaMdotAdjoint::new(&adapted_model, data, &s[0], &s[1], &s[2], &s[3]);
+        pass.adjoint(&adapted, &mut grad).expect("valid columns");
     });
     audit.check("algorithms::forward_dynamics", |k| {
         let s = st.get(k);

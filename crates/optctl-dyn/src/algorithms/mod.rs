@@ -58,7 +58,7 @@ pub use gravity::gravity;
 pub use kinematics::forward_kinematics;
 pub use mdot::mass_matrix_derivative;
 pub use rnea::rnea;
-pub use rnea_mdot::{RneaMdotPass, rnea_mdot};
+pub use rnea_mdot::{RneaMdotAdjoint, RneaMdotPass, rnea_mdot};
 
 #[inline(always)]
 pub(crate) fn check_len<T>(name: &str, s: &[T], n: usize) {

@@ -5,6 +5,7 @@
 use super::check_len;
 use super::kinematics::{joint_sin_cos, joint_transform};
 use crate::data::Data;
+use crate::error::{DynError, ModelError, check_length};
 use crate::model::Model;
 use crate::regressor::body::inertia_pairing;
 use crate::scalar::Scalar;
@@ -44,14 +45,12 @@ pub fn rnea_mdot<'a, T: Scalar>(
 }
 
 /// One evaluation of [`rnea_mdot`] whose results stay readable: the torque, the body
-/// regressors `Y_k` of that torque and, for a pass built by [`RneaMdotPass::with_adjoint`],
-/// the adjoint product `Y' z`. The pass borrows the model and the workspace, so no other
+/// regressors `Y_k` of that torque ([`RneaMdotAdjoint`] adds the adjoint product `Y' z`). The pass borrows the model and the workspace, so no other
 /// algorithm can overwrite the forward-pass results it reads.
 #[derive(Debug)]
 pub struct RneaMdotPass<'a, T: Scalar> {
     model: &'a Model<T>,
     data: &'a Data<T>,
-    adjoint: bool,
 }
 
 impl<'a, T: Scalar> RneaMdotPass<'a, T> {
@@ -65,30 +64,7 @@ impl<'a, T: Scalar> RneaMdotPass<'a, T> {
         z: &[T],
     ) -> Self {
         run::<T, false>(model, data, q, qd, a, z);
-        RneaMdotPass {
-            model,
-            data,
-            adjoint: false,
-        }
-    }
-
-    /// Runs [`rnea_mdot`] with one more forward recursion, `dV_k = kXp dV_p + v_k x S_k
-    /// z_k` (the derivative of the twist `V_k` of the joint rates `z`, into
-    /// `data.rnea_mdot.dv`), which [`RneaMdotPass::adjoint`] needs.
-    pub fn with_adjoint(
-        model: &'a Model<T>,
-        data: &'a mut Data<T>,
-        q: &[T],
-        qd: &[T],
-        a: &[T],
-        z: &[T],
-    ) -> Self {
-        run::<T, true>(model, data, q, qd, a, z);
-        RneaMdotPass {
-            model,
-            data,
-            adjoint: true,
-        }
+        RneaMdotPass { model, data }
     }
 
     /// The torque `M a + C qd + G - 1/2 Mdot z`.
@@ -136,6 +112,35 @@ impl<'a, T: Scalar> RneaMdotPass<'a, T> {
             }
         }
     }
+}
+
+/// [`RneaMdotPass`] with one more forward recursion, so that it also gives the adjoint
+/// product `Y' z` ([`RneaMdotAdjoint::adjoint`]); the torque and the body regressors are
+/// those of the pass it dereferences to.
+#[derive(Debug)]
+pub struct RneaMdotAdjoint<'a, T: Scalar>(RneaMdotPass<'a, T>);
+
+impl<'a, T: Scalar> std::ops::Deref for RneaMdotAdjoint<'a, T> {
+    type Target = RneaMdotPass<'a, T>;
+    fn deref(&self) -> &RneaMdotPass<'a, T> {
+        &self.0
+    }
+}
+
+impl<'a, T: Scalar> RneaMdotAdjoint<'a, T> {
+    /// Runs [`rnea_mdot`] and the recursion `dV_k = kXp dV_p + v_k x S_k z_k` (the
+    /// derivative of the twist `V_k` of the joint rates `z`, into `data.rnea_mdot.dv`).
+    pub fn new(
+        model: &'a Model<T>,
+        data: &'a mut Data<T>,
+        q: &[T],
+        qd: &[T],
+        a: &[T],
+        z: &[T],
+    ) -> Self {
+        run::<T, true>(model, data, q, qd, a, z);
+        RneaMdotAdjoint(RneaMdotPass { model, data })
+    }
 
     /// The adjoint product `grad[j] = (Y' z)[cols[j]] = d (z' tau) / d theta[cols[j]]`
     /// for the regressor `Y` of the torque (`tau = Y theta`, `theta` in the layout of
@@ -145,16 +150,15 @@ impl<'a, T: Scalar> RneaMdotPass<'a, T> {
     /// For body `k`, `z' tau` depends on its parameters through
     /// `sum_i z_i (s_ik . f_k - d_ik . h_k) = V_k . f_k - dV_k . h_k` (see
     /// [`RneaMdotPass::body_regressor`]): `V_k = sum_i z_i s_ik = 2 (v_k - u_k)`, and
-    /// `dV_k` comes from the extra recursion of [`RneaMdotPass::with_adjoint`].
+    /// `dV_k` comes from the extra recursion of [`RneaMdotAdjoint::new`].
     ///
-    /// Returns false (leaving `grad` unspecified) if the pass was not built by
-    /// [`RneaMdotPass::with_adjoint`], `cols` and `grad` differ in length or an index is
-    /// not below `10 dof`.
-    #[must_use]
-    pub fn adjoint(&self, cols: &[usize], grad: &mut [T]) -> bool {
+    /// Fails (leaving `grad` unchanged) if `cols` and `grad` differ in length or an index
+    /// is not below `10 dof`.
+    pub fn adjoint(&self, cols: &[usize], grad: &mut [T]) -> Result<(), DynError> {
         let np = 10 * self.model.dof();
-        if !self.adjoint || grad.len() != cols.len() || cols.iter().any(|&c| c >= np) {
-            return false;
+        check_length("grad", grad, cols.len())?;
+        if let Some(&index) = cols.iter().find(|&&c| c >= np) {
+            return Err(ModelError::ParamIndex { index, count: np }.into());
         }
         let (data, ws) = (self.data, &self.data.rnea_mdot);
         // Each body once (at its first column).
@@ -176,7 +180,7 @@ impl<'a, T: Scalar> RneaMdotPass<'a, T> {
                 }
             }
         }
-        true
+        Ok(())
     }
 }
 
@@ -378,10 +382,11 @@ mod tests {
                 let mut grad = vec![0.0; cols.len()];
                 let mut adapted = model.clone();
                 adapted.set_param_values(&cols, &theta).unwrap();
-                let pass = RneaMdotPass::with_adjoint(&adapted, &mut data, q, qd, a, z);
+                let pass = RneaMdotAdjoint::new(&adapted, &mut data, q, qd, a, z);
                 let tau = pass.torque().to_vec();
-                assert!(pass.adjoint(&cols, &mut grad));
-                assert!(!pass.adjoint(&cols, &mut grad[1..]));
+                pass.adjoint(&cols, &mut grad).unwrap();
+                assert!(pass.adjoint(&cols, &mut grad[1..]).is_err());
+                assert!(pass.adjoint(&[10 * n], &mut grad[..1]).is_err());
                 let mut th = model.params();
                 for (&c, &t) in cols.iter().zip(&theta) {
                     th[c] = t;
@@ -395,7 +400,6 @@ mod tests {
                 }
                 let mut y = vec![vec![0.0; 10 * n]; n];
                 let pass = RneaMdotPass::new(&m2, &mut d2, q, qd, a, z);
-                assert!(!pass.adjoint(&cols, &mut grad));
                 for k in 0..n {
                     pass.body_regressor(k, |i, r| {
                         y[i][10 * k..10 * k + 10].copy_from_slice(r);
