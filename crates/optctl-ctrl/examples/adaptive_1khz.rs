@@ -13,13 +13,15 @@ use optctl_ctrl::{AdaptiveLaw, RefSample};
 use optctl_dyn::{CoriolisVariant, Dynamics, TwoLinkArm};
 
 /// qdd of the plant under a held torque.
-fn accel(plant: &mut TwoLinkArm, q: &[f64], qd: &[f64], tau: &[f64]) -> [f64; 2] {
+fn accel(
+    plant: &mut TwoLinkArm,
+    q: &[f64],
+    qd: &[f64],
+    tau: &[f64],
+) -> Result<[f64; 2], optctl_dyn::DynError> {
     let mut qdd = [0.0; 2];
-    assert!(
-        plant.forward_dynamics(q, qd, tau, &mut qdd),
-        "M(q) singular"
-    );
-    qdd
+    plant.forward_dynamics(q, qd, tau, &mut qdd)?;
+    Ok(qdd)
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -31,7 +33,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     )?;
     let mut plant = TwoLinkArm::paper(CoriolisVariant::Exact);
     let model = TwoLinkArm::paper(CoriolisVariant::Exact);
-    let unknown = ["link2.m".to_string()];
+    let unknown = ["link2.m"];
     let mut law = AdaptiveLaw::new(&design, model, &unknown, DMatrix::identity(1, 1) * 0.05)?;
 
     let (dt, substeps) = (1e-3, 10);
@@ -43,27 +45,27 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     for k in 0..10_000 {
         // Reference: hold the origin (q_r = qd_r = qdd_r = 0).
         let t = k as f64 * dt;
-        law.step(&q, &qd, &r, &thetahat, &mut tau, &mut dthetahat);
+        law.step(&q, &qd, &r, &thetahat, &mut tau, &mut dthetahat)?;
         for (th, d) in thetahat.iter_mut().zip(&dthetahat) {
             *th += dt * d;
         }
         for _ in 0..substeps {
-            let k1 = accel(&mut plant, &q, &qd, &tau);
+            let k1 = accel(&mut plant, &q, &qd, &tau)?;
             let (q2, qd2) = (
                 [q[0] + 0.5 * h * qd[0], q[1] + 0.5 * h * qd[1]],
                 [qd[0] + 0.5 * h * k1[0], qd[1] + 0.5 * h * k1[1]],
             );
-            let k2 = accel(&mut plant, &q2, &qd2, &tau);
+            let k2 = accel(&mut plant, &q2, &qd2, &tau)?;
             let (q3, qd3) = (
                 [q[0] + 0.5 * h * qd2[0], q[1] + 0.5 * h * qd2[1]],
                 [qd[0] + 0.5 * h * k2[0], qd[1] + 0.5 * h * k2[1]],
             );
-            let k3 = accel(&mut plant, &q3, &qd3, &tau);
+            let k3 = accel(&mut plant, &q3, &qd3, &tau)?;
             let (q4, qd4) = (
                 [q[0] + h * qd3[0], q[1] + h * qd3[1]],
                 [qd[0] + h * k3[0], qd[1] + h * k3[1]],
             );
-            let k4 = accel(&mut plant, &q4, &qd4, &tau);
+            let k4 = accel(&mut plant, &q4, &qd4, &tau)?;
             for i in 0..2 {
                 q[i] += h / 6.0 * (qd[i] + 2.0 * qd2[i] + 2.0 * qd3[i] + qd4[i]);
                 qd[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);

@@ -84,18 +84,7 @@ pub struct Model<T: Scalar = f64> {
     pub(crate) friction: Vec<JointFriction>,
 }
 
-/// One moving body as the URDF loader hands it to [`Model::from_bodies`].
-#[derive(Clone, Debug)]
-pub(crate) struct BodySpec {
-    pub joint_name: String,
-    pub body_name: String,
-    pub merged_links: Vec<String>,
-    pub parent: Option<usize>,
-    pub joint: Joint<f64>,
-    pub inertia: Inertia<f64>,
-    pub limits: JointLimits,
-    pub friction: JointFriction,
-}
+pub use crate::builder::BodySpec;
 
 impl<T: Scalar> Model<T> {
     /// Number of joints (= moving bodies) n.
@@ -213,11 +202,43 @@ impl<T: Scalar> Model<T> {
         }
         Ok(())
     }
+    /// Replaces the parameters `indices` (layout of [`Model::params`]) by `values`, without
+    /// physical checks (a parameter override: e.g. the estimates `thetahat` of the adaptive
+    /// law (48)). Each affected body's inertia is rebuilt once from its ten parameters.
+    pub fn set_param_values(&mut self, indices: &[usize], values: &[T]) -> Result<(), ModelError> {
+        if values.len() != indices.len() {
+            return Err(ModelError::OverrideLength {
+                indices: indices.len(),
+                values: values.len(),
+            });
+        }
+        if let Some(&bad) = indices.iter().find(|&&c| c >= self.num_params()) {
+            return Err(ModelError::ParamIndex {
+                index: bad,
+                count: self.num_params(),
+            });
+        }
+        for j in 0..indices.len() {
+            let k = indices[j] / 10;
+            if indices[..j].iter().any(|&c| c / 10 == k) {
+                continue;
+            }
+            let mut p = self.inertias[k].to_params();
+            for (&c, &v) in indices.iter().zip(values).skip(j) {
+                if c / 10 == k {
+                    p[c % 10] = v;
+                }
+            }
+            self.inertias[k] = Inertia::from_params(&p);
+        }
+        Ok(())
+    }
 }
 
 impl Model<f64> {
     /// Assembles a model from bodies in depth-first order (parents before children,
-    /// subtrees contiguous). The caller has validated the data.
+    /// subtrees contiguous). The caller has validated the data ([`crate::ModelBuilder`]
+    /// is the public, checked path).
     pub(crate) fn from_bodies(
         name: String,
         source: String,

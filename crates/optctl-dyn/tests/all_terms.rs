@@ -86,15 +86,15 @@ fn the_trait_method_matches_the_default_composition() {
     let (q, qd) = (vec![0.3; n], vec![-0.7; n]);
     let (tau, z) = (vec![2.0; n], vec![0.4; n]);
     let mut out = AllTerms::new(n);
-    assert!(urdf.all_terms(&q, &qd, &tau, &z, &mut out));
+    assert!(urdf.all_terms(&q, &qd, &tau, &z, &mut out).is_ok());
     let mut qdd = vec![0.0; n];
-    assert!(urdf.forward_dynamics(&q, &qd, &tau, &mut qdd));
+    assert!(urdf.forward_dynamics(&q, &qd, &tau, &mut qdd).is_ok());
     assert_eq!(out.qdd, qdd);
 
     let mut arm = TwoLinkArm::paper(optctl_dyn::CoriolisVariant::Exact);
     let mut out = AllTerms::new(2);
     let (q, qd, tau, z) = ([0.4, -0.2], [1.0, 0.5], [3.0, -1.0], [0.3, -0.6]);
-    assert!(arm.all_terms(&q, &qd, &tau, &z, &mut out));
+    assert!(arm.all_terms(&q, &qd, &tau, &z, &mut out).is_ok());
     let mut m = DMatrix::zeros(2, 2);
     let mut mdot = DMatrix::zeros(2, 2);
     let mut g = vec![0.0; 2];
@@ -102,7 +102,7 @@ fn the_trait_method_matches_the_default_composition() {
     arm.mass_matrix(&q, &mut m);
     arm.mass_matrix_derivative(&q, &qd, &mut mdot);
     arm.gravity(&q, &mut g);
-    assert!(arm.forward_dynamics(&q, &qd, &tau, &mut qdd));
+    assert!(arm.forward_dynamics(&q, &qd, &tau, &mut qdd).is_ok());
     assert_eq!(out.m, m);
     assert_eq!(out.g, g);
     assert_eq!(out.qdd, qdd);

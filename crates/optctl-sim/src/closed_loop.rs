@@ -297,9 +297,10 @@ impl OdeSystem for ClosedLoop {
         let o = self.theta_offset();
         // One plant pass for the dynamics and the monitors: qdd, M, G and Mdot z1.
         let pass = self.monitor.errors(q, qd, &self.r);
-        if !self
+        if self
             .plant
             .all_terms(q, qd, &self.tau, pass.z1(), &mut self.terms)
+            .is_err()
         {
             return Err(SimError::SingularInertia { t });
         }
