@@ -17,9 +17,10 @@ use nalgebra::DMatrix;
 use optctl_dyn::regressor::{
     ParamPartition, RegressorKind, SymbolicRegressor, paper_two_link_symbolic, symbolic_regressor,
 };
-use optctl_dyn::regressor::{RegressorInput, regressor};
 use optctl_dyn::symbolic::Sym;
-use optctl_dyn::{CoriolisVariant, Data, LinearInParameters, Model, TwoLinkArm, TwoLinkParams};
+use optctl_dyn::{
+    CoriolisVariant, LinearInParameters, Model, TwoLinkArm, TwoLinkParams, UrdfDynamics,
+};
 use serde::Serialize;
 
 use crate::error::CliError;
@@ -329,12 +330,6 @@ fn symbolic(
     Ok(out)
 }
 
-/// The model of a numeric run.
-enum NumericModel {
-    Urdf(Box<(Model, Data)>),
-    Arm(TwoLinkArm),
-}
-
 #[derive(Serialize)]
 struct Output<'a> {
     joints: &'a [String],
@@ -380,28 +375,16 @@ fn numeric(
         }
         (_, t) => t.unwrap_or(0.0),
     };
-    let (mut nm, joints, bodies, param_names, theta) = match robot {
-        Robot::Urdf(m) => {
-            let data = Data::new(m);
-            (
-                NumericModel::Urdf(Box::new(((**m).clone(), data))),
-                m.joint_names().to_vec(),
-                m.body_names().to_vec(),
-                m.param_names().to_vec(),
-                m.params(),
-            )
-        }
-        Robot::PaperTwoLink(p) => {
-            let arm = TwoLinkArm::new(*p, coriolis);
-            let (j, b, pn, th) = (
-                optctl_dyn::Dynamics::joint_names(&arm).to_vec(),
-                arm.body_names().to_vec(),
-                arm.param_names().to_vec(),
-                arm.params().to_vec(),
-            );
-            (NumericModel::Arm(arm), j, b, pn, th)
-        }
+    let mut nm: Box<dyn LinearInParameters> = match robot {
+        Robot::Urdf(m) => Box::new(UrdfDynamics::new((**m).clone()).with_coriolis(coriolis)),
+        Robot::PaperTwoLink(p) => Box::new(TwoLinkArm::new(*p, coriolis)),
     };
+    let (joints, bodies, param_names, theta) = (
+        nm.joint_names().to_vec(),
+        nm.body_names().to_vec(),
+        nm.param_names().to_vec(),
+        nm.params().to_vec(),
+    );
     let n = joints.len();
     let p = param_names.len();
     let names = fields(kind);
@@ -423,29 +406,10 @@ fn numeric(
     let mut y = DMatrix::zeros(n, p);
     let mut out = Vec::with_capacity(samples.len());
     for (k, x) in samples.iter().enumerate() {
-        match &mut nm {
-            NumericModel::Urdf(md) => {
-                let (m, data) = &mut **md;
-                let input = match kind {
-                    RegressorKind::Standard => RegressorInput::Standard { qdd: &x[2] },
-                    RegressorKind::SlotineLi => RegressorInput::SlotineLi { v: &x[2], a: &x[3] },
-                    RegressorKind::Paper => RegressorInput::Paper {
-                        a: &x[2],
-                        z: &x[3],
-                        t11,
-                    },
-                };
-                regressor(m, data, &x[0], &x[1], input, coriolis, &mut y);
-            }
-            NumericModel::Arm(arm) => match kind {
-                RegressorKind::Standard => arm.regressor_standard(&x[0], &x[1], &x[2], &mut y),
-                RegressorKind::SlotineLi => {
-                    arm.regressor_slotine_li(&x[0], &x[1], &x[2], &x[3], &mut y)
-                }
-                RegressorKind::Paper => {
-                    arm.regressor_paper(&x[0], &x[1], &x[2], &x[3], t11, &mut y)
-                }
-            },
+        match kind {
+            RegressorKind::Standard => nm.regressor_standard(&x[0], &x[1], &x[2], &mut y),
+            RegressorKind::SlotineLi => nm.regressor_slotine_li(&x[0], &x[1], &x[2], &x[3], &mut y),
+            RegressorKind::Paper => nm.regressor_paper(&x[0], &x[1], &x[2], &x[3], t11, &mut y),
         }
         if y.iter().any(|v| !v.is_finite()) {
             return Err(CliError::run(format!(
