@@ -5,6 +5,14 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 root=$PWD
+# Cargo unpacks the packaged crates of its temporary local registry under
+# ~/.cargo/registry/src/<hash>/ and reuses an unpacked optctl-*-<version> from an earlier
+# run even when its sources changed: remove those so every run verifies the sources of now.
+cargo_home=${CARGO_HOME:-$HOME/.cargo}
+for d in "$cargo_home"/registry/src/*/optctl-*; do
+  case "$d" in */index.crates.io-*) continue ;; esac
+  [ -e "$d" ] && rm -rf "$d"
+done
 cargo package --workspace --exclude xtask --allow-dirty
 work=$root/target/consumer
 rm -rf "$work"

@@ -8,8 +8,11 @@ pub enum CtrlError {
     /// A matrix or vector has the wrong size.
     #[error("{name}: expected {expected}, got {got}")]
     Dimension {
+        /// The matrix or vector (e.g. `K_theta`, `T11`).
         name: String,
+        /// The size it must have.
         expected: String,
+        /// The size it has.
         got: String,
     },
     /// The adaptive law (48) and the simplified law (37) need T11 = t11 I.
@@ -21,30 +24,56 @@ pub enum CtrlError {
     NonScalarT11,
     /// A parameter named in the unknown set does not exist in the model.
     #[error("unknown parameter '{name}' in the unknown set{hint}")]
-    UnknownParameter { name: String, hint: String },
+    UnknownParameter {
+        /// The name as given.
+        name: String,
+        /// Closest parameter or body names, as a " (did you mean ...)" suffix, or empty.
+        hint: String,
+    },
     /// A parameter is listed twice in the unknown set.
     #[error("parameter '{name}' is listed twice in the unknown set")]
-    DuplicateParameter { name: String },
+    DuplicateParameter {
+        /// The repeated parameter name.
+        name: String,
+    },
     /// The adaptation gain is not symmetric positive definite.
     #[error("K_theta is not symmetric positive definite ({reason})")]
-    KthetaNotSpd { reason: String },
+    KthetaNotSpd {
+        /// Asymmetry, smallest eigenvalue or singularity found.
+        reason: String,
+    },
     /// The reference model (4) is not stable.
     #[error(
         "reference model (4) is not stable: eigenvalue {re} {sign} {im}i of [[-K_d, -K_p], [I, 0]] \
          has a non-negative real part"
     )]
-    UnstableReference { re: f64, im: f64, sign: char },
+    UnstableReference {
+        /// Real part of the offending eigenvalue.
+        re: f64,
+        /// Magnitude of its imaginary part.
+        im: f64,
+        /// Sign of the imaginary part (`+` or `-`).
+        sign: char,
+    },
     /// A trajectory definition is invalid.
     #[error("trajectory: {0}")]
     Trajectory(String),
     /// A number is NaN or infinite.
     #[error("{name} contains a non-finite value at index {index}")]
-    NonFinite { name: String, index: usize },
+    NonFinite {
+        /// The matrix or vector.
+        name: String,
+        /// Index of the first non-finite entry (column-major for matrices).
+        index: usize,
+    },
     /// A slice handed to a law evaluation has the wrong length.
     #[error("{name} has length {got}, the law needs {expected}")]
     Length {
+        /// The argument (`q`, `qd`, `reference q_r`, `tau`, `thetahat`, ...).
         name: &'static str,
+        /// The length the law needs (n joints or p unknown parameters).
         expected: usize,
+        /// The length given.
         got: usize,
     },
     /// `M(q)` of the controller model is not positive definite (general law (36)).

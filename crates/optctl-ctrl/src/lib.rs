@@ -10,6 +10,8 @@
 //! - [`baselines`]: PD + gravity compensation, computed torque + LQR and the Slotine-Li
 //!   adaptive law, tunable from the same design for comparison.
 
+#![warn(missing_docs)]
+
 pub mod adaptive;
 pub mod baselines;
 pub mod controller;

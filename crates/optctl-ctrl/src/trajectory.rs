@@ -8,27 +8,41 @@ use crate::reference::{RefSample, Reference};
 #[derive(Debug, Clone, PartialEq)]
 pub enum Trajectory {
     /// `q_r = q` for all t (the paper's example holds `q_r = 0`).
-    Hold { q: Vec<f64> },
+    Hold {
+        /// The held position q_r \[rad or m per joint\].
+        q: Vec<f64>,
+    },
     /// `q_r = before` for t < t_step, `after` from then on; `qd_r = qdd_r = 0`
     /// (the impulse at the switch is not represented).
     Step {
+        /// Switching time \[s\].
         t_step: f64,
+        /// q_r before the switch.
         before: Vec<f64>,
+        /// q_r from the switch on.
         after: Vec<f64>,
     },
     /// Per joint `q_r = offset + amplitude sin(2 pi freq t + phase)`.
     Sine {
+        /// Mean position per joint.
         offset: Vec<f64>,
+        /// Amplitude per joint.
         amplitude: Vec<f64>,
+        /// Frequency per joint \[Hz\].
         freq_hz: Vec<f64>,
+        /// Phase per joint \[rad\].
         phase: Vec<f64>,
     },
     /// Minimum-jerk quintic from `q0` at `t0` to `q1` at `t1`, at rest at both ends,
     /// `s(u) = 10u^3 - 15u^4 + 6u^5`; held before t0 and after t1.
     Quintic {
+        /// Start position (held before `t0`).
         q0: Vec<f64>,
+        /// End position (held after `t1`).
         q1: Vec<f64>,
+        /// Start time \[s\].
         t0: f64,
+        /// End time \[s\], after `t0`.
         t1: f64,
     },
 }

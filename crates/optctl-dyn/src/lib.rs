@@ -15,6 +15,8 @@
 //!
 //! [`nalgebra`] is re-exported: every matrix of the API is one of its types.
 
+#![warn(missing_docs)]
+
 pub mod algorithms;
 pub mod base_params;
 pub mod builder;
