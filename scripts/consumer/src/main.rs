@@ -7,7 +7,7 @@ use optctl_sim::{PAPER_FIG3, Scenario, simulate};
 
 const ARM: &str = r#"<robot name="pendulum"><link name="base"/>
 <link name="bob"><inertial><origin xyz="0 0 -1"/><mass value="2"/>
-<inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/></inertial></link>
+<inertia ixx="0.001" ixy="0" ixz="0" iyy="0.001" iyz="0" izz="0.001"/></inertial></link>
 <joint name="swing" type="continuous"><parent link="base"/><child link="bob"/>
 <axis xyz="0 1 0"/></joint></robot>"#;
 
@@ -16,8 +16,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut pendulum = optctl_dyn::UrdfDynamics::from_urdf_str(ARM)?;
     let mut m = optctl_dyn::nalgebra::DMatrix::zeros(1, 1);
     pendulum.mass_matrix(&[0.3], &mut m);
-    // A point mass of 2 kg at 1 m: M = m l^2 = 2.
-    assert!((m[(0, 0)] - 2.0).abs() < 1e-12, "M = {m}");
+    // 2 kg at 1 m with 0.001 kg m^2 about its centre: M = I + m l^2 = 2.001.
+    assert!((m[(0, 0)] - 2.001).abs() < 1e-12, "M = {m}");
 
     let scenario = Scenario::parse(PAPER_FIG3, "paper-fig3.toml")?;
     let mut prep = scenario.prepare(std::path::Path::new("."), "paper-fig3.toml")?;
