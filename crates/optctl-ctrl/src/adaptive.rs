@@ -54,11 +54,10 @@ impl<D: LinearInParameters> AdaptiveLaw<D> {
         unknown: &[impl AsRef<str>],
         ktheta: DMatrix<f64>,
     ) -> Result<Self, CtrlError> {
-        let unknown: Vec<String> = unknown.iter().map(|u| u.as_ref().to_owned()).collect();
         let n = model.dof();
         check_dof(design, n)?;
         let t11 = design.scalar_t11.ok_or(CtrlError::NonScalarT11)?;
-        let idx = select_parameters(&unknown, model.param_names(), model.body_names())?;
+        let idx = select_parameters(unknown, model.param_names(), model.body_names())?;
         let p = idx.len();
         if ktheta.shape() != (p, p) {
             return Err(CtrlError::Dimension {

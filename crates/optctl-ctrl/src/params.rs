@@ -9,12 +9,13 @@ use crate::error::CtrlError;
 /// its parameters in model order). Unknown names give an error with the closest
 /// candidates; duplicates are an error.
 pub fn select_parameters(
-    names: &[String],
+    names: &[impl AsRef<str>],
     param_names: &[String],
     body_names: &[String],
 ) -> Result<Vec<usize>, CtrlError> {
     let mut out: Vec<usize> = Vec::new();
     for name in names {
+        let name = name.as_ref();
         let found: Vec<usize> = if body_names.iter().any(|b| b == name) {
             let prefix = format!("{name}.");
             param_names
@@ -32,7 +33,7 @@ pub fn select_parameters(
         };
         if found.is_empty() {
             return Err(CtrlError::UnknownParameter {
-                name: name.clone(),
+                name: name.to_owned(),
                 hint: suggest(name, param_names, body_names),
             });
         }

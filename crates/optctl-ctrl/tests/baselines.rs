@@ -517,7 +517,7 @@ fn bad_gains_are_rejected_with_the_quantity_named() {
         model(),
         DMatrix::identity(2, 2),
         -DMatrix::identity(2, 2),
-        &[],
+        &[] as &[&str],
         DMatrix::zeros(0, 0),
     )
     .err()
@@ -527,7 +527,7 @@ fn bad_gains_are_rejected_with_the_quantity_named() {
         model(),
         DMatrix::identity(2, 2),
         DMatrix::identity(2, 2),
-        &["link2.m".to_string()],
+        &["link2.m"],
         DMatrix::zeros(2, 2),
     )
     .err()
@@ -537,7 +537,7 @@ fn bad_gains_are_rejected_with_the_quantity_named() {
         model(),
         DMatrix::identity(2, 2),
         DMatrix::identity(2, 2),
-        &["link3.m".to_string()],
+        &["link3.m"],
         DMatrix::identity(1, 1),
     )
     .err()

@@ -67,7 +67,7 @@ impl<D: LinearInParameters> SlotineLi<D> {
         model: D,
         lambda: DMatrix<f64>,
         kd: DMatrix<f64>,
-        unknown: &[String],
+        unknown: &[impl AsRef<str>],
         gamma: DMatrix<f64>,
     ) -> Result<Self, CtrlError> {
         let n = model.dof();
