@@ -27,6 +27,7 @@
 
 use crate::error::ModelError;
 use crate::joint::Joint;
+use crate::mimic::MimicSpec;
 use crate::model::{JointFriction, JointLimits, Model};
 use crate::spatial::Inertia;
 use nalgebra::Vector3;
@@ -52,6 +53,8 @@ pub struct BodySpec {
     pub limits: JointLimits,
     /// Joint friction (default: none).
     pub friction: JointFriction,
+    /// The joint this one mimics (default: none; see [`crate::mimic`]).
+    pub mimic: Option<MimicSpec>,
 }
 
 impl BodySpec {
@@ -78,6 +81,7 @@ impl BodySpec {
                 velocity: f64::INFINITY,
             },
             friction: JointFriction::default(),
+            mimic: None,
         }
     }
 }
@@ -186,7 +190,7 @@ impl ModelBuilder {
             })
             .collect();
         let source = format!("{} (built in code)", self.name);
-        let mut model = Model::from_bodies(self.name, source, self.base_name, bodies);
+        let mut model = Model::from_bodies(self.name, source, self.base_name, bodies)?;
         model.gravity = self.gravity;
         model.with_params(&model.params())
     }

@@ -23,6 +23,9 @@ pub struct Data<T: Scalar = f64> {
     pub li_x: Vec<Transform<T>>,
     /// `0Xi(q)`: pose of body `i` in the root frame.
     pub o_x: Vec<Transform<T>>,
+    /// Joint positions of the bodies, `q_i = mult_i q_c + offset_i` (written by the
+    /// kinematics of a model with coupled mimic joints only; see [`crate::mimic`]).
+    pub jq: Vec<T>,
     /// `sin q_i` (revolute joints; from the last kinematics pass).
     pub sin: Vec<T>,
     /// `cos q_i`.
@@ -102,9 +105,11 @@ pub struct RegressorWorkspace<T: Scalar = f64> {
 impl<T: Scalar> Data<T> {
     /// A workspace for `model`.
     pub fn new(model: &Model<T>) -> Self {
-        let n = model.dof();
+        let n = model.nbodies();
         let motions = || vec![Motion::zero(); n];
+        let nc = model.dof();
         Data {
+            jq: vec![T::zero(); n],
             li_x: vec![Transform::identity(); n],
             o_x: vec![Transform::identity(); n],
             sin: vec![T::zero(); n],
@@ -131,17 +136,17 @@ impl<T: Scalar> Data<T> {
                 second: motions(),
                 axes: motions(),
             },
-            tau: vec![T::zero(); n],
-            g: vec![T::zero(); n],
-            qdd: vec![T::zero(); n],
-            m: DMatrix::zeros(n, n),
-            c: DMatrix::zeros(n, n),
-            mdot: DMatrix::zeros(n, n),
-            chol: DMatrix::zeros(n, n),
+            tau: vec![T::zero(); nc],
+            g: vec![T::zero(); nc],
+            qdd: vec![T::zero(); nc],
+            m: DMatrix::zeros(nc, nc),
+            c: DMatrix::zeros(nc, nc),
+            mdot: DMatrix::zeros(nc, nc),
+            chol: DMatrix::zeros(nc, nc),
         }
     }
 
-    /// Number of joints the workspace was built for.
+    /// Number of coordinates the workspace was built for.
     pub fn dof(&self) -> usize {
         self.tau.len()
     }

@@ -119,17 +119,16 @@ pub enum ModelError {
         /// The URDF type.
         kind: String,
     },
-    /// A joint with a `<mimic>` element.
-    #[error(
-        "{file}: joint '{joint}': <mimic> joints are not supported (it mimics '{mimicked}'); make it fixed or independent"
-    )]
-    Mimic {
+    /// A `<mimic>` that cannot be resolved: a cycle, a joint that mimics itself, or a
+    /// followed joint that is not a moving joint of the model.
+    #[error("{file}: mimic joint '{joint}': {reason}")]
+    MimicJoint {
         /// Source file.
         file: String,
-        /// Joint name.
+        /// The mimic joint.
         joint: String,
-        /// The mimicked joint.
-        mimicked: String,
+        /// Why.
+        reason: String,
     },
     /// A moving joint with a zero `<axis>`.
     #[error("{file}: joint '{joint}': the <axis> is zero")]

@@ -26,6 +26,7 @@ pub mod dual;
 pub mod dynamics;
 pub mod error;
 pub mod joint;
+pub mod mimic;
 pub mod model;
 pub mod payload;
 pub mod regressor;
@@ -47,6 +48,7 @@ pub use data::Data;
 pub use dual::Dual;
 pub use dynamics::{Dynamics, LinearInParameters};
 pub use error::{DynError, ModelError};
+pub use mimic::{MimicJoint, MimicMode, MimicSpec};
 pub use model::{JointFriction, JointLimits, Model};
 pub use payload::{PayloadError, point_mass};
 pub use regressor::{ParamPartition, RegressorKind};
@@ -55,4 +57,5 @@ pub use two_link::{TwoLinkArm, TwoLinkParams};
 
 /// The linear algebra crate of every matrix in the API (`DMatrix`, `Vector3`).
 pub use nalgebra;
+pub use urdf::UrdfOptions;
 pub use urdf_dynamics::UrdfDynamics;

@@ -31,6 +31,7 @@
 
 use crate::error::ModelError;
 use crate::joint::{Joint, JointKind};
+use crate::mimic::{Coupling, MimicJoint};
 use crate::scalar::Scalar;
 use crate::spatial::{Inertia, skew};
 use nalgebra::{Matrix3, SymmetricEigen, Vector3};
@@ -82,14 +83,23 @@ pub struct Model<T: Scalar = f64> {
     pub(crate) gravity: Vector3<T>,
     pub(crate) limits: Vec<JointLimits>,
     pub(crate) friction: Vec<JointFriction>,
+    pub(crate) coupling: Coupling<T>,
 }
 
 pub use crate::builder::BodySpec;
 
 impl<T: Scalar> Model<T> {
-    /// Number of joints (= moving bodies) n.
+    /// Number of coordinates n: the moving joints, less the mimic joints of a coupled
+    /// model (see [`crate::mimic`]). Vectors `q`, `qd`, `tau` and matrices `M`, `C` have
+    /// this size.
     #[inline]
     pub fn dof(&self) -> usize {
+        self.coupling.coord_body.len()
+    }
+    /// Number of moving bodies (= moving joints, mimic joints included); the inertial
+    /// parameters are 10 per body.
+    #[inline]
+    pub fn nbodies(&self) -> usize {
         self.joints.len()
     }
     /// The URDF `<robot name>`.
@@ -104,9 +114,29 @@ impl<T: Scalar> Model<T> {
     pub fn base_name(&self) -> &str {
         &self.base_name
     }
-    /// Joint names in model order.
+    /// Names of the coordinates in model order (the independent joints; every moving joint
+    /// when there is no coupled mimic joint).
     pub fn joint_names(&self) -> &[String] {
+        &self.coupling.names
+    }
+    /// Names of all moving joints, body order (mimic joints included).
+    pub fn all_joint_names(&self) -> &[String] {
         &self.joint_names
+    }
+    /// The mimic joints of a coupled model, flattened onto their coordinates (empty when
+    /// none).
+    pub fn mimic_joints(&self) -> &[MimicJoint] {
+        &self.coupling.mimics
+    }
+    /// The coordinate that body `i`'s joint follows, with the multiplier and offset:
+    /// `q_i = multiplier * q[coordinate] + offset`.
+    pub fn joint_coordinate(&self, i: usize) -> (usize, T, T) {
+        let c = &self.coupling;
+        (c.coord[i], c.mult[i], c.offset[i])
+    }
+    /// The body whose joint is coordinate `c`.
+    pub fn coordinate_body(&self, c: usize) -> usize {
+        self.coupling.coord_body[c]
     }
     /// Body names: the child link of each joint, in model order.
     pub fn body_names(&self) -> &[String] {
@@ -117,9 +147,9 @@ impl<T: Scalar> Model<T> {
     pub fn merged_links(&self, i: usize) -> &[String] {
         &self.merged_links[i]
     }
-    /// Index of a joint by name.
+    /// Index of a coordinate by its joint's name (`None` for a coupled mimic joint).
     pub fn joint_index(&self, name: &str) -> Option<usize> {
-        self.joint_names.iter().position(|n| n == name)
+        self.coupling.names.iter().position(|n| n == name)
     }
     /// Parent body of body `i` (`None`: the fixed base).
     #[inline]
@@ -139,9 +169,9 @@ impl<T: Scalar> Model<T> {
     pub fn joint(&self, i: usize) -> &Joint<T> {
         &self.joints[i]
     }
-    /// Whether joint `i` is prismatic (else revolute).
-    pub fn is_prismatic(&self, i: usize) -> bool {
-        self.joints[i].kind == JointKind::Prismatic
+    /// Whether coordinate `c`'s joint is prismatic (else revolute).
+    pub fn is_prismatic(&self, c: usize) -> bool {
+        self.joints[self.coupling.coord_body[c]].kind == JointKind::Prismatic
     }
     /// Spatial inertia of body `i` about its joint frame origin, in that frame.
     pub fn inertia(&self, i: usize) -> &Inertia<T> {
@@ -155,21 +185,28 @@ impl<T: Scalar> Model<T> {
     pub fn set_gravity(&mut self, g: Vector3<T>) {
         self.gravity = g;
     }
-    /// Joint limits of joint `i`.
-    pub fn limits(&self, i: usize) -> &JointLimits {
+    /// Limits of coordinate `c`. With mimic joints coupled, the position and velocity
+    /// range is the joint's own intersected with those its followers map back to
+    /// (`q_m = m q_c + o` in `[lo_m, hi_m]`), and the effort is the independent joint's
+    /// (it bounds the coordinate's torque `(P' tau)_c`).
+    pub fn limits(&self, c: usize) -> &JointLimits {
+        &self.coupling.limits[c]
+    }
+    /// Limits of all coordinates (see [`Model::limits`]).
+    pub fn all_limits(&self) -> &[JointLimits] {
+        &self.coupling.limits
+    }
+    /// Limits of body `i`'s own joint as written in the URDF.
+    pub fn joint_limits(&self, i: usize) -> &JointLimits {
         &self.limits[i]
     }
-    /// Joint limits of all joints.
-    pub fn all_limits(&self) -> &[JointLimits] {
-        &self.limits
+    /// `<dynamics>` damping and friction of coordinate `c`'s joint.
+    pub fn friction(&self, c: usize) -> &JointFriction {
+        &self.friction[self.coupling.coord_body[c]]
     }
-    /// `<dynamics>` damping and friction of joint `i`.
-    pub fn friction(&self, i: usize) -> &JointFriction {
-        &self.friction[i]
-    }
-    /// Number of inertial parameters, `10 n`.
+    /// Number of inertial parameters, 10 per body.
     pub fn num_params(&self) -> usize {
-        10 * self.dof()
+        10 * self.nbodies()
     }
     /// Parameter names `<body>.<m|mcx|mcy|mcz|Ixx|Ixy|Iyy|Ixz|Iyz|Izz>`.
     pub fn param_names(&self) -> &[String] {
@@ -244,8 +281,13 @@ impl Model<f64> {
         source: String,
         base_name: String,
         bodies: Vec<BodySpec>,
-    ) -> Model<f64> {
+    ) -> Result<Model<f64>, ModelError> {
         let n = bodies.len();
+        let joint_names: Vec<String> = bodies.iter().map(|b| b.joint_name.clone()).collect();
+        let limits: Vec<JointLimits> = bodies.iter().map(|b| b.limits).collect();
+        let specs: Vec<_> = bodies.iter().map(|b| b.mimic.clone()).collect();
+        let body_parents: Vec<Option<usize>> = bodies.iter().map(|b| b.parent).collect();
+        let coupling = Coupling::resolve(&source, &joint_names, &limits, &body_parents, &specs)?;
         let parents: Vec<Option<usize>> = bodies.iter().map(|b| b.parent).collect();
         let mut subtree_end: Vec<usize> = (1..=n).collect();
         let mut is_leaf = vec![true; n];
@@ -261,11 +303,11 @@ impl Model<f64> {
                 param_names.push(format!("{}.{}", b.body_name, s));
             }
         }
-        Model {
+        Ok(Model {
             name,
             source,
             base_name,
-            joint_names: bodies.iter().map(|b| b.joint_name.clone()).collect(),
+            joint_names,
             body_names: bodies.iter().map(|b| b.body_name.clone()).collect(),
             merged_links: bodies.iter().map(|b| b.merged_links.clone()).collect(),
             param_names,
@@ -275,9 +317,10 @@ impl Model<f64> {
             joints: bodies.iter().map(|b| b.joint).collect(),
             inertias: bodies.iter().map(|b| b.inertia).collect(),
             gravity: Vector3::new(0.0, 0.0, -9.81),
-            limits: bodies.iter().map(|b| b.limits).collect(),
+            limits,
             friction: bodies.iter().map(|b| b.friction).collect(),
-        }
+            coupling,
+        })
     }
 
     /// The same model over another scalar type (dual numbers, symbolic expressions).
@@ -307,6 +350,7 @@ impl Model<f64> {
             gravity: self.gravity.map(c),
             limits: self.limits.clone(),
             friction: self.friction.clone(),
+            coupling: self.coupling.cast(),
         }
     }
 
@@ -375,8 +419,14 @@ impl Model<f64> {
     /// zero mass (prismatic) or zero inertia about the axis (revolute), or a subtree with no
     /// inertia at all.
     pub(crate) fn first_massless_joint(&self) -> Option<usize> {
-        let n = self.dof();
+        let n = self.nbodies();
         for i in 0..n {
+            // A coupled mimic joint has no coordinate of its own: its body's inertia adds to
+            // that of the joint it follows (checked on M(q) itself by the loader).
+            let c = &self.coupling;
+            if c.coupled && c.coord_body[c.coord[i]] != i {
+                continue;
+            }
             let moves_something = (i..self.subtree_end[i]).any(|k| {
                 let b = &self.inertias[k];
                 b.mass > 0.0 || b.i.iter().any(|x| *x != 0.0)

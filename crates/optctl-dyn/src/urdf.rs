@@ -27,6 +27,7 @@ use crate::algorithms::{coriolis_matrix, crba, gravity, mass_matrix_derivative, 
 use crate::data::Data;
 use crate::error::ModelError;
 use crate::joint::{Axis, Joint, JointKind};
+use crate::mimic::{MimicMode, MimicSpec};
 use crate::model::{BodySpec, JointFriction, JointLimits, Model, check_rigid_body};
 use crate::spatial::{Inertia, Transform, rpy_to_matrix, skew};
 use crate::urdf_xml::{self, JointType, Robot, read_urdf};
@@ -35,15 +36,23 @@ use std::collections::HashMap;
 use std::path::Path;
 
 impl Model<f64> {
-    /// Loads a URDF file.
+    /// Loads a URDF file (default [`UrdfOptions`]: mimic joints coupled).
     pub fn from_urdf_file(path: impl AsRef<Path>) -> Result<Model<f64>, ModelError> {
+        Self::from_urdf_file_with(path, &UrdfOptions::default())
+    }
+
+    /// Loads a URDF file with `options`.
+    pub fn from_urdf_file_with(
+        path: impl AsRef<Path>,
+        options: &UrdfOptions,
+    ) -> Result<Model<f64>, ModelError> {
         let path = path.as_ref();
         let file = path.display().to_string();
         let text = std::fs::read_to_string(path).map_err(|e| ModelError::Io {
             file: file.clone(),
             reason: e.to_string(),
         })?;
-        Self::from_urdf_str_named(&text, &file)
+        Self::from_urdf_str_with(&text, &file, options)
     }
 
     /// Loads a URDF document held in memory (errors name it `<string>`).
@@ -53,8 +62,33 @@ impl Model<f64> {
 
     /// Loads a URDF document held in memory; errors name it `source`.
     pub fn from_urdf_str_named(xml: &str, source: &str) -> Result<Model<f64>, ModelError> {
+        Self::from_urdf_str_with(xml, source, &UrdfOptions::default())
+    }
+
+    /// Loads a URDF document held in memory with `options`; errors name it `source`.
+    pub fn from_urdf_str_with(
+        xml: &str,
+        source: &str,
+        options: &UrdfOptions,
+    ) -> Result<Model<f64>, ModelError> {
         let robot = read_urdf(xml, source)?;
-        build(&robot, source)
+        build(&robot, source, options)
+    }
+}
+
+/// How a URDF is read into a [`Model`].
+#[derive(Clone, Debug, Default, PartialEq)]
+#[non_exhaustive]
+pub struct UrdfOptions {
+    /// `<mimic>` joints coupled (default) or independent coordinates.
+    pub mimic: MimicMode,
+}
+
+impl UrdfOptions {
+    /// The options with `mimic` mode.
+    pub fn mimic(mut self, mode: MimicMode) -> Self {
+        self.mimic = mode;
+        self
     }
 }
 
@@ -84,7 +118,7 @@ fn origin(pose: &urdf_xml::Pose) -> Transform<f64> {
     Transform::new(rpy_to_matrix(pose.rpy), Vector3::from(pose.xyz))
 }
 
-fn build(robot: &Robot, file: &str) -> Result<Model<f64>, ModelError> {
+fn build(robot: &Robot, file: &str, options: &UrdfOptions) -> Result<Model<f64>, ModelError> {
     let f = || file.to_string();
     if robot.links.is_empty() {
         return Err(ModelError::NotUrdf {
@@ -129,13 +163,6 @@ fn build(robot: &Robot, file: &str) -> Result<Model<f64>, ModelError> {
                 file: f(),
                 joint: j.name.clone(),
                 kind: kind.into(),
-            });
-        }
-        if let Some(m) = &j.mimic {
-            return Err(ModelError::Mimic {
-                file: f(),
-                joint: j.name.clone(),
-                mimicked: m.joint.clone(),
             });
         }
         let lookup = |name: &str, role: &'static str| {
@@ -326,6 +353,14 @@ fn build(robot: &Robot, file: &str) -> Result<Model<f64>, ModelError> {
                         friction: d.friction,
                     })
                     .unwrap_or_default(),
+                mimic: match options.mimic {
+                    MimicMode::Coupled => j.mimic.as_ref().map(|m| MimicSpec {
+                        joint: m.joint.clone(),
+                        multiplier: m.multiplier.unwrap_or(1.0),
+                        offset: m.offset.unwrap_or(0.0),
+                    }),
+                    MimicMode::Independent => None,
+                },
             };
             stack.push(Visit {
                 link: c,
@@ -351,7 +386,7 @@ fn build(robot: &Robot, file: &str) -> Result<Model<f64>, ModelError> {
         file.to_string(),
         robot.links[root].name.clone(),
         bodies,
-    );
+    )?;
     if let Some(i) = model.first_massless_joint() {
         let links = model.merged_links(i);
         let with_inertial = |name: &String| {
@@ -375,7 +410,7 @@ fn build(robot: &Robot, file: &str) -> Result<Model<f64>, ModelError> {
         };
         return Err(ModelError::SingularMass {
             file: f(),
-            joint: model.joint_names()[i].clone(),
+            joint: model.all_joint_names()[i].clone(),
             link: model.body_names()[i].clone(),
             detail,
         });
@@ -439,7 +474,7 @@ fn check_test_configuration(model: &Model<f64>, file: &str) -> Result<(), ModelE
     // Bodies with mass (their rotational inertia is then positive definite) make M
     // positive definite whatever the joints; only zero-mass bodies can make it singular.
     let theta = model.params();
-    if (0..n).all(|b| theta[10 * b] > 0.0) {
+    if (0..model.nbodies()).all(|b| theta[10 * b] > 0.0) {
         return Ok(());
     }
     let independent = |k: usize, pivot: f64| pivot > DEPENDENT_PIVOT * m[(k, k)];
@@ -459,7 +494,7 @@ fn check_test_configuration(model: &Model<f64>, file: &str) -> Result<(), ModelE
         }
         if !independent(k, d) {
             let mut massless = Vec::new();
-            let mut a = model.parents()[k];
+            let mut a = model.parents()[model.coordinate_body(k)];
             while let Some(b) = a {
                 if theta[10 * b..10 * b + 10].iter().all(|x| *x == 0.0) {
                     massless.extend(model.merged_links(b).iter().cloned());

@@ -47,7 +47,7 @@ impl UrdfDynamics {
         let n = self.model.dof();
         self.y = match coriolis {
             CoriolisVariant::Exact => DMatrix::zeros(0, 0),
-            CoriolisVariant::PaperHalfMdot => DMatrix::zeros(n, 10 * n),
+            CoriolisVariant::PaperHalfMdot => DMatrix::zeros(n, self.model.num_params()),
         };
         self
     }

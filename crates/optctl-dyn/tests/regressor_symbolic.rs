@@ -47,7 +47,7 @@ fn numeric(
 ) -> DMatrix<f64> {
     let n = model.dof();
     let mut data = Data::new(model);
-    let mut y = DMatrix::zeros(n, 10 * n);
+    let mut y = DMatrix::zeros(n, model.num_params());
     let input = match kind {
         RegressorKind::Standard => RegressorInput::Standard { qdd: &x[2] },
         RegressorKind::SlotineLi => RegressorInput::SlotineLi { v: &x[2], a: &x[3] },
@@ -68,7 +68,7 @@ fn check_urdf(file: &str) {
     for kind in RegressorKind::ALL {
         for coriolis in [CoriolisVariant::Exact, CoriolisVariant::PaperHalfMdot] {
             let s = symbolic_regressor(&model, kind, coriolis);
-            assert_eq!((s.nrows(), s.ncols()), (n, 10 * n));
+            assert_eq!((s.nrows(), s.ncols()), (n, model.num_params()));
             for _ in 0..3 {
                 let x = inputs(&mut rng, kind, n);
                 let refs: Vec<&[f64]> = x.iter().map(Vec::as_slice).collect();
@@ -80,7 +80,7 @@ fn check_urdf(file: &str) {
             println!(
                 "{file} {kind} {coriolis:?}: {} of {} entries nonzero, {:?}",
                 s.nonzero().len(),
-                n * 10 * n,
+                n * model.num_params(),
                 s.rust_function("y").program().unwrap().ops()
             );
         }
@@ -93,6 +93,7 @@ fn symbolic_equals_numeric_on_urdf_fixtures() {
         "fixtures/ur5_robot.urdf",
         "fixtures/panda_arm.urdf",
         "fixtures/urdf-extra/branched_mixed.urdf",
+        "fixtures/urdf-extra/mimic_tree.urdf",
         "fixtures/paper_two_link.urdf",
     ] {
         check_urdf(f);

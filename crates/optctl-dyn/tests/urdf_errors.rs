@@ -179,7 +179,7 @@ fn floating_planar_spherical_and_unknown_joints_are_unsupported() {
 }
 
 #[test]
-fn mimic_joint_is_unsupported() {
+fn mimic_of_a_missing_joint() {
     let xml = robot(
         &(link("a")
             + &link("b")
@@ -190,12 +190,12 @@ fn mimic_joint_is_unsupported() {
                 "revolute",
                 "b",
                 "c",
-                r#"<mimic joint="j1" multiplier="2"/>"#,
+                r#"<mimic joint="j0" multiplier="2"/>"#,
             )),
     );
     let e = load(&xml);
-    assert!(matches!(e, ModelError::Mimic { .. }), "{e:?}");
-    assert_msg(&e, &["joint 'j2'", "<mimic>", "'j1'"]);
+    assert!(matches!(e, ModelError::MimicJoint { .. }), "{e:?}");
+    assert_msg(&e, &["mimic joint 'j2'", "'j0'", "not a moving joint"]);
 }
 
 #[test]

@@ -293,17 +293,28 @@ fn terms1(m: &Model<f64>) -> Vec<f64> {
 }
 
 #[test]
-fn mimic_is_read_and_refused_by_the_builder() {
+fn mimic_is_read_with_its_multiplier_and_offset() {
     let xml = PLAIN.replacen(
         "</joint>\n  <link name=\"slider\">",
         "<mimic joint=\"j1\" multiplier=\"2\" offset=\"0.5\"/></joint>\n  <link name=\"slider\">",
         1,
     );
-    let e = load_err(&xml);
-    assert!(
-        matches!(&e, ModelError::Mimic { joint, mimicked, .. } if joint == "j2" && mimicked == "j1"),
-        "{e:?}"
+    let m = Model::from_urdf_str(&xml).unwrap();
+    assert_eq!(m.joint_names(), ["j1"]);
+    let mimic = &m.mimic_joints()[0];
+    assert_eq!(
+        (
+            mimic.joint.as_str(),
+            mimic.follows.as_str(),
+            mimic.multiplier,
+            mimic.offset
+        ),
+        ("j2", "j1", 2.0, 0.5)
     );
+    // Defaults: multiplier 1, offset 0.
+    let plain = xml.replacen(r#" multiplier="2" offset="0.5""#, "", 1);
+    let mimic = Model::from_urdf_str(&plain).unwrap().mimic_joints()[0].clone();
+    assert_eq!((mimic.multiplier, mimic.offset), (1.0, 0.0));
     // Its numbers are checked like every number read.
     let e = load_err(&xml.replacen(r#"multiplier="2""#, r#"multiplier="2x""#, 1));
     assert!(matches!(e, ModelError::BadNumber { .. }), "{e:?}");

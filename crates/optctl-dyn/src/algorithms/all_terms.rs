@@ -20,6 +20,8 @@ pub struct AllTerms {
     pub g: Vec<f64>,
     /// `Mdot(q, qd) z` for the joint rates `z` of the call.
     pub mdot_z: Vec<f64>,
+    /// Joint positions of the bodies (coupled mimic joints only).
+    jq: Vec<f64>,
     sin: Vec<f64>,
     cos: Vec<f64>,
     /// `pXi(q)`.
@@ -47,14 +49,59 @@ pub struct AllTerms {
 }
 
 impl AllTerms {
-    /// The results and workspace for a model with `n` joints.
+    /// The results and workspace for a model with `n` joints (and as many bodies; a model
+    /// with coupled mimic joints has more bodies than coordinates: see
+    /// [`AllTerms::for_model`]).
     pub fn new(n: usize) -> Self {
-        AllTerms {
+        Self::with_bodies(n, n)
+    }
+
+    /// The results and workspace for `model` (its coordinates and bodies).
+    pub fn for_model(model: &Model<f64>) -> Self {
+        Self::with_bodies(model.dof(), model.nbodies())
+    }
+
+    fn with_bodies(n: usize, nb: usize) -> Self {
+        let mut terms = AllTerms {
             qdd: vec![0.0; n],
             m: DMatrix::zeros(n, n),
             bias: vec![0.0; n],
             g: vec![0.0; n],
             mdot_z: vec![0.0; n],
+            chol: DMatrix::zeros(n, n),
+            jq: Vec::new(),
+            sin: Vec::new(),
+            cos: Vec::new(),
+            li_x: Vec::new(),
+            v: Vec::new(),
+            a: Vec::new(),
+            f: Vec::new(),
+            ag: Vec::new(),
+            fg: Vec::new(),
+            vz: Vec::new(),
+            ez: Vec::new(),
+            fz: Vec::new(),
+            hz: Vec::new(),
+            ycrb: Vec::new(),
+        };
+        terms.fit_bodies(nb);
+        terms
+    }
+
+    /// Sizes the per-body workspace for `nb` bodies (allocates only when it changes).
+    fn fit_bodies(&mut self, nb: usize) {
+        if self.sin.len() == nb {
+            return;
+        }
+        let n = nb;
+        *self = AllTerms {
+            qdd: std::mem::take(&mut self.qdd),
+            m: std::mem::replace(&mut self.m, DMatrix::zeros(0, 0)),
+            bias: std::mem::take(&mut self.bias),
+            g: std::mem::take(&mut self.g),
+            mdot_z: std::mem::take(&mut self.mdot_z),
+            chol: std::mem::replace(&mut self.chol, DMatrix::zeros(0, 0)),
+            jq: vec![0.0; n],
             sin: vec![0.0; n],
             cos: vec![0.0; n],
             li_x: vec![Transform::identity(); n],
@@ -68,7 +115,6 @@ impl AllTerms {
             fz: vec![Force::zero(); n],
             hz: vec![Force::zero(); n],
             ycrb: vec![Inertia::zero(); n],
-            chol: DMatrix::zeros(n, n),
         }
     }
 
@@ -119,14 +165,24 @@ pub fn all_terms(
     tau: &[f64],
     z: &[f64],
 ) -> Result<(), NotPositiveDefinite> {
-    let n = model.dof();
-    check_len("q", q, n);
-    check_len("qd", qd, n);
-    check_len("tau", tau, n);
-    check_len("z", z, n);
-    check_len("the workspace", &terms.qdd, n);
+    let nc = model.dof();
+    check_len("q", q, nc);
+    check_len("qd", qd, nc);
+    check_len("tau", tau, nc);
+    check_len("z", z, nc);
+    check_len("the workspace", &terms.qdd, nc);
+    let n = model.nbodies();
     let w = terms;
-    crate::trig::sin_cos_into(q, &mut w.sin, &mut w.cos);
+    w.fit_bodies(n);
+    let coupled = model.is_coupled();
+    if coupled {
+        for i in 0..n {
+            w.jq[i] = model.joint_position(q, i);
+        }
+        crate::trig::sin_cos_into(&w.jq, &mut w.sin, &mut w.cos);
+    } else {
+        crate::trig::sin_cos_into(q, &mut w.sin, &mut w.cos);
+    }
     let g0 = -model.gravity;
     let a0 = Motion {
         ang: Vector3::zeros(),
@@ -134,16 +190,18 @@ pub fn all_terms(
     };
     for i in 0..n {
         let joint = &model.joints[i];
-        let x = joint.transform_sc(q[i], w.sin[i], w.cos[i]);
+        let qi = if coupled { w.jq[i] } else { q[i] };
+        let x = joint.transform_sc(qi, w.sin[i], w.cos[i]);
         let inertia = &model.inertias[i];
-        let vj = joint.motion(qd[i]);
-        let vzj = joint.motion(z[i]);
+        let qdi = model.joint_rate(qd, i);
+        let vj = joint.motion(qdi);
+        let vzj = joint.motion(model.joint_rate(z, i));
         let (v, a, ap, vz, ez) = match model.parents[i] {
             Some(p) => {
                 let v = x.inv_act_motion(&w.v[p]) + vj;
-                let a = x.inv_act_motion(&w.a[p]) + joint.cross_motion(&v, qd[i]);
+                let a = x.inv_act_motion(&w.a[p]) + joint.cross_motion(&v, qdi);
                 let vz = x.inv_act_motion(&w.vz[p]) + vzj;
-                let ez = x.inv_act_motion(&w.ez[p]) + joint.cross_motion(&vz, qd[i]);
+                let ez = x.inv_act_motion(&w.ez[p]) + joint.cross_motion(&vz, qdi);
                 (v, a, w.ag[p], vz, ez)
             }
             // V = S z is parallel to S qd: e = 0.
@@ -169,13 +227,18 @@ pub fn all_terms(
     }
     // The CRBA's chain carry (see `crba`): the same additions in the same order.
     let mut carried: Option<Inertia<f64>> = None;
+    model.begin(&mut w.bias);
+    model.begin(&mut w.g);
+    model.begin(&mut w.mdot_z);
+    model.begin_matrix(&mut w.m);
     for i in (0..n).rev() {
         let joint = &model.joints[i];
         let x = w.li_x[i];
         let (f, fg, fz, hz) = (w.f[i], w.fg[i], w.fz[i], w.hz[i]);
-        w.bias[i] = joint.project(&f);
-        w.g[i] = joint.project(&fg);
-        w.mdot_z[i] = joint.project(&fz) + joint.cross_motion(&w.v[i], 1.0).dot(&hz);
+        model.put(&mut w.bias, i, joint.project(&f));
+        model.put(&mut w.g, i, joint.project(&fg));
+        let mdot_z = joint.project(&fz) + joint.cross_motion(&w.v[i], 1.0).dot(&hz);
+        model.put(&mut w.mdot_z, i, mdot_z);
         let mut yc = w.ycrb[i];
         if let Some(c) = carried.take() {
             yc += c;
@@ -194,19 +257,19 @@ pub fn all_terms(
             }
         }
         let mut fs = joint.inertia_times_subspace(&yc);
-        w.m[(i, i)] = joint.project(&fs);
+        model.put_entry(&mut w.m, i, i, joint.project(&fs));
         let mut j = i;
         while let Some(p) = model.parents[j] {
             fs = w.li_x[j].act_force(&fs);
             j = p;
             let mij = model.joints[j].project(&fs);
-            w.m[(i, j)] = mij;
-            w.m[(j, i)] = mij;
+            model.put_entry(&mut w.m, i, j, mij);
+            model.put_entry(&mut w.m, j, i, mij);
         }
     }
-    for i in 0..n {
+    for i in 0..nc {
         w.qdd[i] = tau[i] - w.bias[i];
     }
     w.chol.copy_from(&w.m);
-    tree_cholesky_solve(model.parents(), &mut w.chol, &mut w.qdd)
+    tree_cholesky_solve(model.coordinate_parents(), &mut w.chol, &mut w.qdd)
 }

@@ -23,8 +23,9 @@ pub fn coriolis_matrix<'a, T: Scalar>(
     q: &[T],
     qd: &[T],
 ) -> &'a DMatrix<T> {
-    let n = model.dof();
+    let n = model.nbodies();
     world_velocities(model, data, q, qd);
+    model.begin_matrix(&mut data.c);
     // Body factors B = 1/2 (Ydot - [l]x) from the rates and the angular momenta l.
     for i in 0..n {
         let (y, v) = (&data.oycrb[i], &data.ov[i]);
@@ -38,13 +39,15 @@ pub fn coriolis_matrix<'a, T: Scalar>(
         let ji = data.oj[i];
         data.ocf[i] = yc.mul_motion(&data.odj[i]) + bc.apply(&ji);
         for j in i..model.subtree_end[i] {
-            data.c[(i, j)] = ji.dot(&data.ocf[j]);
+            let cij = ji.dot(&data.ocf[j]);
+            model.put_entry(&mut data.c, i, j, cij);
         }
         let ag = yc.mul_motion(&ji);
         let r = bc.apply_transposed(&ji);
         let mut k = model.parents[i];
         while let Some(j) = k {
-            data.c[(i, j)] = data.odj[j].dot(&ag) + data.oj[j].dot(&r);
+            let cij = data.odj[j].dot(&ag) + data.oj[j].dot(&r);
+            model.put_entry(&mut data.c, i, j, cij);
             k = model.parents[j];
         }
         if let Some(p) = model.parents[i] {

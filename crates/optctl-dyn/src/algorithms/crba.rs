@@ -11,8 +11,9 @@ use nalgebra::DMatrix;
 /// `F = Ic_i S_i`, `M_ii = S_i' F`, and up the path to the root `F <- pXj F`,
 /// `M_ij = M_ji = S_j' F` for each ancestor `j`. Result (full, symmetric) in `data.m`.
 pub fn crba<'a, T: Scalar>(model: &Model<T>, data: &'a mut Data<T>, q: &[T]) -> &'a DMatrix<T> {
-    let n = model.dof();
+    let n = model.nbodies();
     joint_sin_cos(model, data, q);
+    model.begin_matrix(&mut data.m);
     for i in 0..n {
         data.li_x[i] = joint_transform(model, data, q, i);
         data.ycrb[i] = model.inertias[i];
@@ -36,14 +37,14 @@ pub fn crba<'a, T: Scalar>(model: &Model<T>, data: &'a mut Data<T>, q: &[T]) -> 
             }
         }
         let mut f = model.joints[i].inertia_times_subspace(&yc);
-        data.m[(i, i)] = model.joints[i].project(&f);
+        model.put_entry(&mut data.m, i, i, model.joints[i].project(&f));
         let mut j = i;
         while let Some(p) = model.parents[j] {
             f = data.li_x[j].act_force(&f);
             j = p;
             let mij = model.joints[j].project(&f);
-            data.m[(i, j)] = mij;
-            data.m[(j, i)] = mij;
+            model.put_entry(&mut data.m, i, j, mij);
+            model.put_entry(&mut data.m, j, i, mij);
         }
     }
     &data.m

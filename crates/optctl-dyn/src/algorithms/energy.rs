@@ -12,7 +12,7 @@ use crate::spatial::{dot, mat_vec};
 pub fn potential_energy<T: Scalar>(model: &Model<T>, data: &mut Data<T>, q: &[T]) -> T {
     forward_kinematics(model, data, q);
     let mut first_moment = nalgebra::Vector3::zeros();
-    for i in 0..model.dof() {
+    for i in 0..model.nbodies() {
         let x = &data.o_x[i];
         let b = &model.inertias[i];
         first_moment += mat_vec(&x.rot, &b.h) + x.trans * b.mass;
@@ -22,17 +22,17 @@ pub fn potential_energy<T: Scalar>(model: &Model<T>, data: &mut Data<T>, q: &[T]
 
 /// Kinetic energy `1/2 qd' M(q) qd = 1/2 sum_i v_i' I_i v_i` (body-frame twists).
 pub fn kinetic_energy<T: Scalar>(model: &Model<T>, data: &mut Data<T>, q: &[T], qd: &[T]) -> T {
-    let n = model.dof();
-    check_len("q", q, n);
-    check_len("qd", qd, n);
+    let n = model.nbodies();
+    check_len("q", q, model.dof());
+    check_len("qd", qd, model.dof());
     joint_sin_cos(model, data, q);
     let mut e = T::zero();
     for i in 0..n {
         let joint = &model.joints[i];
         let x = joint_transform(model, data, q, i);
         let v = match model.parents[i] {
-            Some(p) => x.inv_act_motion(&data.v[p]) + joint.motion(qd[i]),
-            None => joint.motion(qd[i]),
+            Some(p) => x.inv_act_motion(&data.v[p]) + joint.motion(model.joint_rate(qd, i)),
+            None => joint.motion(model.joint_rate(qd, i)),
         };
         data.v[i] = v;
         e += v.dot(&model.inertias[i].mul_motion(&v));

@@ -49,7 +49,7 @@ pub fn solve_mass_matrix<'a>(
     data: &'a mut Data<f64>,
 ) -> Result<&'a [f64], NotPositiveDefinite> {
     data.chol.copy_from(&data.m);
-    tree_cholesky_solve(model.parents(), &mut data.chol, &mut data.qdd)?;
+    tree_cholesky_solve(model.coordinate_parents(), &mut data.chol, &mut data.qdd)?;
     Ok(&data.qdd)
 }
 

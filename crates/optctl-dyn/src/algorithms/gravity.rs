@@ -12,8 +12,8 @@ use crate::spatial::{Force, cross, mat_tr_vec};
 /// `f_i = I_i a_i = (h_i x a_i, m_i a_i)`, and `G_i = S_i' f_i`, `f_p += pXi f_i`.
 /// Result in `data.g`.
 pub fn gravity<'a, T: Scalar>(model: &Model<T>, data: &'a mut Data<T>, q: &[T]) -> &'a [T] {
-    let n = model.dof();
-    check_len("q", q, n);
+    let n = model.nbodies();
+    check_len("q", q, model.dof());
     joint_sin_cos(model, data, q);
     let a0 = -model.gravity;
     for i in 0..n {
@@ -31,9 +31,10 @@ pub fn gravity<'a, T: Scalar>(model: &Model<T>, data: &'a mut Data<T>, q: &[T]) 
         data.a[i].lin = a;
         data.li_x[i] = x;
     }
+    model.begin(&mut data.g);
     for i in (0..n).rev() {
         let f = data.f[i];
-        data.g[i] = model.joints[i].project(&f);
+        model.put(&mut data.g, i, model.joints[i].project(&f));
         if let Some(p) = model.parents[i] {
             let fp = data.li_x[i].act_force(&f);
             data.f[p] += fp;

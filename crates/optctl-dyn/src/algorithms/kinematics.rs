@@ -13,12 +13,17 @@ use crate::spatial::Transform;
 /// the recursions).
 #[inline(always)]
 pub(crate) fn joint_sin_cos<T: Scalar>(model: &Model<T>, data: &mut Data<T>, q: &[T]) {
-    let n = model.dof();
-    check_len("q", q, n);
+    check_len("q", q, model.dof());
     let joints = &model.joints;
-    T::sin_cos_slice(q, &mut data.sin, &mut data.cos, |i| {
-        joints[i].kind == JointKind::Revolute
-    });
+    let revolute = |i: usize| joints[i].kind == JointKind::Revolute;
+    if model.is_coupled() {
+        for i in 0..model.nbodies() {
+            data.jq[i] = model.joint_position(q, i);
+        }
+        T::sin_cos_slice(&data.jq, &mut data.sin, &mut data.cos, revolute);
+    } else {
+        T::sin_cos_slice(q, &mut data.sin, &mut data.cos, revolute);
+    }
 }
 
 /// `pXi(q_i)` from the sines and cosines of [`joint_sin_cos`].
@@ -29,14 +34,15 @@ pub(crate) fn joint_transform<T: Scalar>(
     q: &[T],
     i: usize,
 ) -> Transform<T> {
-    model.joints[i].transform_sc(q[i], data.sin[i], data.cos[i])
+    let qi = if model.is_coupled() { data.jq[i] } else { q[i] };
+    model.joints[i].transform_sc(qi, data.sin[i], data.cos[i])
 }
 
 /// Forward kinematics: `pXi(q) = placement_i XJ_i(q_i)` into `data.li_x` and
 /// `0Xi = 0Xp pXi` into `data.o_x` (poses of the body frames in the root frame).
 #[inline]
 pub fn forward_kinematics<T: Scalar>(model: &Model<T>, data: &mut Data<T>, q: &[T]) {
-    let n = model.dof();
+    let n = model.nbodies();
     joint_sin_cos(model, data, q);
     for i in 0..n {
         let x = joint_transform(model, data, q, i);
@@ -56,15 +62,15 @@ pub fn forward_kinematics<T: Scalar>(model: &Model<T>, data: &mut Data<T>, q: &[
 /// `Ydot_i = Y_i.variation(ov_i)` (`data.oydot`).
 #[inline(always)]
 pub(crate) fn world_velocities<T: Scalar>(model: &Model<T>, data: &mut Data<T>, q: &[T], qd: &[T]) {
-    let n = model.dof();
-    check_len("qd", qd, n);
+    check_len("qd", qd, model.dof());
     forward_kinematics(model, data, q);
-    for i in 0..n {
+    for i in 0..model.nbodies() {
         let x = data.o_x[i];
         let ji = model.joints[i].subspace_in(&x);
+        let qdi = model.joint_rate(qd, i);
         let vi = match model.parents[i] {
-            Some(p) => data.ov[p] + ji.scale(qd[i]),
-            None => ji.scale(qd[i]),
+            Some(p) => data.ov[p] + ji.scale(qdi),
+            None => ji.scale(qdi),
         };
         let y = x.act_inertia(&model.inertias[i]);
         data.ov[i] = vi;

@@ -18,24 +18,26 @@ pub fn mass_matrix_derivative<'a, T: Scalar>(
     q: &[T],
     qd: &[T],
 ) -> &'a DMatrix<T> {
-    let n = model.dof();
+    let n = model.nbodies();
     world_velocities(model, data, q, qd);
+    model.begin_matrix(&mut data.m);
+    model.begin_matrix(&mut data.mdot);
     for i in (0..n).rev() {
         let yc = data.oycrb[i];
         let yd = data.oydot[i];
         let (ji, dji) = (data.oj[i], data.odj[i]);
         let f = yc.mul_motion(&ji);
         let df = yd.apply(&ji) + yc.mul_motion(&dji);
-        data.m[(i, i)] = ji.dot(&f);
-        data.mdot[(i, i)] = dji.dot(&f) + ji.dot(&df);
+        model.put_entry(&mut data.m, i, i, ji.dot(&f));
+        model.put_entry(&mut data.mdot, i, i, dji.dot(&f) + ji.dot(&df));
         let mut k = model.parents[i];
         while let Some(j) = k {
             let mji = data.oj[j].dot(&f);
             let dji = data.odj[j].dot(&f) + data.oj[j].dot(&df);
-            data.m[(j, i)] = mji;
-            data.m[(i, j)] = mji;
-            data.mdot[(j, i)] = dji;
-            data.mdot[(i, j)] = dji;
+            model.put_entry(&mut data.m, j, i, mji);
+            model.put_entry(&mut data.m, i, j, mji);
+            model.put_entry(&mut data.mdot, j, i, dji);
+            model.put_entry(&mut data.mdot, i, j, dji);
             k = model.parents[j];
         }
         if let Some(p) = model.parents[i] {

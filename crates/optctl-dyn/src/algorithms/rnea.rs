@@ -35,9 +35,9 @@ pub(crate) fn rnea_impl<T: Scalar>(
     qd: &[T],
     qdd: Option<&[T]>,
 ) {
-    let n = model.dof();
-    check_len("q", q, n);
-    check_len("qd", qd, n);
+    let n = model.nbodies();
+    check_len("q", q, model.dof());
+    check_len("qd", qd, model.dof());
     joint_sin_cos(model, data, q);
     let a0 = Motion {
         ang: nalgebra::Vector3::zeros(),
@@ -46,17 +46,18 @@ pub(crate) fn rnea_impl<T: Scalar>(
     for i in 0..n {
         let joint = &model.joints[i];
         let x = joint_transform(model, data, q, i);
-        let vj = joint.motion(qd[i]);
+        let qdi = model.joint_rate(qd, i);
+        let vj = joint.motion(qdi);
         let (v, mut a) = match model.parents[i] {
             Some(p) => {
                 let v = x.inv_act_motion(&data.v[p]) + vj;
-                let a = x.inv_act_motion(&data.a[p]) + joint.cross_motion(&v, qd[i]);
+                let a = x.inv_act_motion(&data.a[p]) + joint.cross_motion(&v, qdi);
                 (v, a)
             }
             None => (vj, x.inv_act_motion(&a0)),
         };
         if let Some(qdd) = qdd {
-            a += joint.motion(qdd[i]);
+            a += joint.motion(model.joint_rate(qdd, i));
         }
         let inertia = &model.inertias[i];
         let h = inertia.mul_motion(&v);
@@ -65,9 +66,10 @@ pub(crate) fn rnea_impl<T: Scalar>(
         data.v[i] = v;
         data.a[i] = a;
     }
+    model.begin(&mut data.tau);
     for i in (0..n).rev() {
         let f: Force<T> = data.f[i];
-        data.tau[i] = model.joints[i].project(&f);
+        model.put(&mut data.tau, i, model.joints[i].project(&f));
         if let Some(p) = model.parents[i] {
             let fp = data.li_x[i].act_force(&f);
             data.f[p] += fp;

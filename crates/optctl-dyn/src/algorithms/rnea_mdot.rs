@@ -75,7 +75,10 @@ impl<'a, T: Scalar> RneaMdotPass<'a, T> {
     /// The regressor of the torque with respect to the ten parameters of body `k`
     /// (layout of [`Model::params`]): `tau = sum_k Y_k theta_k`, `Y_k` nonzero only in the
     /// rows of `k` and its ancestors. Calls `row(i, &Y_k[i, ..])` for those rows `i` (`k`
-    /// first, then up to the root); the other rows are zero. Panics if `k >= dof`.
+    /// first, then up to the root); the other rows are zero. Panics if `k >= nbodies`.
+    /// With coupled mimic joints `i` is the coordinate of each joint on the path and the
+    /// row is scaled by the joint's multiplier (`Y_r = P' Y`): a coordinate can be called
+    /// more than once, and the caller adds the rows.
     ///
     /// With `beta_k` and `w = v_k - u_k` (see [`rnea_mdot`]), body `k` contributes
     /// `s . f_k - d . h_k` to row `i`, where `s = kXi S_i` and `d = kXi (v_i x S_i)`; by
@@ -94,7 +97,12 @@ impl<'a, T: Scalar> RneaMdotPass<'a, T> {
             for c in 0..10 {
                 r[c] = r[c] - r1[c] - r2[c];
             }
-            row(i, &r);
+            if model.is_coupled() {
+                let (c, m, _) = model.joint_coordinate(i);
+                row(c, &r.map(|x| m * x));
+            } else {
+                row(i, &r);
+            }
         };
         let joint = &model.joints[k];
         emit(k, &joint.motion(one), &joint.cross_motion(&v, one));
@@ -155,7 +163,7 @@ impl<'a, T: Scalar> RneaMdotAdjoint<'a, T> {
     /// Fails (leaving `grad` unchanged) if `cols` and `grad` differ in length or an index
     /// is not below `10 dof`.
     pub fn adjoint(&self, cols: &[usize], grad: &mut [T]) -> Result<(), DynError> {
-        let np = 10 * self.model.dof();
+        let np = self.model.num_params();
         check_length("grad", grad, cols.len())?;
         if let Some(&index) = cols.iter().find(|&&c| c >= np) {
             return Err(ModelError::ParamIndex { index, count: np }.into());
@@ -194,10 +202,10 @@ fn run<T: Scalar, const ADJOINT: bool>(
     a: &[T],
     z: &[T],
 ) {
-    let n = model.dof();
-    check_len("qd", qd, n);
-    check_len("a", a, n);
-    check_len("z", z, n);
+    let n = model.nbodies();
+    check_len("qd", qd, model.dof());
+    check_len("a", a, model.dof());
+    check_len("z", z, model.dof());
     joint_sin_cos(model, data, q);
     let half = T::from_f64(0.5);
     let a0 = Motion {
@@ -207,8 +215,9 @@ fn run<T: Scalar, const ADJOINT: bool>(
     for i in 0..n {
         let joint = &model.joints[i];
         let x = joint_transform(model, data, q, i);
-        let s = qd[i] - z[i] * half;
-        let vj = joint.motion(qd[i]);
+        let (qdi, zi) = (model.joint_rate(qd, i), model.joint_rate(z, i));
+        let s = qdi - zi * half;
+        let vj = joint.motion(qdi);
         let uj = joint.motion(s);
         let ws = &mut data.rnea_mdot;
         // beta = b - v x u by its own recursion (see the docs of `rnea_mdot`).
@@ -216,16 +225,16 @@ fn run<T: Scalar, const ADJOINT: bool>(
             Some(p) => {
                 let v = x.inv_act_motion(&data.v[p]) + vj;
                 let up = x.inv_act_motion(&ws.u[p]);
-                let b = x.inv_act_motion(&ws.beta[p]) + joint.cross_motion(&up, qd[i]);
+                let b = x.inv_act_motion(&ws.beta[p]) + joint.cross_motion(&up, qdi);
                 (v, up + uj, b)
             }
             // v = S qd is parallel to u = S s: beta = b.
             None => (vj, uj, x.inv_act_motion(&a0)),
         };
-        b += joint.motion(a[i]);
+        b += joint.motion(model.joint_rate(a, i));
         let inertia = &model.inertias[i];
         if ADJOINT {
-            let dv = joint.cross_motion(&v, z[i]);
+            let dv = joint.cross_motion(&v, zi);
             ws.dv[i] = match model.parents[i] {
                 Some(p) => x.inv_act_motion(&ws.dv[p]) + dv,
                 None => dv,
@@ -239,11 +248,13 @@ fn run<T: Scalar, const ADJOINT: bool>(
         ws.u[i] = u;
         ws.beta[i] = b;
     }
+    model.begin(&mut data.tau);
     for i in (0..n).rev() {
         let joint = &model.joints[i];
         let f: Force<T> = data.f[i];
         let h: Force<T> = data.rnea_mdot.h[i];
-        data.tau[i] = joint.project(&f) - joint.cross_motion(&data.v[i], T::one()).dot(&h);
+        let tau = joint.project(&f) - joint.cross_motion(&data.v[i], T::one()).dot(&h);
+        model.put(&mut data.tau, i, tau);
         if let Some(p) = model.parents[i] {
             let x = &data.li_x[i];
             let fp = x.act_force(&f);

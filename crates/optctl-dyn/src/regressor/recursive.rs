@@ -86,10 +86,11 @@ struct MdotArg<'a, T: Scalar> {
 
 impl<T: Scalar> MdotArg<'_, T> {
     #[inline(always)]
-    fn at(&self, qd: &[T], k: usize) -> T {
+    fn at(&self, model: &Model<T>, qd: &[T], k: usize) -> T {
+        let qdk = model.joint_rate(qd, k);
         match self.uvec {
-            Some((u, c)) => qd[k] * self.uq + u[k] * c,
-            None => qd[k] * self.uq,
+            Some((u, c)) => qdk * self.uq + model.joint_rate(u, k) * c,
+            None => qdk * self.uq,
         }
     }
 }
@@ -122,7 +123,16 @@ fn subspace_seen_from<T: Scalar>(joint: &Joint<T>, pose: &Transform<T>) -> Motio
 /// Writes one 1 x 10 block of the column-major `n x 10 n` matrix `y` (row `i`, block
 /// `k`).
 #[inline(always)]
-fn put<T: Scalar>(y: &mut [T], n: usize, i: usize, k: usize, row: &[T; 10]) {
+fn put<T: Scalar>(model: &Model<T>, y: &mut [T], n: usize, i: usize, k: usize, row: &[T; 10]) {
+    if model.is_coupled() {
+        // Row i of the full regressor onto its coordinate: Y_r = P' Y.
+        let (c, m, _) = model.joint_coordinate(i);
+        let block = &mut y[10 * k * n + c..];
+        for (p, v) in row.iter().enumerate() {
+            block[p * n] += m * *v;
+        }
+        return;
+    }
     let block = &mut y[10 * k * n + i..];
     for (p, v) in row.iter().enumerate() {
         block[p * n] = *v;
@@ -156,14 +166,15 @@ pub fn regressor<T: Scalar>(
     y: &mut DMatrix<T>,
 ) {
     let n = model.dof();
+    let nb = model.nbodies();
     check_len("q", q, n);
     check_len("qd", qd, n);
     assert!(
-        y.nrows() == n && y.ncols() == 10 * n,
+        y.nrows() == n && y.ncols() == 10 * nb,
         "regressor output is {} x {}, the model needs {n} x {}",
         y.nrows(),
         y.ncols(),
-        10 * n
+        10 * nb
     );
     let (one, zero) = (T::one(), T::zero());
     let exact = coriolis == CoriolisVariant::Exact;
@@ -240,21 +251,22 @@ fn run<T: Scalar>(
     };
     let has_u = matches!(vel, Velocity::Scaled { .. });
     let has_second = has_u || matches!(vel, Velocity::Free(_));
-    for k in 0..n {
+    for k in 0..model.nbodies() {
         let joint = &model.joints[k];
-        let x = joint.transform(q[k]);
+        let x = joint.transform(model.joint_position(q, k));
         let parent = model.parents[k];
+        let qdk = model.joint_rate(qd, k);
         let vk = match parent {
-            Some(p) => x.inv_act_motion(&data.v[p]) + joint.motion(qd[k]),
-            None => joint.motion(qd[k]),
+            Some(p) => x.inv_act_motion(&data.v[p]) + joint.motion(qdk),
+            None => joint.motion(qdk),
         };
         // Second velocity-like twist (W or U) and the joint rate multiplying dJ_k.
         let (second_rate, rate) = match vel {
-            Velocity::Qd => (zero, qd[k]),
-            Velocity::Free(w) => (w[k], w[k]),
+            Velocity::Qd => (zero, qdk),
+            Velocity::Free(w) => (model.joint_rate(w, k), model.joint_rate(w, k)),
             Velocity::Scaled { lambda, mdot } => {
-                let uk = mdot.at(qd, k);
-                (uk, qd[k] * lambda + uk * half)
+                let uk = mdot.at(model, qd, k);
+                (uk, qdk * lambda + uk * half)
             }
         };
         let second = if has_second {
@@ -268,7 +280,7 @@ fn run<T: Scalar>(
         let bp = (match parent {
             Some(p) => x.inv_act_motion(&data.regressor.bp[p]),
             None => x.inv_act_motion(&a0),
-        } + joint.motion(acc[k]))
+        } + joint.motion(model.joint_rate(acc, k)))
             + joint.cross_motion(&vk, rate);
         let yb = match vel {
             Velocity::Qd => {
@@ -303,7 +315,7 @@ fn run<T: Scalar>(
             let dk = joint.cross_motion(&vk, one);
             add_half(&mut row, &inertia_pairing(&dk, &second));
         }
-        put(out, n, k, k, &row);
+        put(model, out, n, k, k, &row);
         let Some(p) = parent else { continue };
         // data.regressor.axes[i] holds s_ip = pXi S_i for the strict ancestors i of the body processed
         // last; after the first child of p that body is no longer p: recompute them by
@@ -321,7 +333,7 @@ fn run<T: Scalar>(
         }
         // Ancestors i of k, from p to the root: s_ik = kXp s_ip, and d_ik = w_i x s_ik with
         // w_i = kXi v_i = v_k - sum of s_jk qd_j over the joints j below i.
-        let mut w = vk - joint.motion(qd[k]);
+        let mut w = vk - joint.motion(qdk);
         let mut i = p;
         let mut s = subspace_seen_from(&model.joints[p], &x);
         loop {
@@ -329,9 +341,9 @@ fn run<T: Scalar>(
             let mut row = yb.project(&s);
             if has_u {
                 add_half(&mut row, &inertia_pairing(&w.cross_motion(&s), &second));
-                w = w - s.scale(qd[i]);
+                w = w - s.scale(model.joint_rate(qd, i));
             }
-            put(out, n, i, k, &row);
+            put(model, out, n, i, k, &row);
             match model.parents[i] {
                 Some(a) => {
                     i = a;

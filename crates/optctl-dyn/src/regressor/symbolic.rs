@@ -132,7 +132,7 @@ pub(crate) fn evaluate_symbolic(
 ) -> DMatrix<Sym> {
     let n = model.dof();
     let mut data = Data::new(model);
-    let mut y = DMatrix::from_element(n, 10 * n, Sym::constant(0.0));
+    let mut y = DMatrix::from_element(n, model.num_params(), Sym::constant(0.0));
     let (q, qd) = (args[0], args[1]);
     let input = match kind {
         RegressorKind::Standard => RegressorInput::Standard { qdd: args[2] },
@@ -197,7 +197,7 @@ pub fn symbolic_regressor(
         coriolis,
         inputs,
         y: (0..n)
-            .map(|i| (0..10 * n).map(|j| y[(i, j)]).collect())
+            .map(|i| (0..model.num_params()).map(|j| y[(i, j)]).collect())
             .collect(),
         joint_names: model.joint_names().to_vec(),
         param_names: model.param_names().to_vec(),

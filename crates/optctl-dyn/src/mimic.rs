@@ -1,0 +1,313 @@
+//! Mimic joints: joints whose position follows another joint's, `q_m = multiplier * q_s +
+//! offset` (URDF `<mimic joint multiplier offset>`), so that `qd_m = multiplier * qd_s`
+//! and `qdd_m = multiplier * qdd_s`.
+//!
+//! In [`MimicMode::Coupled`] (the default) a model's coordinates are its independent
+//! joints only: with `P` the constant `nbodies x dof` matrix of multipliers (row `i` has
+//! the multiplier of body `i`'s joint in the column of the coordinate it follows), the
+//! joint positions are `q_full = P q + o` and every term is reduced, `tau_r = P' tau`,
+//! `M_r = P' M P`, `C_r = P' C P`, `G_r = P' G`, `Mdot_r = P' Mdot P`, `Y_r = P' Y`. The
+//! algorithms do this inside their recursions: a follower's motion subspace enters with
+//! its multiplier and its projections are added to its source coordinate, so no full
+//! matrix is formed. `C_r` stays Christoffel-consistent (`Mdot_r - 2 C_r` is skew, since
+//! `P` is constant). In [`MimicMode::Independent`] every mimic joint is a coordinate of
+//! its own (Pinocchio's default).
+//!
+//! Chains of mimics are flattened (`q_a = m1 q_b + o1`, `q_b = m2 q_c + o2` gives
+//! `q_a = m1 m2 q_c + m1 o2 + o1`); the followed joint may be anywhere in the tree. A
+//! cycle, a joint that mimics itself, or a mimic of a joint that is not a moving joint of
+//! the model is an error naming the joints.
+
+use crate::error::ModelError;
+use crate::model::{JointLimits, Model};
+use crate::scalar::Scalar;
+use nalgebra::DMatrix;
+
+/// How a URDF's `<mimic>` elements are read.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum MimicMode {
+    /// The model's coordinates are the independent joints; mimic joints follow them.
+    #[default]
+    Coupled,
+    /// Every mimic joint is a coordinate of its own; `<mimic>` is ignored.
+    Independent,
+}
+
+impl MimicMode {
+    /// `"coupled"` or `"independent"`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            MimicMode::Coupled => "coupled",
+            MimicMode::Independent => "independent",
+        }
+    }
+}
+
+impl std::str::FromStr for MimicMode {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "coupled" => Ok(MimicMode::Coupled),
+            "independent" => Ok(MimicMode::Independent),
+            other => Err(format!(
+                "unknown mimic mode '{other}' (expected coupled or independent)"
+            )),
+        }
+    }
+}
+
+/// A body's `<mimic>` as written: it follows `joint` with `multiplier` and `offset`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MimicSpec {
+    /// The joint followed (a moving joint of the model).
+    pub joint: String,
+    /// `q_m = multiplier * q_joint + offset` (URDF default 1).
+    pub multiplier: f64,
+    /// URDF default 0.
+    pub offset: f64,
+}
+
+/// One mimic joint of a coupled model, flattened onto the coordinate it follows.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MimicJoint {
+    /// The mimic joint.
+    pub joint: String,
+    /// The independent joint (a coordinate of the model) it follows, after flattening.
+    pub follows: String,
+    /// Flattened multiplier: `q_joint = multiplier * q_follows + offset`.
+    pub multiplier: f64,
+    /// Flattened offset.
+    pub offset: f64,
+}
+
+/// The map from a model's coordinates to its joints (`q_i = mult_i q_{coord_i} + offset_i`
+/// for body `i`), with the coordinates' names and limits.
+#[derive(Clone, Debug)]
+pub(crate) struct Coupling<T: Scalar = f64> {
+    /// Whether any joint follows another (else the map is the identity).
+    pub(crate) coupled: bool,
+    /// Coordinate of each body's joint.
+    pub(crate) coord: Vec<usize>,
+    /// Multiplier of each body's joint on its coordinate.
+    pub(crate) mult: Vec<T>,
+    /// Offset of each body's joint.
+    pub(crate) offset: Vec<T>,
+    /// The body whose joint is coordinate `c`.
+    pub(crate) coord_body: Vec<usize>,
+    /// Names of the coordinates (their joints' names).
+    pub(crate) names: Vec<String>,
+    /// Limits of the coordinates.
+    pub(crate) limits: Vec<JointLimits>,
+    /// The mimic joints, in body order.
+    pub(crate) mimics: Vec<MimicJoint>,
+    /// The sparsity of `M` in coordinates for the tree Cholesky factorization: the body
+    /// tree without coupling; with coupling a chain (`c - 1`), i.e. dense.
+    pub(crate) parents: Vec<Option<usize>>,
+}
+
+impl Coupling<f64> {
+    /// Resolves the bodies' `<mimic>` specs (flattening chains) against the joint names.
+    pub(crate) fn resolve(
+        file: &str,
+        joint_names: &[String],
+        limits: &[JointLimits],
+        body_parents: &[Option<usize>],
+        specs: &[Option<MimicSpec>],
+    ) -> Result<Self, ModelError> {
+        let n = joint_names.len();
+        let err = |joint: &str, reason: String| ModelError::MimicJoint {
+            file: file.to_string(),
+            joint: joint.to_string(),
+            reason,
+        };
+        // Direct source of each body.
+        let mut direct: Vec<Option<(usize, f64, f64)>> = vec![None; n];
+        for (i, spec) in specs.iter().enumerate() {
+            let Some(s) = spec else { continue };
+            if s.joint == joint_names[i] {
+                return Err(err(&joint_names[i], "it mimics itself".into()));
+            }
+            let Some(src) = joint_names.iter().position(|j| *j == s.joint) else {
+                return Err(err(
+                    &joint_names[i],
+                    format!(
+                        "it mimics '{}', which is not a moving joint of the model",
+                        s.joint
+                    ),
+                ));
+            };
+            if !(s.multiplier.is_finite() && s.offset.is_finite()) {
+                return Err(err(
+                    &joint_names[i],
+                    "the multiplier and offset must be finite".into(),
+                ));
+            }
+            direct[i] = Some((src, s.multiplier, s.offset));
+        }
+        // Flatten: follow each chain to its independent joint.
+        let mut root = vec![(0usize, 1.0f64, 0.0f64); n];
+        for i in 0..n {
+            let (mut k, mut m, mut o) = (i, 1.0, 0.0);
+            let mut path = vec![i];
+            while let Some((src, mk, ok)) = direct[k] {
+                // q_k = mk q_src + ok, q_i = m q_k + o.
+                o += m * ok;
+                m *= mk;
+                k = src;
+                if path.contains(&k) {
+                    let names: Vec<&str> = path
+                        .iter()
+                        .chain(std::iter::once(&k))
+                        .map(|&b| joint_names[b].as_str())
+                        .collect();
+                    return Err(err(
+                        &joint_names[i],
+                        format!("the mimic joints form a cycle: {}", names.join(" -> ")),
+                    ));
+                }
+                path.push(k);
+            }
+            root[i] = (k, m, o);
+        }
+        let coord_body: Vec<usize> = (0..n).filter(|&i| direct[i].is_none()).collect();
+        let mut index_of = vec![usize::MAX; n];
+        for (c, &b) in coord_body.iter().enumerate() {
+            index_of[b] = c;
+        }
+        let coord: Vec<usize> = root.iter().map(|r| index_of[r.0]).collect();
+        let mult: Vec<f64> = root.iter().map(|r| r.1).collect();
+        let offset: Vec<f64> = root.iter().map(|r| r.2).collect();
+        let mut coord_limits: Vec<JointLimits> = coord_body.iter().map(|&b| limits[b]).collect();
+        for i in 0..n {
+            if direct[i].is_none() || mult[i] == 0.0 {
+                continue;
+            }
+            // q_i = m q_c + o in [lo_i, hi_i]  <=>  q_c in [(lo_i - o) / m, (hi_i - o) / m].
+            let (m, o, l) = (mult[i], offset[i], limits[i]);
+            let (mut lo, mut hi) = ((l.lower - o) / m, (l.upper - o) / m);
+            if m < 0.0 {
+                std::mem::swap(&mut lo, &mut hi);
+            }
+            let cl = &mut coord_limits[coord[i]];
+            cl.lower = cl.lower.max(lo);
+            cl.upper = cl.upper.min(hi);
+            cl.velocity = cl.velocity.min(l.velocity / m.abs());
+        }
+        let mimics = (0..n)
+            .filter(|&i| direct[i].is_some())
+            .map(|i| MimicJoint {
+                joint: joint_names[i].clone(),
+                follows: joint_names[root[i].0].clone(),
+                multiplier: mult[i],
+                offset: offset[i],
+            })
+            .collect::<Vec<_>>();
+        let coupled = !mimics.is_empty();
+        let parents = if coupled {
+            (0..coord_body.len()).map(|c| c.checked_sub(1)).collect()
+        } else {
+            body_parents.to_vec()
+        };
+        Ok(Coupling {
+            coupled,
+            parents,
+            names: coord_body.iter().map(|&b| joint_names[b].clone()).collect(),
+            coord,
+            mult,
+            offset,
+            coord_body,
+            limits: coord_limits,
+            mimics,
+        })
+    }
+
+    /// The same map over another scalar type.
+    pub(crate) fn cast<U: Scalar>(&self) -> Coupling<U> {
+        Coupling {
+            coupled: self.coupled,
+            coord: self.coord.clone(),
+            mult: self.mult.iter().map(|&x| U::from_f64(x)).collect(),
+            offset: self.offset.iter().map(|&x| U::from_f64(x)).collect(),
+            coord_body: self.coord_body.clone(),
+            names: self.names.clone(),
+            limits: self.limits.clone(),
+            mimics: self.mimics.clone(),
+            parents: self.parents.clone(),
+        }
+    }
+}
+
+/// The coordinate map applied inside the recursions: joint values from coordinates on the
+/// way in, projections added onto coordinates on the way out. Without mimic joints each
+/// is the identity (one well-predicted branch).
+impl<T: Scalar> Model<T> {
+    /// Position of body `i`'s joint: `q_i = mult_i q_c + offset_i`.
+    #[inline(always)]
+    pub(crate) fn joint_position(&self, q: &[T], i: usize) -> T {
+        let c = &self.coupling;
+        if c.coupled {
+            c.mult[i] * q[c.coord[i]] + c.offset[i]
+        } else {
+            q[i]
+        }
+    }
+    /// A rate (velocity, acceleration, any `qd`-like vector) of body `i`'s joint:
+    /// `mult_i x_c`.
+    #[inline(always)]
+    pub(crate) fn joint_rate(&self, x: &[T], i: usize) -> T {
+        let c = &self.coupling;
+        if c.coupled {
+            c.mult[i] * x[c.coord[i]]
+        } else {
+            x[i]
+        }
+    }
+    /// Prepares a coordinate vector to receive [`Model::put`] (zeros it when coupled).
+    #[inline(always)]
+    pub(crate) fn begin(&self, out: &mut [T]) {
+        if self.coupling.coupled {
+            out.fill(T::zero());
+        }
+    }
+    /// Body `i`'s joint projection `value` into the coordinate vector `out`
+    /// (`out = P' x` over all bodies): `out_c += mult_i value`.
+    #[inline(always)]
+    pub(crate) fn put(&self, out: &mut [T], i: usize, value: T) {
+        let c = &self.coupling;
+        if c.coupled {
+            let k = c.coord[i];
+            out[k] += c.mult[i] * value;
+        } else {
+            out[i] = value;
+        }
+    }
+    /// Prepares a coordinate matrix to receive [`Model::put_entry`].
+    #[inline(always)]
+    pub(crate) fn begin_matrix(&self, out: &mut DMatrix<T>) {
+        if self.coupling.coupled {
+            out.fill(T::zero());
+        }
+    }
+    /// Entry `(i, j)` of a full joint matrix `X` into `out = P' X P`:
+    /// `out_{c_i c_j} += mult_i mult_j value`. Each full entry must be put once.
+    #[inline(always)]
+    pub(crate) fn put_entry(&self, out: &mut DMatrix<T>, i: usize, j: usize, value: T) {
+        let c = &self.coupling;
+        if c.coupled {
+            let (a, b) = (c.coord[i], c.coord[j]);
+            out[(a, b)] += c.mult[i] * c.mult[j] * value;
+        } else {
+            out[(i, j)] = value;
+        }
+    }
+    /// The parent structure of `M(q)` in coordinates for the tree-sparse Cholesky
+    /// factorization (the body tree; a chain, i.e. dense, with coupled mimic joints).
+    pub fn coordinate_parents(&self) -> &[Option<usize>] {
+        &self.coupling.parents
+    }
+    /// Whether any joint follows another.
+    #[inline(always)]
+    pub fn is_coupled(&self) -> bool {
+        self.coupling.coupled
+    }
+}

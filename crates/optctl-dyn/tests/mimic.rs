@@ -1,0 +1,340 @@
+//! Mimic joints in coupled coordinates against the same robot with every joint a
+//! coordinate (`MimicMode::Independent`, the full-coordinate algorithms that equal
+//! Pinocchio): with `q_full = P q + o`, every reduced term must be `P' X P` / `P' x`
+//! (tau, M, C, G, Mdot, the three regressors, the law's torque and its adjoint, the
+//! all-terms pass and forward dynamics), `Mdot_r - 2 C_r` skew, and the kinetic energy
+//! the same; plus the resolution rules (chains, branches, later in the document, errors).
+
+use nalgebra::{DMatrix, DVector};
+use optctl_dyn::algorithms::{
+    AllTerms, RneaMdotAdjoint, RneaMdotPass, all_terms, coriolis_matrix, crba, forward_dynamics,
+    gravity, kinetic_energy, mass_matrix_derivative, rnea, rnea_mdot,
+};
+use optctl_dyn::regressor::{regressor_paper, regressor_slotine_li, regressor_standard};
+use optctl_dyn::{Data, MimicMode, Model, ModelError, UrdfOptions};
+
+/// A tree with a gripper (`f2` mimics `f1` with -1 on another branch), a joint that
+/// mimics one later in the document and in another branch (`b1` follows `e2`), and a
+/// chain of mimics (`b2` follows `b1`, which follows `e2`). The massless `f2` finger is
+/// only possible coupled.
+fn urdf(finger2_mass: f64) -> String {
+    let link = |name: &str, m: f64, c: [f64; 3]| {
+        format!(
+            r#"<link name="{name}"><inertial><origin xyz="{} {} {}" rpy="0.1 0.2 0.3"/><mass value="{m}"/>
+            <inertia ixx="{}" ixy="0.001" ixz="0.002" iyy="{}" iyz="0.0005" izz="{}"/></inertial></link>"#,
+            c[0],
+            c[1],
+            c[2],
+            0.02 * m,
+            0.03 * m,
+            0.025 * m
+        )
+    };
+    let joint = |name: &str,
+                 kind: &str,
+                 parent: &str,
+                 child: &str,
+                 xyz: &str,
+                 axis: &str,
+                 mimic: &str| {
+        format!(
+            r#"<joint name="{name}" type="{kind}"><parent link="{parent}"/><child link="{child}"/>
+            <origin xyz="{xyz}" rpy="0.2 -0.1 0.4"/><axis xyz="{axis}"/>
+            <limit lower="-2" upper="2" effort="50" velocity="3"/>{mimic}</joint>"#
+        )
+    };
+    let mut s = String::from(r#"<robot name="mimic_tree"><link name="base"/>"#);
+    s += &link("l1", 2.0, [0.1, 0.0, 0.2]);
+    s += &link("l2", 1.5, [0.0, 0.1, 0.15]);
+    s += &link("f1", 0.2, [0.01, 0.02, 0.03]);
+    if finger2_mass > 0.0 {
+        s += &link("f2", finger2_mass, [0.02, -0.01, 0.03]);
+    } else {
+        s += r#"<link name="f2"/>"#;
+    }
+    s += &link("b1", 0.7, [0.05, 0.05, 0.1]);
+    s += &link("b2", 0.4, [0.0, 0.03, 0.08]);
+    s += &link("e2", 0.9, [0.02, 0.0, 0.1]);
+    s += &joint("j1", "revolute", "base", "l1", "0 0 0.3", "0 0 1", "");
+    s += &joint("j2", "revolute", "l1", "l2", "0.1 0 0.4", "0 1 0", "");
+    s += &joint("g1", "prismatic", "l2", "f1", "0 0.05 0.2", "0 1 0", "");
+    s += &joint(
+        "g2",
+        "prismatic",
+        "l2",
+        "f2",
+        "0 -0.05 0.2",
+        "0 1 0",
+        r#"<mimic joint="g1" multiplier="-1"/>"#,
+    );
+    s += &joint(
+        "k1",
+        "revolute",
+        "base",
+        "b1",
+        "0.3 0 0.1",
+        "1 0 0",
+        r#"<mimic joint="e2" multiplier="0.5" offset="0.1"/>"#,
+    );
+    s += &joint(
+        "k2",
+        "revolute",
+        "b1",
+        "b2",
+        "0 0 0.2",
+        "0 1 0",
+        r#"<mimic joint="k1" multiplier="-2" offset="0.3"/>"#,
+    );
+    s += &joint("e2", "revolute", "l2", "e2", "0 0 0.3", "1 0 0", "");
+    s += "</robot>";
+    s
+}
+
+fn load(xml: &str, mode: MimicMode) -> Result<Model, ModelError> {
+    Model::from_urdf_str_with(xml, "mimic_tree", &UrdfOptions::default().mimic(mode))
+}
+
+/// The coupled model, the independent one, and `P` (`nbodies x dof`) and `o` with the
+/// independent model's joints (body order, which is the same in both).
+fn models(finger2_mass: f64) -> (Model, Model, DMatrix<f64>, DVector<f64>) {
+    let xml = urdf(finger2_mass);
+    let coupled = load(&xml, MimicMode::Coupled).unwrap();
+    let full = load(&xml, MimicMode::Independent).unwrap();
+    assert_eq!(coupled.all_joint_names(), full.joint_names());
+    let (nb, n) = (coupled.nbodies(), coupled.dof());
+    let mut p = DMatrix::zeros(nb, n);
+    let mut o = DVector::zeros(nb);
+    for i in 0..nb {
+        let (c, m, off) = coupled.joint_coordinate(i);
+        p[(i, c)] = m;
+        o[i] = off;
+    }
+    (coupled, full, p, o)
+}
+
+fn noise(k: &mut u64) -> f64 {
+    *k = k
+        .wrapping_mul(6_364_136_223_846_793_005)
+        .wrapping_add(1_442_695_040_888_963_407);
+    ((*k >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+}
+
+fn close(a: &DMatrix<f64>, b: &DMatrix<f64>, what: &str) {
+    assert_eq!(a.shape(), b.shape(), "{what}");
+    let scale = b.amax().max(1e-300);
+    let err = (a - b).amax() / scale;
+    assert!(err < 1e-13, "{what}: relative error {err:e}");
+}
+
+fn col(x: &[f64]) -> DMatrix<f64> {
+    DMatrix::from_column_slice(x.len(), 1, x)
+}
+
+#[test]
+fn resolution_flattens_chains_across_branches() {
+    let (coupled, full, _, _) = models(0.3);
+    assert_eq!(full.dof(), 7);
+    assert_eq!(coupled.dof(), 4);
+    assert_eq!(coupled.nbodies(), 7);
+    assert_eq!(coupled.joint_names(), ["j1", "j2", "g1", "e2"]);
+    let m: Vec<_> = coupled
+        .mimic_joints()
+        .iter()
+        .map(|m| (m.joint.as_str(), m.follows.as_str(), m.multiplier, m.offset))
+        .collect();
+    // k2 = -2 k1 + 0.3 = -2 (0.5 e2 + 0.1) + 0.3 = -e2 + 0.1.
+    let want = [
+        ("g2", "g1", -1.0, 0.0),
+        ("k1", "e2", 0.5, 0.1),
+        ("k2", "e2", -1.0, 0.1),
+    ];
+    assert_eq!(m.len(), want.len());
+    for (got, want) in m.iter().zip(want) {
+        assert_eq!((got.0, got.1, got.2), (want.0, want.1, want.2));
+        assert!((got.3 - want.3).abs() < 1e-15, "{got:?}");
+    }
+    assert!(full.mimic_joints().is_empty());
+    // Limits: e2's own [-2, 2], k1 = 0.5 e2 + 0.1 in [-2, 2] gives e2 in [-4.2, 3.8],
+    // k2 = -e2 + 0.1 in [-2, 2] gives e2 in [-1.9, 2.1]; velocity 3 / |m|.
+    let l = coupled.limits(3);
+    assert!(
+        (l.lower + 1.9).abs() < 1e-15 && l.upper == 2.0 && l.velocity == 3.0,
+        "{l:?}"
+    );
+    let g = coupled.limits(2);
+    assert_eq!((g.lower, g.upper), (-2.0, 2.0));
+    assert_eq!(coupled.num_params(), 70);
+}
+
+#[test]
+fn every_term_is_the_reduced_full_term() {
+    let (model, full, p, o) = models(0.3);
+    let (n, nb) = (model.dof(), model.nbodies());
+    let mut d = Data::new(&model);
+    let mut df = Data::new(&full);
+    let mut seed = 11u64;
+    let pt = p.transpose();
+    for _ in 0..8 {
+        let r =
+            |s: &mut u64, k: usize, a: f64| -> Vec<f64> { (0..k).map(|_| a * noise(s)).collect() };
+        let (q, qd, qdd, z, v) = (
+            r(&mut seed, n, 1.5),
+            r(&mut seed, n, 2.0),
+            r(&mut seed, n, 3.0),
+            r(&mut seed, n, 1.0),
+            r(&mut seed, n, 1.0),
+        );
+        let full_of = |x: &[f64]| (&p * DVector::from_column_slice(x)).as_slice().to_vec();
+        let qf = (&p * DVector::from_column_slice(&q) + &o)
+            .as_slice()
+            .to_vec();
+        let (qdf, qddf, zf, vf) = (full_of(&qd), full_of(&qdd), full_of(&z), full_of(&v));
+
+        let tau = col(rnea(&model, &mut d, &q, &qd, &qdd));
+        close(
+            &tau,
+            &(&pt * col(rnea(&full, &mut df, &qf, &qdf, &qddf))),
+            "tau",
+        );
+        let m = crba(&model, &mut d, &q).clone();
+        let mf = crba(&full, &mut df, &qf).clone();
+        close(&m, &(&pt * &mf * &p), "M");
+        let c = coriolis_matrix(&model, &mut d, &q, &qd).clone();
+        close(
+            &c,
+            &(&pt * coriolis_matrix(&full, &mut df, &qf, &qdf) * &p),
+            "C",
+        );
+        let g = col(gravity(&model, &mut d, &q));
+        close(&g, &(&pt * col(gravity(&full, &mut df, &qf))), "G");
+        let mdot = mass_matrix_derivative(&model, &mut d, &q, &qd).clone();
+        close(
+            &mdot,
+            &(&pt * mass_matrix_derivative(&full, &mut df, &qf, &qdf) * &p),
+            "Mdot",
+        );
+        close(&d.m, &m, "M from the Mdot pass");
+        // Christoffel consistency in coordinates: Mdot_r - 2 C_r is skew, C_r qd = bias.
+        let s = &mdot - &c * 2.0;
+        assert!((&s + s.transpose()).amax() < 1e-12 * mdot.amax().max(1.0));
+        assert!(m.clone().cholesky().is_some(), "M_r positive definite");
+        // Kinetic energy 1/2 qd' M_r qd equals the full one.
+        let e = kinetic_energy(&model, &mut d, &q, &qd);
+        let ef = kinetic_energy(&full, &mut df, &qf, &qdf);
+        assert!((e - ef).abs() <= 1e-13 * ef.abs());
+        let qdv = col(&qd);
+        assert!((e - 0.5 * (qdv.transpose() * &m * &qdv)[(0, 0)]).abs() <= 1e-12 * e.abs());
+
+        // Forward dynamics: M_r qdd_r = tau_r - bias_r.
+        let qdd_back = col(forward_dynamics(&model, &mut d, &q, &qd, tau.as_slice()).unwrap());
+        close(&qdd_back, &col(&qdd), "forward dynamics");
+
+        // Regressors: Y_r = P' Y, and Y_r theta = the reduced torque.
+        let (np, theta) = (model.num_params(), DVector::from_vec(model.params()));
+        let mut y = DMatrix::zeros(n, np);
+        let mut yf = DMatrix::zeros(nb, np);
+        regressor_standard(&model, &mut d, &q, &qd, &qdd, &mut y);
+        regressor_standard(&full, &mut df, &qf, &qdf, &qddf, &mut yf);
+        close(&y, &(&pt * &yf), "standard regressor");
+        close(&(&y * col(theta.as_slice())), &tau, "Y theta = tau");
+        regressor_slotine_li(&model, &mut d, &q, &qd, &v, &qdd, &mut y);
+        regressor_slotine_li(&full, &mut df, &qf, &qdf, &vf, &qddf, &mut yf);
+        close(&y, &(&pt * &yf), "Slotine-Li regressor");
+        regressor_paper(&model, &mut d, &q, &qd, &qdd, &z, 0.7, &mut y);
+        regressor_paper(&full, &mut df, &qf, &qdf, &qddf, &zf, 0.7, &mut yf);
+        close(&y, &(&pt * &yf), "paper regressor (47)");
+
+        // The law's torque M a + C qd + G - 1/2 Mdot z, its body regressors and Y' z.
+        let t = col(rnea_mdot(&model, &mut d, &q, &qd, &qdd, &z));
+        let want = &m * col(&qdd) + &c * col(&qd) + &g - &mdot * col(&z) * 0.5;
+        close(&t, &want, "rnea_mdot");
+        let mut yb = DMatrix::<f64>::zeros(n, np);
+        {
+            let pass = RneaMdotPass::new(&model, &mut d, &q, &qd, &qdd, &z);
+            for k in 0..nb {
+                pass.body_regressor(k, |i, row| {
+                    for c in 0..10 {
+                        yb[(i, 10 * k + c)] += row[c];
+                    }
+                });
+            }
+        }
+        close(
+            &(&yb * col(theta.as_slice())),
+            &t,
+            "body regressors sum to the torque",
+        );
+        let cols: Vec<usize> = (0..np).collect();
+        let mut grad = vec![0.0; np];
+        RneaMdotAdjoint::new(&model, &mut d, &q, &qd, &qdd, &z)
+            .adjoint(&cols, &mut grad)
+            .unwrap();
+        close(&col(&grad), &(yb.transpose() * col(&z)), "adjoint Y' z");
+
+        // The all-terms pass.
+        let mut terms = AllTerms::new(n);
+        let tau_in: Vec<f64> = r(&mut seed, n, 5.0);
+        all_terms(&model, &mut terms, &q, &qd, &tau_in, &z).unwrap();
+        close(&terms.m, &m, "all_terms M");
+        close(&col(&terms.g), &g, "all_terms G");
+        close(&col(&terms.mdot_z), &(&mdot * col(&z)), "all_terms Mdot z");
+        let qdd_fd = col(forward_dynamics(&model, &mut d, &q, &qd, &tau_in).unwrap());
+        close(&col(&terms.qdd), &qdd_fd, "all_terms qdd");
+    }
+}
+
+#[test]
+fn a_massless_follower_loads_only_coupled() {
+    let xml = urdf(0.0);
+    let coupled = load(&xml, MimicMode::Coupled).unwrap();
+    let mut d = Data::new(&coupled);
+    let m = crba(&coupled, &mut d, &[0.1, 0.2, 0.01, -0.3]).clone();
+    assert!(m.cholesky().is_some());
+    let e = load(&xml, MimicMode::Independent).unwrap_err().to_string();
+    assert!(e.contains("'g2'"), "{e}");
+}
+
+#[test]
+fn unresolvable_mimics_are_errors_naming_the_joints() {
+    let xml = urdf(0.3);
+    let cases = [
+        (
+            r#"<mimic joint="g1" multiplier="-1"/>"#,
+            r#"<mimic joint="g2"/>"#,
+            "mimic joint 'g2': it mimics itself",
+        ),
+        (
+            r#"<mimic joint="g1" multiplier="-1"/>"#,
+            r#"<mimic joint="nowhere"/>"#,
+            "mimic joint 'g2': it mimics 'nowhere', which is not a moving joint of the model",
+        ),
+        (
+            r#"<mimic joint="e2" multiplier="0.5" offset="0.1"/>"#,
+            r#"<mimic joint="k2"/>"#,
+            "the mimic joints form a cycle: k1 -> k2 -> k1",
+        ),
+    ];
+    for (from, to, want) in cases {
+        assert!(xml.contains(from));
+        let bad = xml.replacen(from, to, 1);
+        let e = load(&bad, MimicMode::Coupled).unwrap_err().to_string();
+        assert!(e.contains(want), "{e}");
+        assert!(e.starts_with("mimic_tree: "), "{e}");
+        // Independent mode ignores <mimic>.
+        assert_eq!(load(&bad, MimicMode::Independent).unwrap().dof(), 7);
+    }
+}
+#[test]
+fn the_fixture_is_this_tree() {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../fixtures/urdf-extra/mimic_tree.urdf"
+    );
+    let (a, _, _, _) = models(0.3);
+    let b = Model::from_urdf_file(path).unwrap();
+    assert_eq!(a.params(), b.params());
+    assert_eq!(a.mimic_joints(), b.mimic_joints());
+    let (mut da, mut db) = (Data::new(&a), Data::new(&b));
+    let q = [0.3, -0.2, 0.01, 0.7];
+    assert_eq!(crba(&a, &mut da, &q), crba(&b, &mut db, &q));
+}
