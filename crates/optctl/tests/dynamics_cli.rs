@@ -232,3 +232,80 @@ fn bad_states_are_bad_input() {
     let err = run("q_number.json", r#"{"samples": [{"q": 0}]}"#);
     assert!(err.contains("sample 0: q is not an array"), "{err}");
 }
+
+/// `--mimic`: the full Panda (the second finger follows the first) in coupled coordinates
+/// equals the independent model reduced, `P' X P`, with `q_full = P q`; the JSON names the
+/// coupling.
+#[test]
+fn mimic_coupled_is_the_reduced_independent_model() {
+    let urdf = repo("fixtures/corpus/panda.urdf");
+    let q = [0.1, -0.3, 0.2, -1.9, 0.3, 1.4, 0.6, 0.021];
+    let qd = [0.3, -0.2, 0.1, 0.4, -0.5, 0.2, 0.7, 0.05];
+    let qdd = [1.0, -0.5, 0.3, 0.2, -0.1, 0.4, 0.9, 0.2];
+    let full = |x: &[f64]| {
+        let mut v = x.to_vec();
+        v.push(x[7]);
+        v
+    };
+    let coupled_states = scratch(
+        "panda_mimic_coupled.json",
+        &serde_json::json!({"samples": [{"q": q, "qd": qd, "qdd": qdd}]}).to_string(),
+    );
+    let full_states = scratch(
+        "panda_mimic_full.json",
+        &serde_json::json!({"samples": [{"q": full(&q), "qd": full(&qd), "qdd": full(&qdd)}]})
+            .to_string(),
+    );
+    let run = |states: &PathBuf, mode: &str| {
+        let out = optctl(&[
+            "dynamics",
+            urdf.to_str().unwrap(),
+            "--states",
+            states.to_str().unwrap(),
+            "--json",
+            "--mimic",
+            mode,
+        ]);
+        assert!(out.status.success(), "{}", stderr(&out));
+        serde_json::from_slice::<serde_json::Value>(&out.stdout).unwrap()
+    };
+    let c = run(&coupled_states, "coupled");
+    let f = run(&full_states, "independent");
+    assert_eq!(c["joints"].as_array().unwrap().len(), 8);
+    assert_eq!(f["joints"].as_array().unwrap().len(), 9);
+    assert_eq!(
+        c["mimic"],
+        serde_json::json!([{"joint": "panda_finger_joint2", "follows": "panda_finger_joint1",
+            "multiplier": 1.0, "offset": 0.0}])
+    );
+    assert_eq!(f["mimic"], serde_json::json!([]));
+    let (sc, sf) = (&c["samples"][0], &f["samples"][0]);
+    // P' x: the last (follower) entry adds onto the finger coordinate.
+    let reduce = |x: Vec<f64>| {
+        let mut r = x[..8].to_vec();
+        r[7] += x[8];
+        r
+    };
+    assert!(close(&vector(&sc["tau"]), &reduce(vector(&sf["tau"]))), "tau");
+    assert!(close(&vector(&sc["G"]), &reduce(vector(&sf["G"]))), "G");
+    for key in ["M", "C", "Mdot"] {
+        let (a, b) = (matrix(&sc[key]), matrix(&sf[key]));
+        let rows: Vec<Vec<f64>> = b.into_iter().map(reduce).collect();
+        let mut red = rows[..8].to_vec();
+        for j in 0..8 {
+            red[7][j] += rows[8][j];
+        }
+        let flat = |m: &Vec<Vec<f64>>| m.iter().flatten().copied().collect::<Vec<_>>();
+        assert!(close(&flat(&a), &flat(&red)), "{key}");
+    }
+    // A bad mode is a usage error (exit 2).
+    let out = optctl(&[
+        "dynamics",
+        urdf.to_str().unwrap(),
+        "--states",
+        coupled_states.to_str().unwrap(),
+        "--mimic",
+        "loose",
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+}

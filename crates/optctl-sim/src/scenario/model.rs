@@ -9,7 +9,8 @@ use std::sync::Arc;
 
 use optctl_dyn::payload::lump_into;
 use optctl_dyn::{
-    CoriolisVariant, LinearInParameters, Model, TwoLinkArm, TwoLinkParams, UrdfDynamics, point_mass,
+    CoriolisVariant, LinearInParameters, MimicMode, Model, TwoLinkArm, TwoLinkParams, UrdfDynamics,
+    UrdfOptions, point_mass,
 };
 use serde::Deserialize;
 
@@ -107,6 +108,38 @@ pub struct UrdfSpec {
     /// Point-mass payloads rigidly attached to bodies.
     #[serde(default)]
     pub payload: Vec<Payload>,
+    /// `<mimic>` joints: "coupled" (default: the coordinates are the independent joints)
+    /// or "independent" (every mimic joint its own coordinate). The plant and the
+    /// controller's model must agree.
+    #[serde(default)]
+    pub mimic: Mimic,
+}
+
+/// How a URDF's `<mimic>` joints are read (see [`optctl_dyn::mimic`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Mimic {
+    /// The model's coordinates are the independent joints.
+    #[default]
+    Coupled,
+    /// Every mimic joint is a coordinate of its own.
+    Independent,
+}
+
+impl From<Mimic> for MimicMode {
+    fn from(m: Mimic) -> Self {
+        match m {
+            Mimic::Coupled => MimicMode::Coupled,
+            Mimic::Independent => MimicMode::Independent,
+        }
+    }
+}
+
+impl Mimic {
+    /// The scenario spelling.
+    pub fn as_str(self) -> &'static str {
+        MimicMode::from(self).as_str()
+    }
 }
 
 /// A point mass `mass` at `com` (body joint frame) added to `body`.
@@ -266,7 +299,8 @@ impl TwoLinkSpec {
 impl UrdfSpec {
     /// Reads the URDF (relative to `base`) and applies gravity, scale and payloads.
     pub fn build(&self, base: &Path) -> Result<BuiltModel, SpecError> {
-        let model = Model::from_urdf_file(base.join(&self.urdf))
+        let options = UrdfOptions::default().mimic(self.mimic.into());
+        let model = Model::from_urdf_file_with(base.join(&self.urdf), &options)
             .map_err(|e| SpecError::new("", e.to_string()))?;
         Ok(BuiltModel::from_model(Arc::new(self.apply(&model)?)))
     }

@@ -71,7 +71,22 @@ impl Scenario {
         let plant = self.plant.build(base).map_err(|e| e.under("plant"))?;
         let controller = match self.controller.model() {
             None => plant.clone(),
-            Some(spec) => spec.build(base).map_err(|e| e.under("controller.model"))?,
+            Some(spec) => {
+                if let (ModelSpec::Urdf(p), ModelSpec::Urdf(c)) = (&self.plant, spec) {
+                    if p.mimic != c.mimic {
+                        return Err(SpecError::new(
+                            "controller.model.mimic",
+                            format!(
+                                "is \"{}\" but the plant's is \"{}\": the two models would have \
+                                 different coordinates",
+                                c.mimic.as_str(),
+                                p.mimic.as_str()
+                            ),
+                        ));
+                    }
+                }
+                spec.build(base).map_err(|e| e.under("controller.model"))?
+            }
         };
         Ok(Models { plant, controller })
     }

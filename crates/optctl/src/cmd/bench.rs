@@ -16,6 +16,8 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use clap::Args;
+
+use crate::cmd::model_args::ModelArgs;
 use nalgebra::DMatrix;
 use optctl::rng::SplitMix64;
 use optctl_core::synthesize;
@@ -57,6 +59,8 @@ pub struct BenchArgs {
     /// Runs of the closed loop (the median is reported).
     #[arg(long, default_value_t = 7)]
     pub runs: usize,
+    #[command(flatten)]
+    pub model: ModelArgs,
 }
 
 /// Number of distinct random states cycled through.
@@ -229,9 +233,12 @@ pub fn bench_weights(n: usize) -> (DMatrix<f64>, DMatrix<f64>) {
 }
 
 /// The robot timings: names of [`NAMES`] with their statistics.
-fn bench_robot(urdf: &Path, samples: usize) -> Result<(UrdfDynamics, Vec<Stat>), CliError> {
-    let mut dynamics = UrdfDynamics::from_urdf_file(urdf)
-        .map_err(|e| CliError::input(format!("{}: {e}", urdf.display())))?;
+fn bench_robot(
+    urdf: &Path,
+    samples: usize,
+    options: &ModelArgs,
+) -> Result<(UrdfDynamics, Vec<Stat>), CliError> {
+    let mut dynamics = UrdfDynamics::new(options.load(urdf)?);
     let n = dynamics.model().dof();
     if n == 0 {
         return Err(CliError::input(format!(
@@ -473,7 +480,7 @@ pub fn run(args: &BenchArgs) -> Result<(), CliError> {
     let mut out = Map::new();
     let mut text = String::new();
     if let Some(urdf) = &args.urdf {
-        let (dynamics, stats) = bench_robot(urdf, args.samples)?;
+        let (dynamics, stats) = bench_robot(urdf, args.samples, &args.model)?;
         let model = dynamics.model();
         let batch = args.samples.clamp(1, BATCH);
         let nbatch = args.samples.div_ceil(batch);

@@ -9,6 +9,7 @@
 
 use std::path::PathBuf;
 
+use crate::cmd::model_args::ModelArgs;
 use crate::cmd::regressor::{CoriolisArg, KindArg, Robot};
 use crate::error::CliError;
 use crate::output::write_stdout;
@@ -32,11 +33,13 @@ pub struct CodegenArgs {
     /// paper-two-link).
     #[arg(long, value_enum)]
     pub coriolis: Option<CoriolisArg>,
+    #[command(flatten)]
+    pub model: ModelArgs,
 }
 
 /// Run `optctl codegen`.
 pub fn run(args: &CodegenArgs) -> Result<(), CliError> {
-    let robot = Robot::load(&args.robot)?;
+    let robot = Robot::load(&args.robot, &args.model)?;
     let kind = args.kind.kind();
     let coriolis = robot.coriolis(args.coriolis);
     let name = args

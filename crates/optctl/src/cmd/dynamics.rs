@@ -4,10 +4,11 @@
 use std::fmt::Write as _;
 use std::path::PathBuf;
 
+use optctl_dyn::Data;
 use optctl_dyn::algorithms::{coriolis_matrix, crba, gravity, mass_matrix_derivative, rnea};
-use optctl_dyn::{Data, Model};
 use serde::Serialize;
 
+use crate::cmd::model_args::{MimicJson, ModelArgs, mimic_json};
 use crate::error::CliError;
 use crate::output::{json_text, rows, sci_row, write_stdout};
 use crate::states;
@@ -22,16 +23,21 @@ pub struct DynamicsArgs {
     /// a missing `qd` or `qdd` means zeros.
     #[arg(long)]
     pub states: PathBuf,
-    /// Print `{"robot", "joints", "gravity", "samples": [{"tau", "M", "C", "G", "Mdot"}]}`
-    /// as JSON (matrices as arrays of rows).
+    /// Print `{"robot", "joints", "mimic", "gravity", "samples": [{"tau", "M", "C", "G",
+    /// "Mdot"}]}` as JSON (matrices as arrays of rows; `joints` are the model's coordinates
+    /// in order, `mimic` the coupled mimic joints `{"joint", "follows", "multiplier",
+    /// "offset"}`).
     #[arg(long)]
     pub json: bool,
+    #[command(flatten)]
+    pub model: ModelArgs,
 }
 
 #[derive(Serialize)]
 struct Output<'a> {
     robot: &'a str,
     joints: &'a [String],
+    mimic: Vec<MimicJson>,
     gravity: [f64; 3],
     samples: Vec<Terms>,
 }
@@ -54,7 +60,7 @@ const FIELDS: [&str; 3] = ["q", "qd", "qdd"];
 
 /// Run `optctl dynamics`.
 pub fn run(args: &DynamicsArgs) -> Result<(), CliError> {
-    let model = Model::from_urdf_file(&args.urdf).map_err(|e| CliError::input(e.to_string()))?;
+    let model = args.model.load(&args.urdf)?;
     let n = model.dof();
     let fields = states::Fields {
         names: &FIELDS,
@@ -90,6 +96,7 @@ pub fn run(args: &DynamicsArgs) -> Result<(), CliError> {
     let out = Output {
         robot: model.name(),
         joints: model.joint_names(),
+        mimic: mimic_json(&model),
         gravity: [gv.x, gv.y, gv.z],
         samples,
     };
@@ -113,6 +120,13 @@ fn text_report(out: &Output<'_>) -> String {
         out.gravity[2]
     );
     let _ = writeln!(s, "joints: {}", out.joints.join(", "));
+    for m in &out.mimic {
+        let _ = writeln!(
+            s,
+            "mimic: {} = {} * {} + {}",
+            m.joint, m.multiplier, m.follows, m.offset
+        );
+    }
     for (k, t) in out.samples.iter().enumerate() {
         let _ = writeln!(s, "\nsample {k}");
         let _ = writeln!(s, "  tau  {}", sci_row(&t.tau));

@@ -23,6 +23,7 @@ use optctl_dyn::{
 };
 use serde::Serialize;
 
+use crate::cmd::model_args::ModelArgs;
 use crate::error::CliError;
 use crate::output::{json_text, rows, sci_row, write_stdout};
 use crate::states;
@@ -101,6 +102,8 @@ pub struct RegressorArgs {
     /// [{"Y": [[..]]}]}` as JSON (and "unknown", per sample "psi", "psi0" with --unknown).
     #[arg(long)]
     pub json: bool,
+    #[command(flatten)]
+    pub model: ModelArgs,
 }
 
 /// The robot of a regressor command: a URDF model or the paper's analytic arm.
@@ -112,12 +115,12 @@ pub enum Robot {
 }
 
 impl Robot {
-    /// Loads `spec` (a URDF path or [`PAPER_TWO_LINK`]).
-    pub fn load(spec: &str) -> Result<Robot, CliError> {
+    /// Loads `spec` (a URDF path or [`PAPER_TWO_LINK`]) with the URDF `options`.
+    pub fn load(spec: &str, options: &ModelArgs) -> Result<Robot, CliError> {
         if spec == PAPER_TWO_LINK {
             return Ok(Robot::PaperTwoLink(TwoLinkParams::paper()));
         }
-        let model = Model::from_urdf_file(spec).map_err(|e| CliError::input(e.to_string()))?;
+        let model = options.load(Path::new(spec))?;
         Ok(Robot::Urdf(Box::new(model)))
     }
 
@@ -167,7 +170,7 @@ fn unknown_indices(
 
 /// Run `optctl regressor`.
 pub fn run(args: &RegressorArgs) -> Result<(), CliError> {
-    let robot = Robot::load(&args.robot)?;
+    let robot = Robot::load(&args.robot, &args.model)?;
     let kind = args.kind.kind();
     let coriolis = robot.coriolis(args.coriolis);
     if args.t11.is_some() && kind != RegressorKind::Paper {
