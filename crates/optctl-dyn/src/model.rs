@@ -421,10 +421,11 @@ impl Model<f64> {
     pub(crate) fn first_massless_joint(&self) -> Option<usize> {
         let n = self.nbodies();
         for i in 0..n {
-            // A coupled mimic joint has no coordinate of its own: its body's inertia adds to
-            // that of the joint it follows (checked on M(q) itself by the loader).
+            // A coordinate that mimic joints follow moves their bodies too, wherever they
+            // are in the tree: whether it moves mass is checked on M(q) itself by the
+            // loader, not body by body.
             let c = &self.coupling;
-            if c.coupled && c.coord_body[c.coord[i]] != i {
+            if c.coupled && c.coord.iter().filter(|&&k| k == c.coord[i]).count() > 1 {
                 continue;
             }
             let moves_something = (i..self.subtree_end[i]).any(|k| {

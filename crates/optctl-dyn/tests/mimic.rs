@@ -292,6 +292,17 @@ fn a_massless_follower_loads_only_coupled() {
     assert!(m.cholesky().is_some());
     let e = load(&xml, MimicMode::Independent).unwrap_err().to_string();
     assert!(e.contains("'g2'"), "{e}");
+    // A massless leaf whose joint moves bodies in another branch (k1, k2 follow e2).
+    let xml = urdf(0.3);
+    let start = xml.find(r#"<link name="e2">"#).unwrap();
+    let end = start + xml[start..].find("</link>").unwrap() + "</link>".len();
+    let xml = format!("{}<link name=\"e2\"/>{}", &xml[..start], &xml[end..]);
+    let coupled = load(&xml, MimicMode::Coupled).unwrap();
+    let mut d = Data::new(&coupled);
+    let m = crba(&coupled, &mut d, &[0.1, 0.2, 0.01, -0.3]).clone();
+    assert!(m[(3, 3)] > 0.0 && m.cholesky().is_some());
+    let e = load(&xml, MimicMode::Independent).unwrap_err().to_string();
+    assert!(e.contains("'e2'"), "{e}");
 }
 
 #[test]

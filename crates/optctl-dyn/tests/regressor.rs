@@ -171,7 +171,7 @@ fn check_model(label: &str, model: &Model, states: usize, seed: u64) -> [f64; 6]
     let n = model.dof();
     let theta = model.params();
     let mut data = Data::new(model);
-    let mut y = DMatrix::zeros(n, 10 * n);
+    let mut y = DMatrix::zeros(n, model.num_params());
     let mut rng = Rng(seed);
     let mut worst = [0.0f64; 6];
     for s in 0..states {

@@ -126,6 +126,12 @@ impl SpecError {
         Self { key, ..self }
     }
 
+    /// The same error with `hint` appended to its reason (`reason: hint`).
+    pub fn with_hint(mut self, hint: impl AsRef<str>) -> Self {
+        self.reason = format!("{}: {}", self.reason, hint.as_ref());
+        self
+    }
+
     /// The scenario error of file `file`.
     pub fn in_file(self, file: &str) -> SimError {
         SimError::Scenario {

@@ -69,6 +69,23 @@ fn plant_and_controller_must_agree_on_mimic() {
         e.contains("controller.model.mimic") && e.contains("different coordinates"),
         "{e}"
     );
+    // Initial values for the mimic joint too: the error names the coordinates and mimics.
+    let nine = text.replacen(
+        "q = [0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785, 0.02]",
+        "q = [0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785, 0.02, 0.02]",
+        1,
+    );
+    let e = Scenario::parse(&nine, "gripper.toml")
+        .unwrap()
+        .prepare(fixtures(), "gripper.toml")
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("initial.q")
+            && e.contains("'panda_finger_joint2' follows 'panda_finger_joint1'")
+            && e.contains("mimic = \"independent\""),
+        "{e}"
+    );
     // An unknown mode is a parse error naming the value.
     let e = Scenario::parse(
         &text.replacen(r#"mimic = "coupled""#, r#"mimic = "loose""#, 1),

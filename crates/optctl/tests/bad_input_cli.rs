@@ -96,12 +96,10 @@ const URDFS: &[(&str, &[&str])] = &[
         &["joint 'hip'", "'ball' is not supported"],
     ),
     (
-        "mimic_joint.urdf",
+        "mimic_cycle.urdf",
         &[
-            "joint 'finger_joint2'",
-            "<mimic>",
-            "not supported",
-            "'finger_joint1'",
+            "mimic joint 'finger_joint1'",
+            "the mimic joints form a cycle: finger_joint1 -> finger_joint2 -> finger_joint1",
         ],
     ),
     ("zero_axis.urdf", &["joint 'slide'", "<axis> is zero"]),

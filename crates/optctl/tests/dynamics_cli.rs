@@ -286,7 +286,10 @@ fn mimic_coupled_is_the_reduced_independent_model() {
         r[7] += x[8];
         r
     };
-    assert!(close(&vector(&sc["tau"]), &reduce(vector(&sf["tau"]))), "tau");
+    assert!(
+        close(&vector(&sc["tau"]), &reduce(vector(&sf["tau"]))),
+        "tau"
+    );
     assert!(close(&vector(&sc["G"]), &reduce(vector(&sf["G"]))), "G");
     for key in ["M", "C", "Mdot"] {
         let (a, b) = (matrix(&sc[key]), matrix(&sf[key]));

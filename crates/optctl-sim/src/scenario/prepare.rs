@@ -127,7 +127,10 @@ impl Scenario {
         let monitor = Monitor::new(&design, ktheta);
         let plant: Plant = plant;
         let cl = ClosedLoop::new(plant, controller, reference, monitor, theta_true, limits)?;
-        let qd0 = self.initial.check(n).map_err(bad)?;
+        let qd0 = self
+            .initial
+            .check(n)
+            .map_err(|e| bad(mimic_hint(e, &models.plant)))?;
         self.check_derived(models, &qd0).map_err(bad)?;
         let x0 = cl.initial_state(&self.initial.q, &qd0, &th0)?;
         let options = self
@@ -226,6 +229,25 @@ pub const TORQUE_BOUND: f64 = 1.3407807929942596e154;
 /// Finite and within [`TORQUE_BOUND`].
 fn representable(v: f64) -> bool {
     v.abs() <= TORQUE_BOUND
+}
+
+/// A wrong-length initial state of a plant with coupled mimic joints most likely gives
+/// values for them too: say so, naming them.
+fn mimic_hint(e: SpecError, plant: &BuiltModel) -> SpecError {
+    let Some(model) = plant.urdf_model().filter(|m| m.is_coupled()) else {
+        return e;
+    };
+    let mimics: Vec<String> = model
+        .mimic_joints()
+        .iter()
+        .map(|m| format!("'{}' follows '{}'", m.joint, m.follows))
+        .collect();
+    e.with_hint(format!(
+        "the plant's coordinates are its independent joints ({}); mimic joints have no value \
+         of their own ({}), or set mimic = \"independent\"",
+        model.joint_names().join(", "),
+        mimics.join(", ")
+    ))
 }
 
 /// Plant and controller model have the same number of joints; returns it.
