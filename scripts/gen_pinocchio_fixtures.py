@@ -2,6 +2,8 @@
 """Reference dynamics from Pinocchio for the optctl-dyn comparison tests.
 
 Development tool only: the JSON it writes is committed, and no test or CI job runs Python.
+The computations are in scripts/pinocchio_ref.py (shared with scripts/gen_corpus_fixtures.py
+and scripts/urdf_corpus.py).
 
     python3 -m venv /tmp/pinvenv && /tmp/pinvenv/bin/pip install pin==4.1.0
     /tmp/pinvenv/bin/python scripts/gen_pinocchio_fixtures.py      # from the repository root
@@ -40,12 +42,13 @@ Conventions, checked here and relied on by the Rust tests:
 - Gravity: model.gravity, [0, 0, -9.81] by default.
 """
 
-import json
 import os
 import sys
 
 import numpy as np
 import pinocchio as pin
+
+from pinocchio_ref import dump, record, sample, self_check, terms
 
 ROBOTS = {
     "panda_arm": "fixtures/panda_arm.urdf",
@@ -56,53 +59,6 @@ ROBOTS = {
 }
 NSTATES = 24
 SEED = 20240601
-
-
-def q_pin(model, q):
-    """Joint angles (one per joint) to Pinocchio's configuration vector."""
-    out = np.zeros(model.nq)
-    for i in range(1, model.njoints):
-        j = model.joints[i]
-        x = q[j.idx_v]
-        if j.nq == 2:
-            out[j.idx_q:j.idx_q + 2] = [np.cos(x), np.sin(x)]
-        else:
-            out[j.idx_q] = x
-    return out
-
-
-def sample(model, rng):
-    n = model.nv
-    q = np.zeros(n)
-    for i in range(1, model.njoints):
-        j = model.joints[i]
-        lo, hi = -np.pi, np.pi
-        if j.nq == 1:
-            a, b = model.lowerPositionLimit[j.idx_q], model.upperPositionLimit[j.idx_q]
-            if np.isfinite(a) and np.isfinite(b) and abs(a) < 1e10 and abs(b) < 1e10 and b > a:
-                lo, hi = a, b
-        q[j.idx_v] = rng.uniform(lo, hi)
-    qd = rng.uniform(-2.0, 2.0, n)
-    qdd = rng.uniform(-2.0, 2.0, n)
-    return q, qd, qdd
-
-
-def mdot(model, data, qp, qd):
-    n = model.nv
-    z = np.zeros(n)
-    pin.computeRNEADerivatives(model, data, qp, z, z)
-    base = np.array(data.dtau_dq)
-    out = np.zeros((n, n))
-    for j in range(n):
-        e = np.zeros(n)
-        e[j] = 1.0
-        pin.computeRNEADerivatives(model, data, qp, z, e)
-        out[:, j] = (np.array(data.dtau_dq) - base) @ qd
-    return out
-
-
-def rows(a):
-    return [list(map(float, r)) for r in np.atleast_2d(a)]
 
 
 def main():
@@ -117,31 +73,15 @@ def main():
         names = list(model.names)[1:]
         params = [list(map(float, model.inertias[i].toDynamicParameters()))
                   for i in range(1, model.njoints)]
-        theta = np.concatenate([model.inertias[i].toDynamicParameters()
-                                for i in range(1, model.njoints)])
         rng = np.random.default_rng(SEED + sum(map(ord, name)))
         states = []
         worst = {"Y theta - tau": 0.0, "Mdot - (C + C')": 0.0}
         for _ in range(NSTATES):
             q, qd, qdd = sample(model, rng)
-            qp = q_pin(model, q)
-            tau = pin.rnea(model, data, qp, qd, qdd).copy()
-            M = pin.crba(model, data, qp).copy()
-            M = np.triu(M) + np.triu(M, 1).T
-            C = pin.computeCoriolisMatrix(model, data, qp, qd).copy()
-            G = pin.computeGeneralizedGravity(model, data, qp).copy()
-            Y = pin.computeJointTorqueRegressor(model, data, qp, qd, qdd).copy()
-            Md = mdot(model, data, qp, qd)
-            scale = max(1.0, np.abs(Md).max())
-            worst["Mdot - (C + C')"] = max(worst["Mdot - (C + C')"],
-                                           np.abs(Md - C - C.T).max() / scale)
-            worst["Y theta - tau"] = max(worst["Y theta - tau"],
-                                         np.abs(Y @ theta - tau).max() / max(1.0, np.abs(tau).max()))
-            states.append({
-                "q": list(map(float, q)), "qd": list(map(float, qd)), "qdd": list(map(float, qdd)),
-                "tau": list(map(float, tau)), "M": rows(M), "C": rows(C), "G": list(map(float, G)),
-                "Mdot": rows(Md), "regressor": rows(Y),
-            })
+            t = terms(model, data, q, qd, qdd)
+            for k, v in self_check(model, t).items():
+                worst[k] = max(worst[k], v)
+            states.append(record({"q": q, "qd": qd, "qdd": qdd, **t}))
         for k, v in worst.items():
             if v > 1e-10:
                 sys.exit(f"{name}: Pinocchio self-check failed: {k} = {v:e}")
@@ -161,11 +101,7 @@ def main():
             "states": states,
         }
         out = f"fixtures/pinocchio/{name}.json"
-        # One line per key and per state: diffable, and far smaller than indenting numbers.
-        states_json = ",\n  ".join(json.dumps(s, separators=(",", ":")) for s in doc.pop("states"))
-        head = ",\n ".join(f"{json.dumps(k)}: {json.dumps(v)}" for k, v in doc.items())
-        with open(out, "w") as f:
-            f.write("{\n " + head + ',\n "states": [\n  ' + states_json + "\n ]\n}\n")
+        dump(doc, out)
         print(f"{out}: n = {n}, {NSTATES} states, joints {names}, self-check {worst}")
 
 
