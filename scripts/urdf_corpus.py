@@ -143,7 +143,7 @@ class Robot:
         self.coupling = Coupling(self.names, self.mimics)
         self.mimic_true = None
         self.mimic_true_error = None
-        if self.mimics:
+        if self.mimics or self.mimic_error:
             try:
                 self.mimic_true = pin.buildModelFromUrdf(path, mimic=True)
                 self.mimic_true_data = self.mimic_true.createData()
@@ -378,7 +378,7 @@ def md_cell(s):
     return str(s).replace("|", "\\|").replace("\n", " ")
 
 
-def write_markdown(rows, out, command, optctl_version, commit, nstates):
+def write_markdown(rows, out, command, optctl_version, optctl_path, commit, nstates):
     loadable = [r for r in rows if "robot" in r]
     moving = [r for r in loadable if not r.get("zero_dof")]
     zero = [r for r in loadable if r.get("zero_dof")]
@@ -394,8 +394,8 @@ def write_markdown(rows, out, command, optctl_version, commit, nstates):
         f"- example-robot-data {VERSION} (PyPI wheel; BSD-2-Clause, per-robot licenses inside), "
         f"{len(rows)} URDF files, {len(loadable)} of them parsed by Pinocchio.",
         f"- Reference: Pinocchio (`pin`) {pin.__version__}, fixed base, gravity "
-        f"{list(map(float, pin.Model().gravity.linear))}; optctl: `{optctl_version}` built from "
-        f"commit {commit}.",
+        f"{list(map(float, pin.Model().gravity.linear))}; optctl: `{optctl_version}` "
+        f"(`{optctl_path}`), repository at commit {commit}.",
         f"- {nstates} seeded random states per file and mode (q uniform within the joint "
         "limits, else [-pi, pi]; qd, qdd uniform in [-2, 2]); joints, bodies and parameters "
         "matched by name.",
@@ -495,6 +495,11 @@ def main():
     if subprocess.run(["git", "status", "--porcelain", "--untracked-files=no", "--", "crates"],
                       capture_output=True, text=True).stdout.strip():
         commit += " (with uncommitted changes in crates/)"
+    newest = max((os.path.getmtime(os.path.join(d, f)) for d, _, fs in os.walk("crates")
+                  for f in fs if f == "Cargo.toml" or (f.endswith(".rs") and "/src" in d)),
+                 default=0.0)
+    if newest > os.path.getmtime(exe):
+        print(f"warning: {args.optctl} is older than the sources in crates/", file=sys.stderr)
     shown = ["/work/pinvenv/bin/python" if sys.executable.startswith("/work/pinvenv") else "python3",
              "scripts/urdf_corpus.py"] + sys.argv[1:]
     command = " ".join(shlex.quote(a) for a in shown)
@@ -515,7 +520,7 @@ def main():
             print(f"{rel}: {row['status']}", flush=True)
             rows.append(row)
     n_match, n_moving, n_zero_ok, n_zero = write_markdown(rows, args.out, command, version,
-                                                          commit, args.states)
+                                                          args.optctl, commit, args.states)
     print(f"{args.out}: {n_match} of {n_moving} files with a moving joint match; "
           f"{n_zero_ok} of {n_zero} 0-DoF files refused with exit 2")
 
