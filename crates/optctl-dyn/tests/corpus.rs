@@ -298,14 +298,14 @@ fn kinova_continuous_joints() {
 
 #[test]
 fn panda_with_gripper_mimic() {
-    check("panda", Expect::Refused("<mimic> joints are not supported"));
+    check("panda", Expect::Loads);
 }
 
 #[test]
 fn talos_left_arm_mimic_on_fixed_joints() {
     check(
         "talos_left_arm",
-        Expect::Refused("<mimic> joints are not supported"),
+        Expect::Refused("link 'wrist_left_ft_link': inertia tensor is not positive definite"),
     );
 }
 
@@ -343,7 +343,10 @@ fn icub_reduced_texture_without_filename() {
 
 #[test]
 fn romeo_mimic_fingers() {
-    check("romeo", Expect::Refused("<mimic> joints are not supported"));
+    check(
+        "romeo",
+        Expect::Refused("joint 'LHand' adds no motion of its own"),
+    );
 }
 
 /// The fixtures' own consistency, independent of the loader: at every (coupled) state, P' X P
