@@ -26,6 +26,10 @@ pub struct Data<T: Scalar = f64> {
     /// Joint positions of the bodies, `q_i = mult_i q_c + offset_i` (written by the
     /// kinematics of a model with coupled mimic joints only; see [`crate::mimic`]).
     pub jq: Vec<T>,
+    /// `sin`, `cos` of the coordinates (kinematics of a coupled model only).
+    pub csin: Vec<T>,
+    /// See `csin`.
+    pub ccos: Vec<T>,
     /// `sin q_i` (revolute joints; from the last kinematics pass).
     pub sin: Vec<T>,
     /// `cos q_i`.
@@ -110,6 +114,8 @@ impl<T: Scalar> Data<T> {
         let nc = model.dof();
         Data {
             jq: vec![T::zero(); n],
+            csin: vec![T::zero(); nc],
+            ccos: vec![T::zero(); nc],
             li_x: vec![Transform::identity(); n],
             o_x: vec![Transform::identity(); n],
             sin: vec![T::zero(); n],

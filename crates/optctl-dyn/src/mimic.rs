@@ -80,18 +80,28 @@ pub struct MimicJoint {
     pub offset: f64,
 }
 
+/// Where the kinematics of a coupled model take a joint's sine and cosine from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum JointTrig {
+    /// Its coordinate's (multiplier 1, offset 0: the coordinate's own joint included).
+    Same,
+    /// Its coordinate's with the sine negated (multiplier -1, offset 0).
+    Negated,
+    /// Its own, of `multiplier q + offset`.
+    Own,
+}
+
 /// The map from a model's coordinates to its joints (`q_i = mult_i q_{coord_i} + offset_i`
 /// for body `i`), with the coordinates' names and limits.
 #[derive(Clone, Debug)]
 pub(crate) struct Coupling<T: Scalar = f64> {
     /// Whether any joint follows another (else the map is the identity).
     pub(crate) coupled: bool,
-    /// Coordinate of each body's joint.
-    pub(crate) coord: Vec<usize>,
-    /// Multiplier of each body's joint on its coordinate.
-    pub(crate) mult: Vec<T>,
-    /// Offset of each body's joint.
-    pub(crate) offset: Vec<T>,
+    /// Per body: the coordinate of its joint, the multiplier on it and the offset (one
+    /// entry, so that each lookup in the recursions is one load).
+    pub(crate) map: Vec<(usize, T, T)>,
+    /// Per body: where the kinematics take `sin q_i`, `cos q_i` from.
+    pub(crate) trig: Vec<JointTrig>,
     /// The body whose joint is coordinate `c`.
     pub(crate) coord_body: Vec<usize>,
     /// Names of the coordinates (their joints' names).
@@ -212,9 +222,20 @@ impl Coupling<f64> {
             coupled,
             parents,
             names: coord_body.iter().map(|&b| joint_names[b].clone()).collect(),
-            coord,
-            mult,
-            offset,
+            map: (0..n).map(|i| (coord[i], mult[i], offset[i])).collect(),
+            trig: (0..n)
+                .map(|i| {
+                    if offset[i] != 0.0 {
+                        JointTrig::Own
+                    } else if mult[i] == 1.0 {
+                        JointTrig::Same
+                    } else if mult[i] == -1.0 {
+                        JointTrig::Negated
+                    } else {
+                        JointTrig::Own
+                    }
+                })
+                .collect(),
             coord_body,
             limits: coord_limits,
             mimics,
@@ -225,9 +246,12 @@ impl Coupling<f64> {
     pub(crate) fn cast<U: Scalar>(&self) -> Coupling<U> {
         Coupling {
             coupled: self.coupled,
-            coord: self.coord.clone(),
-            mult: self.mult.iter().map(|&x| U::from_f64(x)).collect(),
-            offset: self.offset.iter().map(|&x| U::from_f64(x)).collect(),
+            map: self
+                .map
+                .iter()
+                .map(|&(c, m, o)| (c, U::from_f64(m), U::from_f64(o)))
+                .collect(),
+            trig: self.trig.clone(),
             coord_body: self.coord_body.clone(),
             names: self.names.clone(),
             limits: self.limits.clone(),
@@ -238,15 +262,16 @@ impl Coupling<f64> {
 }
 
 /// The coordinate map applied inside the recursions: joint values from coordinates on the
-/// way in, projections added onto coordinates on the way out. Without mimic joints each
-/// is the identity (one well-predicted branch).
+/// way in, projections added onto coordinates on the way out. `C` is
+/// [`Model::is_coupled`], a compile-time parameter of each algorithm (which dispatches once
+/// per call), so that without mimic joints every helper is the identity at no cost.
 impl<T: Scalar> Model<T> {
     /// Position of body `i`'s joint: `q_i = mult_i q_c + offset_i`.
     #[inline(always)]
-    pub(crate) fn joint_position(&self, q: &[T], i: usize) -> T {
-        let c = &self.coupling;
-        if c.coupled {
-            c.mult[i] * q[c.coord[i]] + c.offset[i]
+    pub(crate) fn joint_position<const C: bool>(&self, q: &[T], i: usize) -> T {
+        if C {
+            let (c, m, o) = self.coupling.map[i];
+            m * q[c] + o
         } else {
             q[i]
         }
@@ -254,50 +279,106 @@ impl<T: Scalar> Model<T> {
     /// A rate (velocity, acceleration, any `qd`-like vector) of body `i`'s joint:
     /// `mult_i x_c`.
     #[inline(always)]
-    pub(crate) fn joint_rate(&self, x: &[T], i: usize) -> T {
-        let c = &self.coupling;
-        if c.coupled {
-            c.mult[i] * x[c.coord[i]]
+    pub(crate) fn joint_rate<const C: bool>(&self, x: &[T], i: usize) -> T {
+        if C {
+            let (c, m, _) = self.coupling.map[i];
+            m * x[c]
         } else {
             x[i]
         }
     }
     /// Prepares a coordinate vector to receive [`Model::put`] (zeros it when coupled).
     #[inline(always)]
-    pub(crate) fn begin(&self, out: &mut [T]) {
-        if self.coupling.coupled {
+    pub(crate) fn begin<const C: bool>(&self, out: &mut [T]) {
+        if C {
             out.fill(T::zero());
         }
     }
     /// Body `i`'s joint projection `value` into the coordinate vector `out`
     /// (`out = P' x` over all bodies): `out_c += mult_i value`.
     #[inline(always)]
-    pub(crate) fn put(&self, out: &mut [T], i: usize, value: T) {
-        let c = &self.coupling;
-        if c.coupled {
-            let k = c.coord[i];
-            out[k] += c.mult[i] * value;
+    pub(crate) fn put<const C: bool>(&self, out: &mut [T], i: usize, value: T) {
+        if C {
+            let (k, m, _) = self.coupling.map[i];
+            out[k] += m * value;
         } else {
             out[i] = value;
         }
     }
     /// Prepares a coordinate matrix to receive [`Model::put_entry`].
     #[inline(always)]
-    pub(crate) fn begin_matrix(&self, out: &mut DMatrix<T>) {
-        if self.coupling.coupled {
-            out.fill(T::zero());
+    pub(crate) fn begin_matrix<const C: bool>(&self, out: &mut DMatrix<T>) {
+        if C {
+            out.as_mut_slice().fill(T::zero());
         }
     }
     /// Entry `(i, j)` of a full joint matrix `X` into `out = P' X P`:
     /// `out_{c_i c_j} += mult_i mult_j value`. Each full entry must be put once.
     #[inline(always)]
-    pub(crate) fn put_entry(&self, out: &mut DMatrix<T>, i: usize, j: usize, value: T) {
-        let c = &self.coupling;
-        if c.coupled {
-            let (a, b) = (c.coord[i], c.coord[j]);
-            out[(a, b)] += c.mult[i] * c.mult[j] * value;
+    pub(crate) fn put_entry<const C: bool>(
+        &self,
+        out: &mut DMatrix<T>,
+        i: usize,
+        j: usize,
+        value: T,
+    ) {
+        if C {
+            let ((a, ma, _), (b, mb, _)) = (self.coupling.map[i], self.coupling.map[j]);
+            let rows = out.nrows();
+            out.as_mut_slice()[a + b * rows] += ma * mb * value;
         } else {
             out[(i, j)] = value;
+        }
+    }
+    /// Entries `(i, j)` and `(j, i)` (`i != j`) of a symmetric full joint matrix, both
+    /// `value`, into `out = P' X P` ([`Model::put_entry`] twice, one lookup).
+    #[inline(always)]
+    pub(crate) fn put_symmetric<const C: bool>(
+        &self,
+        out: &mut DMatrix<T>,
+        i: usize,
+        j: usize,
+        value: T,
+    ) {
+        if C {
+            let ((a, ma, _), (b, mb, _)) = (self.coupling.map[i], self.coupling.map[j]);
+            let rows = out.nrows();
+            let w = ma * mb * value;
+            let s = out.as_mut_slice();
+            s[a + b * rows] += w;
+            s[b + a * rows] += w;
+        } else {
+            out[(i, j)] = value;
+            out[(j, i)] = value;
+        }
+    }
+    /// [`Model::put_symmetric`] of `u` into `a` and `v` into `b` with one lookup (`M` and
+    /// `Mdot` of one pass).
+    #[inline(always)]
+    pub(crate) fn put_symmetric2<const C: bool>(
+        &self,
+        a: &mut DMatrix<T>,
+        b: &mut DMatrix<T>,
+        i: usize,
+        j: usize,
+        u: T,
+        v: T,
+    ) {
+        if C {
+            let ((ci, mi, _), (cj, mj, _)) = (self.coupling.map[i], self.coupling.map[j]);
+            let rows = a.nrows();
+            let w = mi * mj;
+            let (k, l) = (ci + cj * rows, cj + ci * rows);
+            let (sa, sb) = (a.as_mut_slice(), b.as_mut_slice());
+            sa[k] += w * u;
+            sa[l] += w * u;
+            sb[k] += w * v;
+            sb[l] += w * v;
+        } else {
+            a[(i, j)] = u;
+            a[(j, i)] = u;
+            b[(i, j)] = v;
+            b[(j, i)] = v;
         }
     }
     /// The parent structure of `M(q)` in coordinates for the tree-sparse Cholesky

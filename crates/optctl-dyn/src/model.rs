@@ -131,8 +131,7 @@ impl<T: Scalar> Model<T> {
     /// The coordinate that body `i`'s joint follows, with the multiplier and offset:
     /// `q_i = multiplier * q[coordinate] + offset`.
     pub fn joint_coordinate(&self, i: usize) -> (usize, T, T) {
-        let c = &self.coupling;
-        (c.coord[i], c.mult[i], c.offset[i])
+        self.coupling.map[i]
     }
     /// The body whose joint is coordinate `c`.
     pub fn coordinate_body(&self, c: usize) -> usize {
@@ -425,7 +424,7 @@ impl Model<f64> {
             // are in the tree: whether it moves mass is checked on M(q) itself by the
             // loader, not body by body.
             let c = &self.coupling;
-            if c.coupled && c.coord.iter().filter(|&&k| k == c.coord[i]).count() > 1 {
+            if c.coupled && c.map.iter().filter(|m| m.0 == c.map[i].0).count() > 1 {
                 continue;
             }
             let moves_something = (i..self.subtree_end[i]).any(|k| {

@@ -42,6 +42,27 @@ fn json_has_every_timed_path() {
             let x = x.as_f64().unwrap_or(f64::NAN);
             assert!(x.is_finite() && x > 0.0, "{name}: {x}");
         }
+        let load = v["load_ms"].as_f64().unwrap_or(f64::NAN);
+        assert!(load.is_finite() && load > 0.0, "load_ms {load}");
+    }
+}
+
+#[test]
+fn mimic_mode_changes_the_coordinates() {
+    let path = repo("fixtures/corpus/panda.urdf");
+    for (mode, dof) in [("coupled", 8), ("independent", 9)] {
+        let o = optctl(&[
+            "bench",
+            path.to_str().unwrap(),
+            "--json",
+            "--samples",
+            "20",
+            "--mimic",
+            mode,
+        ]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("JSON");
+        assert_eq!(v["dof"], dof, "{mode}");
     }
 }
 

@@ -165,6 +165,22 @@ pub fn all_terms(
     tau: &[f64],
     z: &[f64],
 ) -> Result<(), NotPositiveDefinite> {
+    if model.is_coupled() {
+        pass::<true>(model, terms, q, qd, tau, z)
+    } else {
+        pass::<false>(model, terms, q, qd, tau, z)
+    }
+}
+
+#[inline(always)]
+fn pass<const C: bool>(
+    model: &Model<f64>,
+    terms: &mut AllTerms,
+    q: &[f64],
+    qd: &[f64],
+    tau: &[f64],
+    z: &[f64],
+) -> Result<(), NotPositiveDefinite> {
     let nc = model.dof();
     check_len("q", q, nc);
     check_len("qd", qd, nc);
@@ -174,10 +190,9 @@ pub fn all_terms(
     let n = model.nbodies();
     let w = terms;
     w.fit_bodies(n);
-    let coupled = model.is_coupled();
-    if coupled {
+    if C {
         for i in 0..n {
-            w.jq[i] = model.joint_position(q, i);
+            w.jq[i] = model.joint_position::<C>(q, i);
         }
         crate::trig::sin_cos_into(&w.jq, &mut w.sin, &mut w.cos);
     } else {
@@ -190,12 +205,12 @@ pub fn all_terms(
     };
     for i in 0..n {
         let joint = &model.joints[i];
-        let qi = if coupled { w.jq[i] } else { q[i] };
+        let qi = if C { w.jq[i] } else { q[i] };
         let x = joint.transform_sc(qi, w.sin[i], w.cos[i]);
         let inertia = &model.inertias[i];
-        let qdi = model.joint_rate(qd, i);
+        let qdi = model.joint_rate::<C>(qd, i);
         let vj = joint.motion(qdi);
-        let vzj = joint.motion(model.joint_rate(z, i));
+        let vzj = joint.motion(model.joint_rate::<C>(z, i));
         let (v, a, ap, vz, ez) = match model.parents[i] {
             Some(p) => {
                 let v = x.inv_act_motion(&w.v[p]) + vj;
@@ -227,18 +242,18 @@ pub fn all_terms(
     }
     // The CRBA's chain carry (see `crba`): the same additions in the same order.
     let mut carried: Option<Inertia<f64>> = None;
-    model.begin(&mut w.bias);
-    model.begin(&mut w.g);
-    model.begin(&mut w.mdot_z);
-    model.begin_matrix(&mut w.m);
+    model.begin::<C>(&mut w.bias);
+    model.begin::<C>(&mut w.g);
+    model.begin::<C>(&mut w.mdot_z);
+    model.begin_matrix::<C>(&mut w.m);
     for i in (0..n).rev() {
         let joint = &model.joints[i];
         let x = w.li_x[i];
         let (f, fg, fz, hz) = (w.f[i], w.fg[i], w.fz[i], w.hz[i]);
-        model.put(&mut w.bias, i, joint.project(&f));
-        model.put(&mut w.g, i, joint.project(&fg));
+        model.put::<C>(&mut w.bias, i, joint.project(&f));
+        model.put::<C>(&mut w.g, i, joint.project(&fg));
         let mdot_z = joint.project(&fz) + joint.cross_motion(&w.v[i], 1.0).dot(&hz);
-        model.put(&mut w.mdot_z, i, mdot_z);
+        model.put::<C>(&mut w.mdot_z, i, mdot_z);
         let mut yc = w.ycrb[i];
         if let Some(c) = carried.take() {
             yc += c;
@@ -257,14 +272,13 @@ pub fn all_terms(
             }
         }
         let mut fs = joint.inertia_times_subspace(&yc);
-        model.put_entry(&mut w.m, i, i, joint.project(&fs));
+        model.put_entry::<C>(&mut w.m, i, i, joint.project(&fs));
         let mut j = i;
         while let Some(p) = model.parents[j] {
             fs = w.li_x[j].act_force(&fs);
             j = p;
             let mij = model.joints[j].project(&fs);
-            model.put_entry(&mut w.m, i, j, mij);
-            model.put_entry(&mut w.m, j, i, mij);
+            model.put_symmetric::<C>(&mut w.m, i, j, mij);
         }
     }
     for i in 0..nc {

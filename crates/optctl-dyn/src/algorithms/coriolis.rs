@@ -23,9 +23,19 @@ pub fn coriolis_matrix<'a, T: Scalar>(
     q: &[T],
     qd: &[T],
 ) -> &'a DMatrix<T> {
+    if model.is_coupled() {
+        pass::<T, true>(model, data, q, qd)
+    } else {
+        pass::<T, false>(model, data, q, qd)
+    }
+    &data.c
+}
+
+#[inline(always)]
+fn pass<T: Scalar, const C: bool>(model: &Model<T>, data: &mut Data<T>, q: &[T], qd: &[T]) {
     let n = model.nbodies();
-    world_velocities(model, data, q, qd);
-    model.begin_matrix(&mut data.c);
+    world_velocities::<_, C>(model, data, q, qd);
+    model.begin_matrix::<C>(&mut data.c);
     // Body factors B = 1/2 (Ydot - [l]x) from the rates and the angular momenta l.
     for i in 0..n {
         let (y, v) = (&data.oycrb[i], &data.ov[i]);
@@ -40,14 +50,14 @@ pub fn coriolis_matrix<'a, T: Scalar>(
         data.ocf[i] = yc.mul_motion(&data.odj[i]) + bc.apply(&ji);
         for j in i..model.subtree_end[i] {
             let cij = ji.dot(&data.ocf[j]);
-            model.put_entry(&mut data.c, i, j, cij);
+            model.put_entry::<C>(&mut data.c, i, j, cij);
         }
         let ag = yc.mul_motion(&ji);
         let r = bc.apply_transposed(&ji);
         let mut k = model.parents[i];
         while let Some(j) = k {
             let cij = data.odj[j].dot(&ag) + data.oj[j].dot(&r);
-            model.put_entry(&mut data.c, i, j, cij);
+            model.put_entry::<C>(&mut data.c, i, j, cij);
             k = model.parents[j];
         }
         if let Some(p) = model.parents[i] {
@@ -55,5 +65,4 @@ pub fn coriolis_matrix<'a, T: Scalar>(
             data.obc[p] += bc;
         }
     }
-    &data.c
 }

@@ -11,11 +11,21 @@ use nalgebra::DMatrix;
 /// `F = Ic_i S_i`, `M_ii = S_i' F`, and up the path to the root `F <- pXj F`,
 /// `M_ij = M_ji = S_j' F` for each ancestor `j`. Result (full, symmetric) in `data.m`.
 pub fn crba<'a, T: Scalar>(model: &Model<T>, data: &'a mut Data<T>, q: &[T]) -> &'a DMatrix<T> {
+    if model.is_coupled() {
+        crba_pass::<T, true>(model, data, q)
+    } else {
+        crba_pass::<T, false>(model, data, q)
+    }
+    &data.m
+}
+
+#[inline(always)]
+fn crba_pass<T: Scalar, const C: bool>(model: &Model<T>, data: &mut Data<T>, q: &[T]) {
     let n = model.nbodies();
-    joint_sin_cos(model, data, q);
-    model.begin_matrix(&mut data.m);
+    joint_sin_cos::<_, C>(model, data, q);
+    model.begin_matrix::<C>(&mut data.m);
     for i in 0..n {
-        data.li_x[i] = joint_transform(model, data, q, i);
+        data.li_x[i] = joint_transform::<_, C>(model, data, q, i);
         data.ycrb[i] = model.inertias[i];
     }
     // The contribution of body i + 1 to its parent i when that is the chain step: the
@@ -37,15 +47,13 @@ pub fn crba<'a, T: Scalar>(model: &Model<T>, data: &'a mut Data<T>, q: &[T]) -> 
             }
         }
         let mut f = model.joints[i].inertia_times_subspace(&yc);
-        model.put_entry(&mut data.m, i, i, model.joints[i].project(&f));
+        model.put_entry::<C>(&mut data.m, i, i, model.joints[i].project(&f));
         let mut j = i;
         while let Some(p) = model.parents[j] {
             f = data.li_x[j].act_force(&f);
             j = p;
             let mij = model.joints[j].project(&f);
-            model.put_entry(&mut data.m, i, j, mij);
-            model.put_entry(&mut data.m, j, i, mij);
+            model.put_symmetric::<C>(&mut data.m, i, j, mij);
         }
     }
-    &data.m
 }

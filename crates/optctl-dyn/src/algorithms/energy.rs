@@ -22,17 +22,25 @@ pub fn potential_energy<T: Scalar>(model: &Model<T>, data: &mut Data<T>, q: &[T]
 
 /// Kinetic energy `1/2 qd' M(q) qd = 1/2 sum_i v_i' I_i v_i` (body-frame twists).
 pub fn kinetic_energy<T: Scalar>(model: &Model<T>, data: &mut Data<T>, q: &[T], qd: &[T]) -> T {
+    if model.is_coupled() {
+        kinetic::<T, true>(model, data, q, qd)
+    } else {
+        kinetic::<T, false>(model, data, q, qd)
+    }
+}
+
+fn kinetic<T: Scalar, const C: bool>(model: &Model<T>, data: &mut Data<T>, q: &[T], qd: &[T]) -> T {
     let n = model.nbodies();
     check_len("q", q, model.dof());
     check_len("qd", qd, model.dof());
-    joint_sin_cos(model, data, q);
+    joint_sin_cos::<_, C>(model, data, q);
     let mut e = T::zero();
     for i in 0..n {
         let joint = &model.joints[i];
-        let x = joint_transform(model, data, q, i);
+        let x = joint_transform::<_, C>(model, data, q, i);
         let v = match model.parents[i] {
-            Some(p) => x.inv_act_motion(&data.v[p]) + joint.motion(model.joint_rate(qd, i)),
-            None => joint.motion(model.joint_rate(qd, i)),
+            Some(p) => x.inv_act_motion(&data.v[p]) + joint.motion(model.joint_rate::<C>(qd, i)),
+            None => joint.motion(model.joint_rate::<C>(qd, i)),
         };
         data.v[i] = v;
         e += v.dot(&model.inertias[i].mul_motion(&v));

@@ -12,12 +12,22 @@ use crate::spatial::{Force, cross, mat_tr_vec};
 /// `f_i = I_i a_i = (h_i x a_i, m_i a_i)`, and `G_i = S_i' f_i`, `f_p += pXi f_i`.
 /// Result in `data.g`.
 pub fn gravity<'a, T: Scalar>(model: &Model<T>, data: &'a mut Data<T>, q: &[T]) -> &'a [T] {
+    if model.is_coupled() {
+        gravity_pass::<T, true>(model, data, q)
+    } else {
+        gravity_pass::<T, false>(model, data, q)
+    }
+    &data.g
+}
+
+#[inline(always)]
+fn gravity_pass<T: Scalar, const C: bool>(model: &Model<T>, data: &mut Data<T>, q: &[T]) {
     let n = model.nbodies();
     check_len("q", q, model.dof());
-    joint_sin_cos(model, data, q);
+    joint_sin_cos::<_, C>(model, data, q);
     let a0 = -model.gravity;
     for i in 0..n {
-        let x = joint_transform(model, data, q, i);
+        let x = joint_transform::<_, C>(model, data, q, i);
         let ap = match model.parents[i] {
             Some(p) => data.a[p].lin,
             None => a0,
@@ -31,14 +41,13 @@ pub fn gravity<'a, T: Scalar>(model: &Model<T>, data: &'a mut Data<T>, q: &[T]) 
         data.a[i].lin = a;
         data.li_x[i] = x;
     }
-    model.begin(&mut data.g);
+    model.begin::<C>(&mut data.g);
     for i in (0..n).rev() {
         let f = data.f[i];
-        model.put(&mut data.g, i, model.joints[i].project(&f));
+        model.put::<C>(&mut data.g, i, model.joints[i].project(&f));
         if let Some(p) = model.parents[i] {
             let fp = data.li_x[i].act_force(&f);
             data.f[p] += fp;
         }
     }
-    &data.g
 }

@@ -4,6 +4,7 @@
 use super::check_len;
 use crate::data::Data;
 use crate::joint::JointKind;
+use crate::mimic::JointTrig;
 use crate::model::Model;
 use crate::scalar::Scalar;
 use crate::spatial::Transform;
@@ -12,15 +13,41 @@ use crate::spatial::Transform;
 /// ([`Scalar::sin_cos_slice`]: for `f64` all joints, in one pass that pipelines ahead of
 /// the recursions).
 #[inline(always)]
-pub(crate) fn joint_sin_cos<T: Scalar>(model: &Model<T>, data: &mut Data<T>, q: &[T]) {
+pub(crate) fn joint_sin_cos<T: Scalar, const C: bool>(
+    model: &Model<T>,
+    data: &mut Data<T>,
+    q: &[T],
+) {
     check_len("q", q, model.dof());
     let joints = &model.joints;
     let revolute = |i: usize| joints[i].kind == JointKind::Revolute;
-    if model.is_coupled() {
+    if C {
+        // The coordinates' sines and cosines in one pass over q; a joint that follows with
+        // multiplier 1 (or -1) and offset 0 takes its coordinate's, any other its own.
+        let coupling = &model.coupling;
+        let cb = &coupling.coord_body;
+        T::sin_cos_slice(q, &mut data.csin, &mut data.ccos, |c| revolute(cb[c]));
         for i in 0..model.nbodies() {
-            data.jq[i] = model.joint_position(q, i);
+            let (c, m, o) = coupling.map[i];
+            let qi = m * q[c] + o;
+            data.jq[i] = qi;
+            match coupling.trig[i] {
+                JointTrig::Same => {
+                    data.sin[i] = data.csin[c];
+                    data.cos[i] = data.ccos[c];
+                }
+                JointTrig::Negated => {
+                    data.sin[i] = -data.csin[c];
+                    data.cos[i] = data.ccos[c];
+                }
+                JointTrig::Own => {
+                    if revolute(i) {
+                        data.sin[i] = qi.sin();
+                        data.cos[i] = qi.cos();
+                    }
+                }
+            }
         }
-        T::sin_cos_slice(&data.jq, &mut data.sin, &mut data.cos, revolute);
     } else {
         T::sin_cos_slice(q, &mut data.sin, &mut data.cos, revolute);
     }
@@ -28,13 +55,13 @@ pub(crate) fn joint_sin_cos<T: Scalar>(model: &Model<T>, data: &mut Data<T>, q: 
 
 /// `pXi(q_i)` from the sines and cosines of [`joint_sin_cos`].
 #[inline(always)]
-pub(crate) fn joint_transform<T: Scalar>(
+pub(crate) fn joint_transform<T: Scalar, const C: bool>(
     model: &Model<T>,
     data: &Data<T>,
     q: &[T],
     i: usize,
 ) -> Transform<T> {
-    let qi = if model.is_coupled() { data.jq[i] } else { q[i] };
+    let qi = if C { data.jq[i] } else { q[i] };
     model.joints[i].transform_sc(qi, data.sin[i], data.cos[i])
 }
 
@@ -42,10 +69,23 @@ pub(crate) fn joint_transform<T: Scalar>(
 /// `0Xi = 0Xp pXi` into `data.o_x` (poses of the body frames in the root frame).
 #[inline]
 pub fn forward_kinematics<T: Scalar>(model: &Model<T>, data: &mut Data<T>, q: &[T]) {
+    if model.is_coupled() {
+        forward_kinematics_impl::<T, true>(model, data, q)
+    } else {
+        forward_kinematics_impl::<T, false>(model, data, q)
+    }
+}
+
+#[inline(always)]
+pub(crate) fn forward_kinematics_impl<T: Scalar, const C: bool>(
+    model: &Model<T>,
+    data: &mut Data<T>,
+    q: &[T],
+) {
     let n = model.nbodies();
-    joint_sin_cos(model, data, q);
+    joint_sin_cos::<_, C>(model, data, q);
     for i in 0..n {
-        let x = joint_transform(model, data, q, i);
+        let x = joint_transform::<_, C>(model, data, q, i);
         data.li_x[i] = x;
         data.o_x[i] = match model.parents[i] {
             Some(p) => data.o_x[p].compose(&x),
@@ -61,13 +101,18 @@ pub fn forward_kinematics<T: Scalar>(model: &Model<T>, data: &mut Data<T>, q: &[
 /// (`data.oycrb`, to be accumulated by the caller's backward pass) and its rate
 /// `Ydot_i = Y_i.variation(ov_i)` (`data.oydot`).
 #[inline(always)]
-pub(crate) fn world_velocities<T: Scalar>(model: &Model<T>, data: &mut Data<T>, q: &[T], qd: &[T]) {
+pub(crate) fn world_velocities<T: Scalar, const C: bool>(
+    model: &Model<T>,
+    data: &mut Data<T>,
+    q: &[T],
+    qd: &[T],
+) {
     check_len("qd", qd, model.dof());
-    forward_kinematics(model, data, q);
+    forward_kinematics_impl::<T, C>(model, data, q);
     for i in 0..model.nbodies() {
         let x = data.o_x[i];
         let ji = model.joints[i].subspace_in(&x);
-        let qdi = model.joint_rate(qd, i);
+        let qdi = model.joint_rate::<C>(qd, i);
         let vi = match model.parents[i] {
             Some(p) => data.ov[p] + ji.scale(qdi),
             None => ji.scale(qdi),

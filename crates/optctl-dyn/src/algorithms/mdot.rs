@@ -18,26 +18,33 @@ pub fn mass_matrix_derivative<'a, T: Scalar>(
     q: &[T],
     qd: &[T],
 ) -> &'a DMatrix<T> {
+    if model.is_coupled() {
+        pass::<T, true>(model, data, q, qd)
+    } else {
+        pass::<T, false>(model, data, q, qd)
+    }
+    &data.mdot
+}
+
+#[inline(always)]
+fn pass<T: Scalar, const C: bool>(model: &Model<T>, data: &mut Data<T>, q: &[T], qd: &[T]) {
     let n = model.nbodies();
-    world_velocities(model, data, q, qd);
-    model.begin_matrix(&mut data.m);
-    model.begin_matrix(&mut data.mdot);
+    world_velocities::<_, C>(model, data, q, qd);
+    model.begin_matrix::<C>(&mut data.m);
+    model.begin_matrix::<C>(&mut data.mdot);
     for i in (0..n).rev() {
         let yc = data.oycrb[i];
         let yd = data.oydot[i];
         let (ji, dji) = (data.oj[i], data.odj[i]);
         let f = yc.mul_motion(&ji);
         let df = yd.apply(&ji) + yc.mul_motion(&dji);
-        model.put_entry(&mut data.m, i, i, ji.dot(&f));
-        model.put_entry(&mut data.mdot, i, i, dji.dot(&f) + ji.dot(&df));
+        model.put_entry::<C>(&mut data.m, i, i, ji.dot(&f));
+        model.put_entry::<C>(&mut data.mdot, i, i, dji.dot(&f) + ji.dot(&df));
         let mut k = model.parents[i];
         while let Some(j) = k {
             let mji = data.oj[j].dot(&f);
             let dji = data.odj[j].dot(&f) + data.oj[j].dot(&df);
-            model.put_entry(&mut data.m, j, i, mji);
-            model.put_entry(&mut data.m, i, j, mji);
-            model.put_entry(&mut data.mdot, j, i, dji);
-            model.put_entry(&mut data.mdot, i, j, dji);
+            model.put_symmetric2::<C>(&mut data.m, &mut data.mdot, j, i, mji, dji);
             k = model.parents[j];
         }
         if let Some(p) = model.parents[i] {
@@ -45,5 +52,4 @@ pub fn mass_matrix_derivative<'a, T: Scalar>(
             data.oydot[p] += yd;
         }
     }
-    &data.mdot
 }

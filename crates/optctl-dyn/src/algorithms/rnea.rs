@@ -35,18 +35,33 @@ pub(crate) fn rnea_impl<T: Scalar>(
     qd: &[T],
     qdd: Option<&[T]>,
 ) {
+    if model.is_coupled() {
+        rnea_pass::<T, true>(model, data, q, qd, qdd)
+    } else {
+        rnea_pass::<T, false>(model, data, q, qd, qdd)
+    }
+}
+
+#[inline(always)]
+fn rnea_pass<T: Scalar, const C: bool>(
+    model: &Model<T>,
+    data: &mut Data<T>,
+    q: &[T],
+    qd: &[T],
+    qdd: Option<&[T]>,
+) {
     let n = model.nbodies();
     check_len("q", q, model.dof());
     check_len("qd", qd, model.dof());
-    joint_sin_cos(model, data, q);
+    joint_sin_cos::<_, C>(model, data, q);
     let a0 = Motion {
         ang: nalgebra::Vector3::zeros(),
         lin: -model.gravity,
     };
     for i in 0..n {
         let joint = &model.joints[i];
-        let x = joint_transform(model, data, q, i);
-        let qdi = model.joint_rate(qd, i);
+        let x = joint_transform::<_, C>(model, data, q, i);
+        let qdi = model.joint_rate::<C>(qd, i);
         let vj = joint.motion(qdi);
         let (v, mut a) = match model.parents[i] {
             Some(p) => {
@@ -57,7 +72,7 @@ pub(crate) fn rnea_impl<T: Scalar>(
             None => (vj, x.inv_act_motion(&a0)),
         };
         if let Some(qdd) = qdd {
-            a += joint.motion(model.joint_rate(qdd, i));
+            a += joint.motion(model.joint_rate::<C>(qdd, i));
         }
         let inertia = &model.inertias[i];
         let h = inertia.mul_motion(&v);
@@ -66,10 +81,10 @@ pub(crate) fn rnea_impl<T: Scalar>(
         data.v[i] = v;
         data.a[i] = a;
     }
-    model.begin(&mut data.tau);
+    model.begin::<C>(&mut data.tau);
     for i in (0..n).rev() {
         let f: Force<T> = data.f[i];
-        model.put(&mut data.tau, i, model.joints[i].project(&f));
+        model.put::<C>(&mut data.tau, i, model.joints[i].project(&f));
         if let Some(p) = model.parents[i] {
             let fp = data.li_x[i].act_force(&f);
             data.f[p] += fp;

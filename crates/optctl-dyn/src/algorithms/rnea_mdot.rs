@@ -202,11 +202,27 @@ fn run<T: Scalar, const ADJOINT: bool>(
     a: &[T],
     z: &[T],
 ) {
+    if model.is_coupled() {
+        pass::<T, ADJOINT, true>(model, data, q, qd, a, z)
+    } else {
+        pass::<T, ADJOINT, false>(model, data, q, qd, a, z)
+    }
+}
+
+#[inline(always)]
+fn pass<T: Scalar, const ADJOINT: bool, const C: bool>(
+    model: &Model<T>,
+    data: &mut Data<T>,
+    q: &[T],
+    qd: &[T],
+    a: &[T],
+    z: &[T],
+) {
     let n = model.nbodies();
     check_len("qd", qd, model.dof());
     check_len("a", a, model.dof());
     check_len("z", z, model.dof());
-    joint_sin_cos(model, data, q);
+    joint_sin_cos::<_, C>(model, data, q);
     let half = T::from_f64(0.5);
     let a0 = Motion {
         ang: nalgebra::Vector3::zeros(),
@@ -214,8 +230,8 @@ fn run<T: Scalar, const ADJOINT: bool>(
     };
     for i in 0..n {
         let joint = &model.joints[i];
-        let x = joint_transform(model, data, q, i);
-        let (qdi, zi) = (model.joint_rate(qd, i), model.joint_rate(z, i));
+        let x = joint_transform::<_, C>(model, data, q, i);
+        let (qdi, zi) = (model.joint_rate::<C>(qd, i), model.joint_rate::<C>(z, i));
         let s = qdi - zi * half;
         let vj = joint.motion(qdi);
         let uj = joint.motion(s);
@@ -231,7 +247,7 @@ fn run<T: Scalar, const ADJOINT: bool>(
             // v = S qd is parallel to u = S s: beta = b.
             None => (vj, uj, x.inv_act_motion(&a0)),
         };
-        b += joint.motion(model.joint_rate(a, i));
+        b += joint.motion(model.joint_rate::<C>(a, i));
         let inertia = &model.inertias[i];
         if ADJOINT {
             let dv = joint.cross_motion(&v, zi);
@@ -248,13 +264,13 @@ fn run<T: Scalar, const ADJOINT: bool>(
         ws.u[i] = u;
         ws.beta[i] = b;
     }
-    model.begin(&mut data.tau);
+    model.begin::<C>(&mut data.tau);
     for i in (0..n).rev() {
         let joint = &model.joints[i];
         let f: Force<T> = data.f[i];
         let h: Force<T> = data.rnea_mdot.h[i];
         let tau = joint.project(&f) - joint.cross_motion(&data.v[i], T::one()).dot(&h);
-        model.put(&mut data.tau, i, tau);
+        model.put::<C>(&mut data.tau, i, tau);
         if let Some(p) = model.parents[i] {
             let x = &data.li_x[i];
             let fp = x.act_force(&f);

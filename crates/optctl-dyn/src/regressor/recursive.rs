@@ -86,10 +86,10 @@ struct MdotArg<'a, T: Scalar> {
 
 impl<T: Scalar> MdotArg<'_, T> {
     #[inline(always)]
-    fn at(&self, model: &Model<T>, qd: &[T], k: usize) -> T {
-        let qdk = model.joint_rate(qd, k);
+    fn at<const C: bool>(&self, model: &Model<T>, qd: &[T], k: usize) -> T {
+        let qdk = model.joint_rate::<C>(qd, k);
         match self.uvec {
-            Some((u, c)) => qdk * self.uq + model.joint_rate(u, k) * c,
+            Some((u, c)) => qdk * self.uq + model.joint_rate::<C>(u, k) * c,
             None => qdk * self.uq,
         }
     }
@@ -123,8 +123,15 @@ fn subspace_seen_from<T: Scalar>(joint: &Joint<T>, pose: &Transform<T>) -> Motio
 /// Writes one 1 x 10 block of the column-major `n x 10 n` matrix `y` (row `i`, block
 /// `k`).
 #[inline(always)]
-fn put<T: Scalar>(model: &Model<T>, y: &mut [T], n: usize, i: usize, k: usize, row: &[T; 10]) {
-    if model.is_coupled() {
+fn put<T: Scalar, const C: bool>(
+    model: &Model<T>,
+    y: &mut [T],
+    n: usize,
+    i: usize,
+    k: usize,
+    row: &[T; 10],
+) {
+    if C {
         // Row i of the full regressor onto its coordinate: Y_r = P' Y.
         let (c, m, _) = model.joint_coordinate(i);
         let block = &mut y[10 * k * n + c..];
@@ -225,12 +232,16 @@ pub fn regressor<T: Scalar>(
             (a, vel, t11)
         }
     };
-    run(model, data, q, qd, acc, vel, c, y);
+    if model.is_coupled() {
+        run::<T, true>(model, data, q, qd, acc, vel, c, y)
+    } else {
+        run::<T, false>(model, data, q, qd, acc, vel, c, y)
+    }
 }
 
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
-fn run<T: Scalar>(
+fn run<T: Scalar, const C: bool>(
     model: &Model<T>,
     data: &mut Data<T>,
     q: &[T],
@@ -253,9 +264,9 @@ fn run<T: Scalar>(
     let has_second = has_u || matches!(vel, Velocity::Free(_));
     for k in 0..model.nbodies() {
         let joint = &model.joints[k];
-        let x = joint.transform(model.joint_position(q, k));
+        let x = joint.transform(model.joint_position::<C>(q, k));
         let parent = model.parents[k];
-        let qdk = model.joint_rate(qd, k);
+        let qdk = model.joint_rate::<C>(qd, k);
         let vk = match parent {
             Some(p) => x.inv_act_motion(&data.v[p]) + joint.motion(qdk),
             None => joint.motion(qdk),
@@ -263,9 +274,9 @@ fn run<T: Scalar>(
         // Second velocity-like twist (W or U) and the joint rate multiplying dJ_k.
         let (second_rate, rate) = match vel {
             Velocity::Qd => (zero, qdk),
-            Velocity::Free(w) => (model.joint_rate(w, k), model.joint_rate(w, k)),
+            Velocity::Free(w) => (model.joint_rate::<C>(w, k), model.joint_rate::<C>(w, k)),
             Velocity::Scaled { lambda, mdot } => {
-                let uk = mdot.at(model, qd, k);
+                let uk = mdot.at::<C>(model, qd, k);
                 (uk, qdk * lambda + uk * half)
             }
         };
@@ -280,7 +291,7 @@ fn run<T: Scalar>(
         let bp = (match parent {
             Some(p) => x.inv_act_motion(&data.regressor.bp[p]),
             None => x.inv_act_motion(&a0),
-        } + joint.motion(model.joint_rate(acc, k)))
+        } + joint.motion(model.joint_rate::<C>(acc, k)))
             + joint.cross_motion(&vk, rate);
         let yb = match vel {
             Velocity::Qd => {
@@ -315,7 +326,7 @@ fn run<T: Scalar>(
             let dk = joint.cross_motion(&vk, one);
             add_half(&mut row, &inertia_pairing(&dk, &second));
         }
-        put(model, out, n, k, k, &row);
+        put::<T, C>(model, out, n, k, k, &row);
         let Some(p) = parent else { continue };
         // data.regressor.axes[i] holds s_ip = pXi S_i for the strict ancestors i of the body processed
         // last; after the first child of p that body is no longer p: recompute them by
@@ -341,9 +352,9 @@ fn run<T: Scalar>(
             let mut row = yb.project(&s);
             if has_u {
                 add_half(&mut row, &inertia_pairing(&w.cross_motion(&s), &second));
-                w = w - s.scale(model.joint_rate(qd, i));
+                w = w - s.scale(model.joint_rate::<C>(qd, i));
             }
-            put(model, out, n, i, k, &row);
+            put::<T, C>(model, out, n, i, k, &row);
             match model.parents[i] {
                 Some(a) => {
                     i = a;

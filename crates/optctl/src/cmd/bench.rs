@@ -41,7 +41,7 @@ pub struct BenchArgs {
     /// --scenario-file.
     #[arg(required_unless_present_any = ["scenario", "scenario_file"])]
     pub urdf: Option<PathBuf>,
-    /// Print `{"robot", "dof", "samples", "ns_per_call": {name: ns}}` (and, with
+    /// Print `{"robot", "dof", "samples", "load_ms", "ns_per_call": {name: ns}}` (and, with
     /// --scenario, `"scenario": {...}`) as JSON.
     #[arg(long)]
     pub json: bool,
@@ -233,12 +233,29 @@ pub fn bench_weights(n: usize) -> (DMatrix<f64>, DMatrix<f64>) {
 }
 
 /// The robot timings: names of [`NAMES`] with their statistics.
+/// Loads of the URDF timed for `load_ms` (the fastest is reported).
+const LOADS: usize = 5;
+
+/// The fastest of [`LOADS`] loads of `urdf` (read, parse, build, check) in ms, and the model.
+fn timed_load(urdf: &Path, options: &ModelArgs) -> Result<(f64, optctl_dyn::Model), CliError> {
+    let mut best = f64::INFINITY;
+    let mut model = None;
+    for _ in 0..LOADS {
+        let t0 = Instant::now();
+        let m = options.load(urdf)?;
+        best = best.min(t0.elapsed().as_secs_f64() * 1e3);
+        model = Some(m);
+    }
+    Ok((best, model.expect("LOADS > 0")))
+}
+
 fn bench_robot(
     urdf: &Path,
     samples: usize,
     options: &ModelArgs,
-) -> Result<(UrdfDynamics, Vec<Stat>), CliError> {
-    let mut dynamics = UrdfDynamics::new(options.load(urdf)?);
+) -> Result<(UrdfDynamics, Vec<Stat>, f64), CliError> {
+    let (load_ms, model) = timed_load(urdf, options)?;
+    let mut dynamics = UrdfDynamics::new(model);
     let n = dynamics.model().dof();
     if n == 0 {
         return Err(CliError::input(format!(
@@ -365,7 +382,7 @@ fn bench_robot(
     }
     let stats = time_interleaved(&mut algs, samples);
     drop(algs);
-    Ok((dynamics, stats))
+    Ok((dynamics, stats, load_ms))
 }
 
 /// The closed loop to time: the embedded Fig. 3 (10 s, rtol 1e-9) or a scenario file.
@@ -480,7 +497,7 @@ pub fn run(args: &BenchArgs) -> Result<(), CliError> {
     let mut out = Map::new();
     let mut text = String::new();
     if let Some(urdf) = &args.urdf {
-        let (dynamics, stats) = bench_robot(urdf, args.samples, &args.model)?;
+        let (dynamics, stats, load_ms) = bench_robot(urdf, args.samples, &args.model)?;
         let model = dynamics.model();
         let batch = args.samples.clamp(1, BATCH);
         let nbatch = args.samples.div_ceil(batch);
@@ -508,6 +525,11 @@ pub fn run(args: &BenchArgs) -> Result<(), CliError> {
         out.insert("min_ns_per_call".into(), Value::Object(ns_min));
         out.insert("batch".into(), json!(batch));
         out.insert("states".into(), json!(NSTATES));
+        out.insert("load_ms".into(), json!(load_ms));
+        text.push_str(&format!(
+            "{:<22} {load_ms:>12.3} ms (fastest of {LOADS})\n",
+            "load URDF"
+        ));
     }
     let timed = match (&args.scenario_file, args.scenario) {
         (Some(path), _) => Some(Timed::File(path)),
