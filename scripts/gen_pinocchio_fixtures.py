@@ -53,6 +53,7 @@ ROBOTS = {
     "branched_mixed": "fixtures/urdf-extra/branched_mixed.urdf",
     "serial_prismatic": "fixtures/urdf-extra/serial_prismatic.urdf",
     "chain12": "fixtures/urdf-extra/chain12.urdf",
+    "tolerant_loading": "fixtures/urdf-extra/tolerant_loading.urdf",
 }
 NSTATES = 24
 SEED = 20240601

@@ -140,7 +140,8 @@ pub enum ModelError {
         joint: String,
     },
     /// Physically impossible inertial data on one link: negative mass, an inertia tensor
-    /// that is not positive definite or violates the triangle inequality.
+    /// that is not positive semidefinite, or (strict mode) principal moments that violate
+    /// the triangle inequality.
     #[error("{file}: link '{link}': {reason}")]
     BadInertia {
         /// Source file.
@@ -150,15 +151,17 @@ pub enum ModelError {
         /// What is wrong.
         reason: String,
     },
-    /// Inertial data that make `M(q)` singular: a moving joint that moves no mass.
-    #[error(
-        "{file}: joint '{joint}' moves no mass (body '{link}'{detail}): M(q) would be singular"
-    )]
+    /// Inertial data that make `M(q)` singular: a moving joint that moves no mass, or
+    /// turns bodies with no moment of inertia about its axis.
+    #[error("{file}: joint '{joint}' {reason} (body '{link}'{detail}): M(q) would be singular")]
     SingularMass {
         /// Source file.
         file: String,
         /// Joint name.
         joint: String,
+        /// What the joint lacks, as a predicate: `moves no mass`, `turns no inertia about
+        /// its axis (...)`.
+        reason: &'static str,
         /// The body (child link) name.
         link: String,
         /// Extra information, e.g. a missing `<inertial>`.

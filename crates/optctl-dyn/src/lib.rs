@@ -9,7 +9,8 @@
 //!   [`RneaMdotPass`]), all generic over [`Scalar`];
 //! - the [`Dynamics`] / [`LinearInParameters`] traits the controllers stand on, for
 //!   [`UrdfDynamics`] (a model with its workspace, either [`CoriolisVariant`]) and the
-//!   analytic [`two_link::TwoLinkArm`]; failures are [`DynError`] / [`ModelError`];
+//!   analytic [`two_link::TwoLinkArm`]; failures are [`DynError`] / [`ModelError`], and
+//!   what a URDF load accepted with a remark is [`ModelWarning`] ([`Model::warnings`]);
 //! - helpers in named modules: [`spatial`] (the spatial algebra), [`regressor`],
 //!   [`symbolic`] (code generation), [`trig`] (the `sin`/`cos` kernel), [`base_params`].
 //!
@@ -36,8 +37,10 @@ pub mod trig;
 pub mod two_link;
 pub mod urdf;
 pub mod urdf_dynamics;
+pub mod urdf_options;
 mod urdf_regressor;
 mod urdf_xml;
+pub mod warning;
 
 pub use algorithms::{NotPositiveDefinite, RneaMdotAdjoint, RneaMdotPass};
 pub use base_params::{BaseParamOptions, BaseParameters};
@@ -52,6 +55,8 @@ pub use payload::{PayloadError, point_mass};
 pub use regressor::{ParamPartition, RegressorKind};
 pub use scalar::Scalar;
 pub use two_link::{TwoLinkArm, TwoLinkParams};
+pub use urdf_options::UrdfOptions;
+pub use warning::ModelWarning;
 
 /// The linear algebra crate of every matrix in the API (`DMatrix`, `Vector3`).
 pub use nalgebra;

@@ -33,6 +33,7 @@ use crate::error::ModelError;
 use crate::joint::{Joint, JointKind};
 use crate::scalar::Scalar;
 use crate::spatial::{Inertia, skew};
+use crate::warning::ModelWarning;
 use nalgebra::{Matrix3, SymmetricEigen, Vector3};
 
 /// Names of the ten inertial parameters of one body, in order.
@@ -82,6 +83,7 @@ pub struct Model<T: Scalar = f64> {
     pub(crate) gravity: Vector3<T>,
     pub(crate) limits: Vec<JointLimits>,
     pub(crate) friction: Vec<JointFriction>,
+    pub(crate) warnings: Vec<ModelWarning>,
 }
 
 pub use crate::builder::BodySpec;
@@ -162,6 +164,12 @@ impl<T: Scalar> Model<T> {
     /// Joint limits of all joints.
     pub fn all_limits(&self) -> &[JointLimits] {
         &self.limits
+    }
+    /// What the URDF loader accepted with a remark (empty for models built in code): one
+    /// [`ModelWarning`] per link with a triangle-inequality violation, repeated element or
+    /// ignored `<mimic>`.
+    pub fn warnings(&self) -> &[ModelWarning] {
+        &self.warnings
     }
     /// `<dynamics>` damping and friction of joint `i`.
     pub fn friction(&self, i: usize) -> &JointFriction {
@@ -277,6 +285,7 @@ impl Model<f64> {
             gravity: Vector3::new(0.0, 0.0, -9.81),
             limits: bodies.iter().map(|b| b.limits).collect(),
             friction: bodies.iter().map(|b| b.friction).collect(),
+            warnings: Vec::new(),
         }
     }
 
@@ -307,6 +316,7 @@ impl Model<f64> {
             gravity: self.gravity.map(c),
             limits: self.limits.clone(),
             friction: self.friction.clone(),
+            warnings: self.warnings.clone(),
         }
     }
 
@@ -318,8 +328,12 @@ impl Model<f64> {
     }
 
     /// A copy of this model with the inertial parameters `theta` (layout of
-    /// [`Model::params`]), e.g. a scaled plant or one carrying a payload. Each body must be
-    /// physically consistent (see [`check_rigid_body`]) and no joint may move zero mass.
+    /// [`Model::params`]), e.g. a scaled plant or one carrying a payload. Each body is
+    /// checked as the URDF loader checks a link ([`check_rigid_body`]: mass `>= 0`,
+    /// rotational inertia about the centre of mass positive semidefinite, so point masses
+    /// and zero tensors are accepted; principal moments violating the triangle inequality
+    /// are accepted too, as the default loader does), and no joint may move zero mass or
+    /// turn zero inertia about its axis. The copy keeps this model's warnings.
     pub fn with_params(&self, theta: &[f64]) -> Result<Model<f64>, ModelError> {
         if theta.len() != self.num_params() {
             return Err(ModelError::ParamLength {
@@ -348,57 +362,86 @@ impl Model<f64> {
                     "first moment m*c is nonzero but the mass is zero".into()
                 ));
             }
-            let ic = if m > 0.0 {
+            let (ic, offset) = if m > 0.0 {
                 let s = skew(&inertia.h);
-                inertia.i + s * s / m
+                (inertia.i + s * s / m, inertia.h.norm() / m)
             } else {
-                inertia.i
+                (inertia.i, 0.0)
             };
-            check_rigid_body(m, &ic).map_err(bad)?;
+            check_rigid_body(m, &ic, offset).map_err(bad)?;
         }
         let mut out = self.clone();
         out.set_params(theta)?;
-        if let Some(j) = out.first_massless_joint() {
+        if let Some((j, why)) = out.first_massless_joint() {
             return Err(ModelError::BadParams {
                 body: out.body_names[j].clone(),
                 offset: 10 * j,
                 reason: format!(
-                    "joint '{}' moves no mass: M(q) would be singular",
-                    out.joint_names[j]
+                    "joint '{}' {}: M(q) would be singular",
+                    out.joint_names[j],
+                    why.reason()
                 ),
             });
         }
         Ok(out)
     }
 
-    /// The first joint (if any) for which `M(q)` is structurally singular: a leaf body with
-    /// zero mass (prismatic) or zero inertia about the axis (revolute), or a subtree with no
-    /// inertia at all.
-    pub(crate) fn first_massless_joint(&self) -> Option<usize> {
+    /// The first joint (if any) for which `M(q)` is structurally singular, with the reason:
+    /// a subtree with no inertia at all, a prismatic joint whose subtree has no mass, or a
+    /// revolute leaf whose body has no inertia about the axis (a point mass on the axis).
+    /// Whether a revolute joint's subtree has inertia about its axis in general depends on
+    /// the configuration; the loader checks that at a test configuration.
+    pub(crate) fn first_massless_joint(&self) -> Option<(usize, Massless)> {
         let n = self.dof();
         for i in 0..n {
-            let moves_something = (i..self.subtree_end[i]).any(|k| {
+            let subtree = i..self.subtree_end[i];
+            let moves_something = subtree.clone().any(|k| {
                 let b = &self.inertias[k];
                 b.mass > 0.0 || b.i.iter().any(|x| *x != 0.0)
             });
             if !moves_something {
-                return Some(i);
+                return Some((i, Massless::NoMass));
             }
-            if self.is_leaf[i] {
-                let b = &self.inertias[i];
-                let ok = match self.joints[i].kind {
-                    JointKind::Prismatic => b.mass > 0.0,
-                    JointKind::Revolute => {
-                        let a = self.joints[i].axis.vector();
-                        a.dot(&(b.i * a)) > 0.0
+            match self.joints[i].kind {
+                JointKind::Prismatic => {
+                    if !subtree.clone().any(|k| self.inertias[k].mass > 0.0) {
+                        return Some((i, Massless::NoMass));
                     }
-                };
-                if !ok {
-                    return Some(i);
                 }
+                JointKind::Revolute if self.is_leaf[i] => {
+                    let b = &self.inertias[i];
+                    let a = self.joints[i].axis.vector();
+                    if !(a.dot(&(b.i * a)) > 0.0) {
+                        return Some((i, Massless::NoInertiaAboutAxis));
+                    }
+                }
+                JointKind::Revolute => {}
             }
         }
         None
+    }
+}
+
+/// Why a joint makes `M(q)` singular (see [`Model::first_massless_joint`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Massless {
+    /// The joint moves no mass (its subtree has no inertia, or it slides and its subtree
+    /// has no mass).
+    NoMass,
+    /// The joint turns bodies that have no moment of inertia about its axis (their mass
+    /// lies on the axis, their rotational inertia is zero about it).
+    NoInertiaAboutAxis,
+}
+
+impl Massless {
+    /// The reason as a predicate of the joint: `joint 'j' {reason}`.
+    pub(crate) fn reason(self) -> &'static str {
+        match self {
+            Massless::NoMass => "moves no mass",
+            Massless::NoInertiaAboutAxis => {
+                "turns no inertia about its axis (the mass it moves lies on the axis)"
+            }
+        }
     }
 }
 
@@ -406,34 +449,47 @@ impl Model<f64> {
 /// rounding found in published URDFs: `I1 + I2 >= I3 - TRIANGLE_TOL * (I1 + I2 + I3)`.
 pub const TRIANGLE_TOL: f64 = 1e-6;
 
-/// Checks one rigid body given its mass and its rotational inertia about the centre of
-/// mass: mass `>= 0`; for `m > 0` the inertia must be positive definite, for `m = 0`
-/// positive semidefinite; principal moments satisfy the triangle inequality.
-pub fn check_rigid_body(mass: f64, ic: &Matrix3<f64>) -> Result<(), String> {
+/// Relative tolerance of a negative principal moment: `I1 >= -PSD_TOL * scale`, with
+/// `scale` the largest of `|I3|` and `m d^2` (`d` the distance of the centre of mass from the
+/// frame the inertia is combined in). Below it the negative moment is rounding in the data
+/// (e.g. an off-diagonal `1e-20` in an otherwise zero tensor) or in the parallel-axis round
+/// trip of [`Model::with_params`].
+pub const PSD_TOL: f64 = 1e-12;
+
+/// Checks one rigid body given its mass, its rotational inertia `ic` about the centre of
+/// mass and the distance `offset` of the centre of mass from its link frame origin: mass
+/// `>= 0`; `ic` positive semidefinite (zero principal moments are fine: point masses, rods,
+/// zero tensors), to the tolerance [`PSD_TOL`]. Returns the principal moments, ascending,
+/// those within that tolerance of zero set to zero; whether they satisfy the triangle
+/// inequality is [`violates_triangle_inequality`].
+pub fn check_rigid_body(mass: f64, ic: &Matrix3<f64>, offset: f64) -> Result<[f64; 3], String> {
     if mass < 0.0 {
         return Err(format!("negative mass {mass}"));
     }
     let eig = SymmetricEigen::new(*ic).eigenvalues;
     let mut l = [eig[0], eig[1], eig[2]];
     l.sort_by(f64::total_cmp);
-    let trace = l[0] + l[1] + l[2];
-    if mass > 0.0 && l[0] <= 0.0 {
-        return Err(format!(
-            "inertia tensor is not positive definite (principal moments {:.4e}, {:.4e}, {:.4e})",
-            l[0], l[1], l[2]
-        ));
-    }
-    if l[0] < -1e-12 * trace.abs() {
+    let tol = PSD_TOL * l[2].abs().max(l[0].abs()).max(mass * offset * offset);
+    if l[0] < -tol {
         return Err(format!(
             "inertia tensor is not positive semidefinite (principal moments {:.4e}, {:.4e}, {:.4e})",
             l[0], l[1], l[2]
         ));
     }
-    if l[0] + l[1] < l[2] - TRIANGLE_TOL * trace {
-        return Err(format!(
-            "principal moments {:.4e}, {:.4e}, {:.4e} violate the triangle inequality (I1 + I2 >= I3)",
-            l[0], l[1], l[2]
-        ));
-    }
-    Ok(())
+    // Moments within rounding of zero are zero (a point mass written with noise).
+    Ok(l.map(|x| if x.abs() <= tol { 0.0 } else { x }))
+}
+
+/// Whether ascending principal moments violate the triangle inequality `I1 + I2 >= I3`
+/// (beyond [`TRIANGLE_TOL`]): no mass distribution has such moments.
+pub fn violates_triangle_inequality(l: &[f64; 3]) -> bool {
+    l[0] + l[1] < l[2] - TRIANGLE_TOL * (l[0] + l[1] + l[2])
+}
+
+/// The reason text of a triangle-inequality violation (error and warning).
+pub(crate) fn triangle_message(l: &[f64; 3]) -> String {
+    format!(
+        "principal moments {:.4e}, {:.4e}, {:.4e} violate the triangle inequality (I1 + I2 >= I3)",
+        l[0], l[1], l[2]
+    )
 }

@@ -7,7 +7,8 @@
 //! checks).
 //!
 //! - Exactly one root link; revolute, continuous, prismatic and fixed joints; serial chains
-//!   and branched trees. Floating, planar, spherical and mimic joints are rejected.
+//!   and branched trees. Floating, planar and spherical joints and a `<mimic>` on a moving
+//!   joint are rejected (the reader drops a fixed joint's `<mimic>` with a warning).
 //! - Joint order: depth-first from the root, the children of a link in document order of
 //!   their joints.
 //! - Links attached by fixed joints are merged into the moving body they hang from (their
@@ -15,9 +16,12 @@
 //!   fixed joints at the root merge into the fixed base, whose inertia plays no role.
 //! - Joint axes are normalized (a zero axis is an error); joint and inertial origins take
 //!   `xyz` and `rpy`.
-//! - Inertial data are checked per link ([`crate::model::check_rigid_body`]), and a joint
-//!   that moves no mass (e.g. a leaf link without `<inertial>`) is an error since `M(q)`
-//!   would be singular.
+//! - Inertial data are checked per link ([`crate::model::check_rigid_body`]: mass `>= 0`,
+//!   the tensor as written positive semidefinite, so point masses and rods load); principal
+//!   moments violating the triangle inequality load as written with a
+//!   [`ModelWarning::TriangleInequality`], or are refused with [`UrdfOptions::strict`]. A
+//!   joint that moves no mass (e.g. a leaf link without `<inertial>`) or turns no inertia
+//!   about its axis is an error since `M(q)` would be singular.
 //! - The rigid-body terms are evaluated once at a generic state: a joint whose motion
 //!   repeats that of joints nearer the root (`M(q)` singular everywhere, e.g. coaxial joints
 //!   with only massless links between them) and numbers so large that the terms overflow
@@ -27,23 +31,37 @@ use crate::algorithms::{coriolis_matrix, crba, gravity, mass_matrix_derivative, 
 use crate::data::Data;
 use crate::error::ModelError;
 use crate::joint::{Axis, Joint, JointKind};
-use crate::model::{BodySpec, JointFriction, JointLimits, Model, check_rigid_body};
+use crate::model::{
+    BodySpec, JointFriction, JointLimits, Model, check_rigid_body, triangle_message,
+    violates_triangle_inequality,
+};
 use crate::spatial::{Inertia, Transform, rpy_to_matrix, skew};
+use crate::urdf_options::UrdfOptions;
 use crate::urdf_xml::{self, JointType, Robot, read_urdf};
+use crate::warning::ModelWarning;
 use nalgebra::{Matrix3, Vector3};
 use std::collections::HashMap;
 use std::path::Path;
 
 impl Model<f64> {
-    /// Loads a URDF file.
+    /// Loads a URDF file with the default [`UrdfOptions`] (what it accepts with a remark is
+    /// in [`Model::warnings`]).
     pub fn from_urdf_file(path: impl AsRef<Path>) -> Result<Model<f64>, ModelError> {
+        Self::from_urdf_file_with(path, &UrdfOptions::default())
+    }
+
+    /// Loads a URDF file with `options` (e.g. strict mode).
+    pub fn from_urdf_file_with(
+        path: impl AsRef<Path>,
+        options: &UrdfOptions,
+    ) -> Result<Model<f64>, ModelError> {
         let path = path.as_ref();
         let file = path.display().to_string();
         let text = std::fs::read_to_string(path).map_err(|e| ModelError::Io {
             file: file.clone(),
             reason: e.to_string(),
         })?;
-        Self::from_urdf_str_named(&text, &file)
+        Self::from_urdf_str_with(&text, &file, options)
     }
 
     /// Loads a URDF document held in memory (errors name it `<string>`).
@@ -53,14 +71,25 @@ impl Model<f64> {
 
     /// Loads a URDF document held in memory; errors name it `source`.
     pub fn from_urdf_str_named(xml: &str, source: &str) -> Result<Model<f64>, ModelError> {
+        Self::from_urdf_str_with(xml, source, &UrdfOptions::default())
+    }
+
+    /// Loads a URDF document held in memory with `options`; errors and warnings name it
+    /// `source`.
+    pub fn from_urdf_str_with(
+        xml: &str,
+        source: &str,
+        options: &UrdfOptions,
+    ) -> Result<Model<f64>, ModelError> {
         let robot = read_urdf(xml, source)?;
-        build(&robot, source)
+        build(&robot, source, options)
     }
 }
 
 /// The inertia of one URDF link about its own frame origin, in its frame (a link without
-/// `<inertial>` has mass and inertia zero at the origin).
-fn link_inertia(link: &urdf_xml::Link) -> (f64, Inertia<f64>) {
+/// `<inertial>` has mass and inertia zero at the origin), and its `<inertia>` tensor as
+/// written (about the centre of mass, in the `<inertial>` frame).
+fn link_inertia(link: &urdf_xml::Link) -> (Inertia<f64>, Matrix3<f64>) {
     let inl = link.inertial.unwrap_or_default();
     let m = inl.mass;
     let [ixx, ixy, ixz, iyy, iyz, izz] = inl.inertia;
@@ -70,22 +99,21 @@ fn link_inertia(link: &urdf_xml::Link) -> (f64, Inertia<f64>) {
     let ic = (ic + ic.transpose()) * 0.5;
     let c = Vector3::from(inl.origin.xyz);
     let s = skew(&c);
-    (
-        m,
-        Inertia {
-            mass: m,
-            h: c * m,
-            i: ic - s * s * m,
-        },
-    )
+    let inertia = Inertia {
+        mass: m,
+        h: c * m,
+        i: ic - s * s * m,
+    };
+    (inertia, i_frame)
 }
 
 fn origin(pose: &urdf_xml::Pose) -> Transform<f64> {
     Transform::new(rpy_to_matrix(pose.rpy), Vector3::from(pose.xyz))
 }
 
-fn build(robot: &Robot, file: &str) -> Result<Model<f64>, ModelError> {
+fn build(robot: &Robot, file: &str, options: &UrdfOptions) -> Result<Model<f64>, ModelError> {
     let f = || file.to_string();
+    let mut warnings = robot.warnings.clone();
     if robot.links.is_empty() {
         return Err(ModelError::NotUrdf {
             file: f(),
@@ -218,7 +246,8 @@ fn build(robot: &Robot, file: &str) -> Result<Model<f64>, ModelError> {
         };
         // This link's own inertia joins its owning body (the base's is irrelevant).
         if let Some(b) = body {
-            let (m, inertia) = link_inertia(link);
+            let (inertia, i_written) = link_inertia(link);
+            let m = inertia.mass;
             if !(m.is_finite()
                 && inertia
                     .h
@@ -234,12 +263,6 @@ fn build(robot: &Robot, file: &str) -> Result<Model<f64>, ModelError> {
                         .into(),
                 });
             }
-            let ic = if m > 0.0 {
-                let s = skew(&inertia.h);
-                inertia.i + s * s / m
-            } else {
-                inertia.i
-            };
             let bad = |reason: String| ModelError::BadInertia {
                 file: f(),
                 link: link.name.clone(),
@@ -248,7 +271,20 @@ fn build(robot: &Robot, file: &str) -> Result<Model<f64>, ModelError> {
             if m == 0.0 && inertia.h != Vector3::zeros() {
                 return Err(bad("zero mass with an offset centre of mass".into()));
             }
-            check_rigid_body(m, &ic).map_err(bad)?;
+            // The tensor as written: its principal moments are those about the centre of
+            // mass in any frame, without the rounding of a parallel-axis round trip.
+            let offset = inertia.h.norm() / if m > 0.0 { m } else { 1.0 };
+            let moments = check_rigid_body(m, &i_written, offset).map_err(bad)?;
+            if violates_triangle_inequality(&moments) {
+                if options.strict {
+                    return Err(bad(triangle_message(&moments)));
+                }
+                warnings.push(ModelWarning::TriangleInequality {
+                    file: f(),
+                    link: link.name.clone(),
+                    moments,
+                });
+            }
             bodies[b].inertia += pose.act_inertia(&inertia);
             if bodies[b].body_name != link.name {
                 bodies[b].merged_links.push(link.name.clone());
@@ -346,13 +382,14 @@ fn build(robot: &Robot, file: &str) -> Result<Model<f64>, ModelError> {
     if bodies.is_empty() {
         return Err(ModelError::NoMovingJoint { file: f() });
     }
-    let model = Model::from_bodies(
+    let mut model = Model::from_bodies(
         robot.name.clone(),
         file.to_string(),
         robot.links[root].name.clone(),
         bodies,
     );
-    if let Some(i) = model.first_massless_joint() {
+    model.warnings = warnings;
+    if let Some((i, why)) = model.first_massless_joint() {
         let links = model.merged_links(i);
         let with_inertial = |name: &String| {
             robot
@@ -376,12 +413,26 @@ fn build(robot: &Robot, file: &str) -> Result<Model<f64>, ModelError> {
         return Err(ModelError::SingularMass {
             file: f(),
             joint: model.joint_names()[i].clone(),
+            reason: why.reason(),
             link: model.body_names()[i].clone(),
             detail,
         });
     }
     check_test_configuration(&model, file)?;
     Ok(model)
+}
+
+/// Whether a body certainly has mass and a positive definite rotational inertia about its
+/// centre of mass: the smallest principal moment exceeds `1e-9` of the trace of its inertia
+/// about the joint origin, far above the rounding of the parallel-axis shift.
+fn certainly_positive_definite(b: &Inertia<f64>) -> bool {
+    if !(b.mass > 0.0) {
+        return false;
+    }
+    let s = skew(&b.h);
+    let ic = b.i + s * s / b.mass;
+    let ic = (ic + ic.transpose()) * 0.5;
+    nalgebra::SymmetricEigen::new(ic).eigenvalues.min() > 1e-9 * b.i.trace()
 }
 
 /// Smallest accepted pivot of the Cholesky factorization of `M(q)` (in joint order)
@@ -436,11 +487,40 @@ fn check_test_configuration(model: &Model<f64>, file: &str) -> Result<(), ModelE
     if let Some(k) = m.iter().position(|x| !x.is_finite()) {
         return Err(overflow(k % n, "the inertia matrix M(q)"));
     }
-    // Bodies with mass (their rotational inertia is then positive definite) make M
-    // positive definite whatever the joints; only zero-mass bodies can make it singular.
+    // Bodies with mass and a positive definite rotational inertia about their centre of
+    // mass make M positive definite whatever the joints (zero kinetic energy means every
+    // body at rest); only massless bodies, point masses, rods and other semidefinite
+    // tensors can make it singular.
     let theta = model.params();
-    if (0..n).all(|b| theta[10 * b] > 0.0) {
+    if (0..n).all(|b| certainly_positive_definite(model.inertia(b))) {
         return Ok(());
+    }
+    // A joint whose subtree has no moment of inertia about its axis here (M_kk zero to
+    // rounding of the composite inertia it is projected from).
+    for k in 0..n {
+        let yc = &data.ycrb[k];
+        let scale = if model.is_prismatic(k) {
+            yc.mass
+        } else {
+            yc.i.trace()
+        };
+        if !(m[(k, k)] > DEPENDENT_PIVOT * scale) {
+            let (reason, detail) = if model.is_prismatic(k) {
+                ("moves no mass", "")
+            } else {
+                (
+                    "turns no inertia about its axis",
+                    "; the bodies it moves lie on its axis at a test configuration",
+                )
+            };
+            return Err(ModelError::SingularMass {
+                file: file.to_string(),
+                joint: names[k].clone(),
+                reason,
+                link: model.body_names()[k].clone(),
+                detail: detail.into(),
+            });
+        }
     }
     let independent = |k: usize, pivot: f64| pivot > DEPENDENT_PIVOT * m[(k, k)];
     if let Some(ch) = m.clone().cholesky() {

@@ -1,7 +1,8 @@
 //! tau, M, C, G, Mdot and the inertial parameters agree with Pinocchio 4.1 (JSON written by
 //! scripts/gen_pinocchio_fixtures.py) to 1e-9 relative (max abs error / max abs value) at
 //! every state, on real robot URDFs and on fixtures covering rotated inertial frames,
-//! unaligned prismatic axes, fixed joints with mass and branched trees.
+//! unaligned prismatic axes, fixed joints with mass, branched trees, and what the loader
+//! accepts with warnings (semidefinite and CAD inertias, repeated elements).
 
 use nalgebra::DMatrix;
 use optctl_dyn::algorithms::{coriolis_matrix, crba, gravity, mass_matrix_derivative, rnea};
@@ -193,6 +194,14 @@ fn serial_prismatic_matches_pinocchio() {
 #[test]
 fn chain12_matches_pinocchio() {
     check_robot("chain12");
+}
+
+/// Semidefinite inertias, triangle-inequality violations loaded as written, repeated
+/// elements (the first one read) and a fixed joint's `<mimic>` and malformed `<axis>`
+/// ignored: the numbers Pinocchio (through urdfdom) reads from the same file.
+#[test]
+fn tolerant_loading_matches_pinocchio() {
+    check_robot("tolerant_loading");
 }
 
 #[test]

@@ -272,21 +272,49 @@ fn missing_inertial_on_an_inner_link_is_fine() {
 }
 
 #[test]
-fn inertia_not_positive_definite() {
+fn inertia_not_positive_semidefinite() {
+    // Principal moments -1, 1, 3: a negative moment far beyond rounding.
     let e = load(&leaf(
         r#"<inertial><mass value="1"/><inertia ixx="1" ixy="2" ixz="0" iyy="1" iyz="0" izz="1"/></inertial>"#,
     ));
     assert!(matches!(e, ModelError::BadInertia { .. }), "{e:?}");
-    assert_msg(&e, &["link 'b'", "not positive definite"]);
+    assert_msg(
+        &e,
+        &[
+            "link 'b'",
+            "not positive semidefinite",
+            "principal moments -1.0000e0, 1.0000e0, 3.0000e0",
+        ],
+    );
 }
 
 #[test]
-fn inertia_violating_the_triangle_inequality() {
-    let e = load(&leaf(
+fn inertia_violating_the_triangle_inequality_is_refused_in_strict_mode() {
+    let xml = leaf(
         r#"<inertial><mass value="1"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.3"/></inertial>"#,
-    ));
+    );
+    let strict = optctl_dyn::UrdfOptions::default().strict(true);
+    let e = Model::from_urdf_str_with(&xml, "test.urdf", &strict).unwrap_err();
     assert!(matches!(e, ModelError::BadInertia { .. }), "{e:?}");
-    assert_msg(&e, &["link 'b'", "triangle inequality"]);
+    assert_msg(
+        &e,
+        &[
+            "link 'b'",
+            "principal moments 1.0000e-1, 1.0000e-1, 3.0000e-1",
+            "triangle inequality",
+        ],
+    );
+    // The default mode loads it as written, with one warning naming the link.
+    let m = Model::from_urdf_str_named(&xml, "test.urdf").unwrap();
+    assert_eq!(m.params()[4..], [0.1, 0.0, 0.1, 0.0, 0.0, 0.3]);
+    let w: Vec<String> = m.warnings().iter().map(|w| w.to_string()).collect();
+    assert_eq!(
+        w,
+        [
+            "test.urdf: link 'b': principal moments 1.0000e-1, 1.0000e-1, 3.0000e-1 violate the \
+          triangle inequality (I1 + I2 >= I3); loaded as written (strict mode refuses it)"
+        ]
+    );
 }
 
 #[test]

@@ -1,5 +1,6 @@
 //! What the URDF reader takes from a document and what it skips: elements the dynamics do
-//! not use change nothing, elements it reads may appear once, numbers read as Rust's
+//! not use change nothing, of a repeated element the first is read (with a warning, as
+//! urdfdom), a fixed joint's `<axis>` and `<mimic>` change nothing, numbers read as Rust's
 //! `f64::from_str`, and the URDF 1.1/1.2 rules for `quat_xyzw` and `<limit>`.
 
 use optctl_dyn::algorithms::{crba, gravity};
@@ -114,55 +115,93 @@ fn skipped_elements_change_nothing() {
 }
 
 #[test]
-fn elements_that_are_read_may_appear_once() {
+fn a_repeated_element_is_ignored_with_a_warning() {
     // Two <origin> (or <axis>, <limit>, <parent>, ...) in one joint, two <inertial> in a
-    // link or two <mass> in one: neither is picked, the document is refused (urdf-rs
-    // refused it too, with "duplicate field").
+    // link or two <mass> in one: urdfdom reads the first and never parses the others, so the
+    // model is PLAIN's (even with junk in the second) and one warning names the element.
     let cases = [
         (
             r#"<origin xyz="0.1 0 0.3" rpy="0.2 0 0"/>"#,
-            r#"<origin xyz="2 0 0"/>"#,
-            "joint 'j1' <origin> (line 8)",
+            r#"<origin xyz="junk"/>"#,
+            "test.urdf: joint 'j1': a second <origin> (line 8) is ignored; the first one is \
+             used, as urdfdom does",
         ),
         (
             r#"<axis xyz="0 1 1"/>"#,
             r#"<axis xyz="0 0 1"/>"#,
-            "joint 'j1' <axis>",
+            "test.urdf: joint 'j1': a second <axis> (line 8)",
         ),
         (
             r#"<dynamics damping="0.1" friction="0.2"/>"#,
             "<dynamics/>",
-            "joint 'j1' <dynamics>",
+            "test.urdf: joint 'j1': a second <dynamics> (line 9)",
+        ),
+        (
+            r#"<limit effort="50" lower="0" upper="0.4" velocity="1"/>"#,
+            r#"<limit effort="x"/>"#,
+            "test.urdf: joint 'j2': a second <limit> (line 16)",
         ),
         (
             r#"<parent link="arm"/>"#,
             r#"<parent link="base"/>"#,
-            "joint 'j2' <parent>",
+            "test.urdf: joint 'j2': a second <parent> (line 14)",
         ),
         (
             r#"<mass value="1.5"/>"#,
             r#"<mass value="2"/>"#,
-            "link 'arm' <mass>",
+            "test.urdf: link 'arm' <inertial>: a second <mass> (line 11)",
+        ),
+        (
+            "<inertial><mass value=\"0.7\"/>\n      <inertia ixx=\"0.004\" ixy=\"0\" ixz=\"0\" iyy=\"0.005\" iyz=\"0\" izz=\"0.006\"/></inertial>",
+            "<inertial><mass value=\"1\"/></inertial>",
+            "test.urdf: link 'slider': a second <inertial> (line 19)",
         ),
     ];
-    for (first, second, element) in cases {
+    let plain = load(PLAIN);
+    assert!(plain.warnings().is_empty());
+    for (first, second, warning) in cases {
         let xml = PLAIN.replacen(first, &format!("{first}{second}"), 1);
         assert_ne!(xml, PLAIN, "{first}");
-        let e = load_err(&xml);
-        assert!(matches!(e, ModelError::NotUrdf { .. }), "{e:?}");
-        let msg = e.to_string();
-        assert!(msg.contains(element) && msg.contains("a second"), "{msg}");
+        let m = load(&xml);
+        assert_eq!(m.params(), plain.params(), "{second}");
+        assert_eq!(m.joint(0).axis.vector(), plain.joint(0).axis.vector());
+        assert_eq!(m.joint(1).placement.trans, plain.joint(1).placement.trans);
+        assert_eq!(m.all_limits(), plain.all_limits(), "{second}");
+        assert_eq!(terms(&m), terms(&plain), "{second}");
+        let w: Vec<String> = m.warnings().iter().map(|w| w.to_string()).collect();
+        assert_eq!(w.len(), 1, "{w:?}");
+        assert!(w[0].starts_with(warning), "{} vs {warning}", w[0]);
     }
-    let xml = PLAIN.replacen(
-        "<inertial><mass value=\"0.7\"/>",
-        "<inertial><mass value=\"1\"/><inertia ixx=\"1\" ixy=\"0\" ixz=\"0\" iyy=\"1\" iyz=\"0\" izz=\"1\"/></inertial><inertial><mass value=\"0.7\"/>",
-        1,
+}
+
+#[test]
+fn a_fixed_joint_has_no_axis_and_its_mimic_is_ignored() {
+    // urdfdom reads no <axis> of a fixed joint (so a malformed one is fine) and a <mimic>
+    // there couples nothing; its attributes are still checked.
+    let with = |extra: &str| {
+        PLAIN.replacen(
+            r#"<origin xyz="0 0 0.2" rpy="0 0 0.4"/></joint>"#,
+            &format!(r#"<origin xyz="0 0 0.2" rpy="0 0 0.4"/>{extra}</joint>"#),
+            1,
+        )
+    };
+    let xml = with(r#"<axis xyz="junk"/><mimic joint="j1" multiplier="-1"/>"#);
+    assert_ne!(xml, PLAIN);
+    let m = load(&xml);
+    assert_eq!(terms(&m), terms(&load(PLAIN)));
+    let w: Vec<String> = m.warnings().iter().map(|w| w.to_string()).collect();
+    assert_eq!(
+        w,
+        [
+            "test.urdf: joint 'mount': <mimic> (of 'j1') in a fixed joint is ignored: a fixed \
+          joint has no motion to couple"
+        ]
     );
-    let msg = load_err(&xml).to_string();
-    assert!(
-        msg.contains("link 'slider' <inertial>") && msg.contains("a second"),
-        "{msg}"
-    );
+    let e = load_err(&with(r#"<mimic joint="j1" multiplier="2x"/>"#));
+    assert!(matches!(e, ModelError::BadNumber { .. }), "{e:?}");
+    // A moving joint's <axis> is still read and checked.
+    let e = load_err(&PLAIN.replacen(r#"<axis xyz="0 1 1"/>"#, r#"<axis xyz="junk"/>"#, 1));
+    assert!(e.to_string().contains("joint 'j1' <axis>"), "{e}");
 }
 
 #[test]

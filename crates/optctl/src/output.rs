@@ -5,6 +5,7 @@
 use std::io::Write as _;
 
 use nalgebra::DMatrix;
+use optctl_dyn::ModelWarning;
 use serde::Serialize;
 
 use crate::error::CliError;
@@ -62,4 +63,11 @@ pub fn write_stderr(text: &str) {
     let _ = stderr
         .write_all(text.as_bytes())
         .and_then(|()| stderr.flush());
+}
+
+/// Writes each warning as one `warning: ...` line on stderr.
+pub fn write_warnings(warnings: &[ModelWarning]) {
+    for w in warnings {
+        write_stderr(&format!("warning: {w}\n"));
+    }
 }

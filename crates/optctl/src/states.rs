@@ -1,6 +1,8 @@
 //! The states file of `optctl dynamics` and `optctl regressor`:
-//! `{"samples": [{"q": [..], "qd": [..], ...}]}`, per sample one joint vector per field
-//! (one value per joint, in the model's joint order).
+//! `{"joints": [..], "samples": [{"q": [..], "qd": [..], ...}]}`, per sample one joint
+//! vector per field, one value per joint: in the order of `"joints"` (names of the robot's
+//! joints, each once, all of them) when the file gives it, mapped by name into the model's
+//! order; in the model's joint order without it.
 //!
 //! The file is read into a derived type in which every level keeps what does not have the
 //! expected shape ([`Shaped::Other`]), so that a wrong file is reported with its path, the
@@ -28,10 +30,11 @@ enum Shaped<T> {
 /// One sample as read: field name -> joint vector (entries not yet checked).
 type RawSample = BTreeMap<String, Shaped<Vec<Shaped<f64>>>>;
 
-/// The file as read: `samples` and any other (unknown) top-level keys.
+/// The file as read: `joints`, `samples` and any other (unknown) top-level keys.
 #[derive(Deserialize)]
 #[serde(expecting = "a JSON object")]
 struct StatesFile {
+    joints: Option<Shaped<Vec<Shaped<String>>>>,
     samples: Option<Shaped<Vec<Shaped<RawSample>>>>,
     #[serde(flatten)]
     unknown: BTreeMap<String, IgnoredAny>,
@@ -53,8 +56,9 @@ pub struct Fields<'a> {
 pub type Sample = Vec<Option<Vec<f64>>>;
 
 /// Reads the states file at `path` and checks every sample against `fields` for a robot
-/// with `n` joints.
-pub fn read(path: &Path, fields: &Fields<'_>, n: usize) -> Result<Vec<Sample>, CliError> {
+/// whose joints, in model order, are `joints`. The samples come back in model order.
+pub fn read(path: &Path, fields: &Fields<'_>, joints: &[String]) -> Result<Vec<Sample>, CliError> {
+    let n = joints.len();
     let file = path.display();
     let shape = format!(
         "{{\"samples\": [{{{}}}]}}",
@@ -85,6 +89,29 @@ pub fn read(path: &Path, fields: &Fields<'_>, n: usize) -> Result<Vec<Sample>, C
     if let Some(key) = doc.unknown.keys().next() {
         return Err(not_states(format!("unknown key \"{key}\"")));
     }
+    let order = match doc.joints {
+        None => None,
+        Some(Shaped::Expected(names)) => {
+            let names = names
+                .into_iter()
+                .map(|x| match x {
+                    Shaped::Expected(name) => Ok(name),
+                    Shaped::Other(v) => Err(not_states(format!(
+                        "\"joints\" holds {v}, not a joint name"
+                    ))),
+                })
+                .collect::<Result<Vec<String>, CliError>>()?;
+            Some(
+                model_index(&names, joints)
+                    .map_err(|why| CliError::input(format!("{file}: \"joints\": {why}")))?,
+            )
+        }
+        Some(Shaped::Other(_)) => {
+            return Err(not_states(
+                "\"joints\" is not an array of joint names".into(),
+            ));
+        }
+    };
     let Some(Shaped::Expected(samples)) = doc.samples else {
         return Err(not_states("no \"samples\" array".into()));
     };
@@ -94,11 +121,50 @@ pub fn read(path: &Path, fields: &Fields<'_>, n: usize) -> Result<Vec<Sample>, C
         .map(|(k, s)| match s {
             Shaped::Expected(s) => {
                 let bad = |why: String| CliError::input(format!("{file}: sample {k}: {why}"));
-                check_sample(s, fields, n).map_err(bad)
+                let mut sample = check_sample(s, fields, n).map_err(bad)?;
+                if let Some(order) = &order {
+                    for v in sample.iter_mut().flatten() {
+                        let mut x = vec![0.0; n];
+                        for (f, &i) in order.iter().enumerate() {
+                            x[i] = v[f];
+                        }
+                        *v = x;
+                    }
+                }
+                Ok(sample)
             }
             Shaped::Other(_) => Err(not_states(format!("sample {k} is not an object"))),
         })
         .collect()
+}
+
+/// For the joint names of a states file, each one's index in the model's order `joints`.
+/// Every model joint must be listed exactly once; the error names the first unknown,
+/// repeated or missing joint.
+fn model_index(names: &[String], joints: &[String]) -> Result<Vec<usize>, String> {
+    let mut seen = vec![false; joints.len()];
+    let mut out = Vec::with_capacity(names.len());
+    for name in names {
+        let Some(i) = joints.iter().position(|j| j == name) else {
+            return Err(format!(
+                "unknown joint '{name}' (the robot's joints: {})",
+                joints.join(", ")
+            ));
+        };
+        if seen[i] {
+            return Err(format!("joint '{name}' is listed twice"));
+        }
+        seen[i] = true;
+        out.push(i);
+    }
+    if let Some(i) = seen.iter().position(|s| !s) {
+        return Err(format!(
+            "joint '{}' is missing (list every joint of the robot: {})",
+            joints[i],
+            joints.join(", ")
+        ));
+    }
+    Ok(out)
 }
 
 /// The checks of one sample, in order: unknown fields, then per field (in the order of

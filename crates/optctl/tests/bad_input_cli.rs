@@ -130,11 +130,11 @@ const URDFS: &[(&str, &[&str])] = &[
     ),
     (
         "inertia_not_pd.urdf",
-        &["link 'tip'", "inertia tensor is not positive definite"],
-    ),
-    (
-        "inertia_triangle.urdf",
-        &["link 'tip'", "triangle inequality"],
+        &[
+            "link 'tip'",
+            "inertia tensor is not positive semidefinite",
+            "-4.0000e-2",
+        ],
     ),
     (
         "nan_mass.urdf",
@@ -210,6 +210,43 @@ fn bad_urdfs_through_dynamics_and_regressor() {
     );
 }
 
+/// What loads with a warning by default is refused by `--strict` on every command that
+/// loads a URDF (exit 2, no warning line then), and by `strict = true` in a scenario
+/// (`bad_scenarios_through_simulate`).
+#[test]
+fn strict_refuses_a_triangle_violation_on_every_urdf_command() {
+    let urdf = bad("inertia_triangle.urdf");
+    let states = bad("states_one_joint.json");
+    let code = out_dir("strict_codegen.rs");
+    let _ = std::fs::create_dir_all(out_dir(""));
+    let commands: [&[&str]; 4] = [
+        &["dynamics", &urdf, "--states", &states],
+        &["regressor", &urdf, "--states", &states],
+        &["codegen", &urdf, "--out", &code],
+        &["bench", &urdf, "--samples", "1"],
+    ];
+    let reason = "link 'tip': principal moments 1.0000e-2, 1.0000e-2, 3.0000e-2 violate the \
+                  triangle inequality (I1 + I2 >= I3)";
+    for args in commands {
+        let what = args.join(" ");
+        let mut strict = args.to_vec();
+        strict.push("--strict");
+        let o = optctl(&strict);
+        check(&format!("{what} --strict"), &o, 2, &[&urdf, reason]);
+        assert!(!String::from_utf8_lossy(&o.stderr).contains("warning:"));
+        assert!(o.stdout.is_empty(), "{what} --strict: output on stdout");
+        // Without --strict: loaded as written, one warning line, success.
+        let o = optctl(args);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(0), "{what}: stderr:\n{err}");
+        assert_eq!(
+            err,
+            format!("warning: {urdf}: {reason}; loaded as written (strict mode refuses it)\n"),
+            "{what}"
+        );
+    }
+}
+
 /// The states errors: one reader, so the same messages from both commands.
 #[test]
 fn bad_states_through_dynamics_and_regressor() {
@@ -233,6 +270,22 @@ fn bad_states_through_dynamics_and_regressor() {
             &["sample 0", "unknown key \"qdot\""],
         ),
         ("states_missing_q.json", &["sample 0", "q is missing"]),
+        (
+            "states_unknown_joint.json",
+            &["\"joints\": unknown joint 'elbow' (the robot's joints: q1, q2)"],
+        ),
+        (
+            "states_missing_joint.json",
+            &["\"joints\": joint 'q1' is missing"],
+        ),
+        (
+            "states_repeated_joint.json",
+            &["\"joints\": joint 'q2' is listed twice"],
+        ),
+        (
+            "states_joints_not_array.json",
+            &["\"joints\" is not an array of joint names"],
+        ),
         ("states_not_json.json", &["not valid JSON"]),
     ];
     for command in ["dynamics", "regressor"] {
@@ -368,6 +421,15 @@ fn bad_scenarios_through_simulate() {
             &["plant", "model = \"three-link\""],
         ),
         ("scenario_negative_mass.toml", &["plant", "m2 = -10"]),
+        (
+            "scenario_strict_triangle.toml",
+            &[
+                "plant",
+                "fixtures/bad/inertia_triangle.urdf",
+                "link 'tip'",
+                "violate the triangle inequality",
+            ],
+        ),
         (
             "scenario_bad_urdf.toml",
             &[

@@ -98,3 +98,42 @@ fn bad_scenarios_exit_2_with_the_reason() {
     assert_eq!(out.status.code(), Some(2));
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// A plant URDF that loads with a warning: the run succeeds and the warning is printed once
+/// on stderr (the controller shares the plant's model); `strict = true` refuses it
+/// (fixtures/bad/scenario_strict_triangle.toml).
+#[test]
+fn the_plant_model_warnings_are_printed() {
+    let dir = scratch_dir("simulate_warning");
+    let urdf = repo("fixtures/bad/inertia_triangle.urdf");
+    let scenario = dir.join("triangle.toml");
+    std::fs::write(
+        &scenario,
+        format!(
+            "name = \"triangle\"\nduration = 0.05\n[plant]\nmodel = \"urdf\"\nurdf = {:?}\n\
+             [controller]\nlaw = \"optimal\"\n[weights]\nQ = 100.0\nR = 0.02\n[initial]\n\
+             q = [0.1]\n",
+            urdf.display().to_string()
+        ),
+    )
+    .unwrap();
+    let out = command()
+        .arg("simulate")
+        .arg(&scenario)
+        .arg("--out")
+        .arg(dir.join("out"))
+        .arg("--quiet")
+        .output()
+        .unwrap();
+    assert_success("simulate", &out);
+    let err = stderr(&out);
+    assert_eq!(
+        err,
+        format!(
+            "warning: {}: link 'tip': principal moments 1.0000e-2, 1.0000e-2, 3.0000e-2 violate \
+             the triangle inequality (I1 + I2 >= I3); loaded as written (strict mode refuses \
+             it)\n",
+            urdf.display()
+        )
+    );
+}

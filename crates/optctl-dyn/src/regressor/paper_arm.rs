@@ -19,8 +19,8 @@ use crate::symbolic::Sym;
 use crate::two_link::TwoLinkParams;
 
 /// The rotational inertia (kg m^2, each principal moment, about the centre of mass) given
-/// to the point masses in [`paper_two_link_urdf`] (URDF bodies need a positive definite
-/// inertia).
+/// to the point masses in [`paper_two_link_urdf`]: tiny but positive, so that the file also
+/// loads in readers that require a positive definite tensor (optctl loads zero tensors).
 pub const POINT_INERTIA: f64 = 1e-12;
 
 /// The URDF of the paper's two-link arm with constants `p` (gravity is not part of a URDF:

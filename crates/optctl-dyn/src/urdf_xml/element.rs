@@ -4,6 +4,7 @@
 
 use super::types::{Limit, Pose};
 use crate::error::ModelError;
+use crate::warning::ModelWarning;
 use quick_xml::events::BytesStart;
 
 /// URDF `version` as (major, minor); missing or malformed reads as 1.0 (as urdfdom).
@@ -69,6 +70,16 @@ impl Element<'_> {
             self.name,
             line_of(self.text, self.pos)
         )
+    }
+
+    /// The warning for this element repeating one already read in `owner`.
+    pub(super) fn repeated(&self, owner: &str) -> ModelWarning {
+        ModelWarning::RepeatedElement {
+            file: self.file.to_string(),
+            owner: owner.to_string(),
+            element: self.name.clone(),
+            line: line_of(self.text, self.pos),
+        }
     }
 
     pub(super) fn not_urdf(&self, what: &str) -> ModelError {
@@ -204,15 +215,21 @@ impl Element<'_> {
     }
 }
 
-/// Stores `value` in `slot` unless an element already filled it.
-pub(super) fn once<T>(slot: &mut Option<T>, value: T, e: &Element<'_>) -> Result<(), ModelError> {
+/// Stores what `read` gives in `slot` unless an earlier element filled it. A repeated
+/// element is not read at all (urdfdom reads the first and never looks at the others); a
+/// [`ModelWarning::RepeatedElement`] naming `owner` records it.
+pub(super) fn first<T>(
+    slot: &mut Option<T>,
+    e: &Element<'_>,
+    owner: &str,
+    warnings: &mut Vec<ModelWarning>,
+    read: impl FnOnce() -> Result<T, ModelError>,
+) -> Result<(), ModelError> {
     if slot.is_some() {
-        return Err(e.not_urdf(&format!(
-            "a second <{}> element; each may appear once here",
-            e.name
-        )));
+        warnings.push(e.repeated(owner));
+        return Ok(());
     }
-    *slot = Some(value);
+    *slot = Some(read()?);
     Ok(())
 }
 

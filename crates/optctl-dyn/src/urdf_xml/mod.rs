@@ -10,14 +10,18 @@
 //!   value>` and `<inertia ixx ixy ixz iyy iyz izz>` (both required inside `<inertial>`).
 //!   A link without `<inertial>` reads as mass 0, as in urdf-rs and urdfdom.
 //! - `<joint name type>` with `<parent link>`, `<child link>` (required), `<origin>`
-//!   (default zero), `<axis xyz>` (default `1 0 0`), `<limit lower upper effort velocity>`,
+//!   (default zero), `<axis xyz>` (default `1 0 0`; moving joints only), `<limit lower
+//!   upper effort velocity>`,
 //!   `<dynamics damping friction>` (default 0) and `<mimic joint multiplier offset>`.
 //!
 //! Numbers are parsed with Rust's `f64` `FromStr` on whitespace-separated tokens; a token
 //! that does not parse (`1.0abc`), a wrong component count, NaN, or an infinity where a
 //! finite value is needed (all but `<limit>` and `<mimic>`) is an error naming the link or
-//! joint, the element, its line and the attribute. Every element read may appear once in
-//! its parent; a second one is an error.
+//! joint, the element, its line and the attribute. Of an element read that appears again in
+//! its parent only the first is read (as urdfdom, which never parses the others), with a
+//! [`ModelWarning::RepeatedElement`]. A fixed joint's `<axis>` is not read (urdfdom reads
+//! none), and its `<mimic>` is checked and then dropped with a
+//! [`ModelWarning::MimicOnFixedJoint`].
 //!
 //! URDF versions (the `version` attribute of `<robot>`, default and fallback 1.0):
 //! - `<origin quat_xyzw>` (1.1 and later) becomes `rpy` as in urdfdom's
@@ -37,7 +41,8 @@ mod element;
 mod types;
 
 use crate::error::ModelError;
-use element::{Element, element, line_of, once, parse_version};
+use crate::warning::ModelWarning;
+use element::{Element, element, first, line_of, parse_version};
 use quick_xml::Reader;
 use quick_xml::events::Event;
 use types::Joint;
@@ -132,6 +137,7 @@ pub(crate) fn read_urdf(text: &str, file: &str) -> Result<Robot, ModelError> {
                 name: e.get("name").unwrap_or_default().to_string(),
                 links: Vec::new(),
                 joints: Vec::new(),
+                warnings: Vec::new(),
             });
         } else if depth == 1 {
             open = match e.name.as_str() {
@@ -155,8 +161,8 @@ pub(crate) fn read_urdf(text: &str, file: &str) -> Result<Robot, ModelError> {
                 }
                 _ => Open::Other,
             };
-        } else {
-            read_part(&mut open, &mut e, depth, version)?;
+        } else if let Some(robot) = robot.as_mut() {
+            read_part(&mut open, &mut e, depth, version, &mut robot.warnings)?;
         }
         if empty {
             close(&mut robot, &mut open, depth, file)?;
@@ -175,26 +181,37 @@ pub(crate) fn read_urdf(text: &str, file: &str) -> Result<Robot, ModelError> {
 }
 
 /// Reads an element below a top-level link or joint (`depth` of its parent chain: 2 for
-/// children of the link or joint, 3 for children of a link's `<inertial>`).
+/// children of the link or joint, 3 for children of a link's `<inertial>`). Of a repeated
+/// element only the first is read, with a warning (as urdfdom).
 fn read_part(
     open: &mut Open,
     e: &mut Element<'_>,
     depth: usize,
     version: (u32, u32),
+    warnings: &mut Vec<ModelWarning>,
 ) -> Result<(), ModelError> {
     match open {
         Open::Link(name, parts) => {
             e.owner = format!("link '{name}'");
+            let link = e.owner.clone();
+            let inertial = format!("{link} <inertial>");
+            let w = warnings;
             match (depth, e.name.as_str(), &mut parts.open_inertial) {
                 (2, "inertial", _) => {
                     if parts.inertial.is_some() {
-                        return once(&mut parts.inertial, Inertial::default(), e);
+                        // Not opened: its children are skipped.
+                        w.push(e.repeated(&link));
+                    } else {
+                        parts.open_inertial = Some(InertialParts::default());
                     }
-                    parts.open_inertial = Some(InertialParts::default());
                 }
-                (3, "origin", Some(inl)) => once(&mut inl.origin, e.pose(version)?, e)?,
-                (3, "mass", Some(inl)) => once(&mut inl.mass, e.required_number("value")?, e)?,
-                (3, "inertia", Some(inl)) => {
+                (3, "origin", Some(inl)) => {
+                    first(&mut inl.origin, e, &inertial, w, || e.pose(version))?
+                }
+                (3, "mass", Some(inl)) => first(&mut inl.mass, e, &inertial, w, || {
+                    e.required_number("value")
+                })?,
+                (3, "inertia", Some(inl)) => first(&mut inl.inertia, e, &inertial, w, || {
                     let mut t = [0.0; 6];
                     for (k, a) in ["ixx", "ixy", "ixz", "iyy", "iyz", "izz"]
                         .iter()
@@ -202,38 +219,42 @@ fn read_part(
                     {
                         t[k] = e.required_number(a)?;
                     }
-                    once(&mut inl.inertia, t, e)?
-                }
+                    Ok(t)
+                })?,
                 _ => {}
             }
         }
-        Open::Joint(name, _, parts) if depth == 2 => {
+        Open::Joint(name, ty, parts) if depth == 2 => {
             e.owner = format!("joint '{name}'");
+            let o = e.owner.clone();
+            let w = warnings;
             match e.name.as_str() {
-                "origin" => once(&mut parts.origin, e.pose(version)?, e)?,
-                "parent" => once(&mut parts.parent, e.required("link")?.to_string(), e)?,
-                "child" => once(&mut parts.child, e.required("link")?.to_string(), e)?,
-                "axis" => {
+                "origin" => first(&mut parts.origin, e, &o, w, || e.pose(version))?,
+                "parent" => first(&mut parts.parent, e, &o, w, || {
+                    Ok(e.required("link")?.to_string())
+                })?,
+                "child" => first(&mut parts.child, e, &o, w, || {
+                    Ok(e.required("link")?.to_string())
+                })?,
+                // urdfdom reads no axis of a fixed joint.
+                "axis" if *ty != JointType::Fixed => first(&mut parts.axis, e, &o, w, || {
                     e.required("xyz")?;
-                    let xyz = e.numbers::<3>("xyz", true)?.unwrap_or_default();
-                    once(&mut parts.axis, xyz, e)?
-                }
-                "limit" => once(&mut parts.limit, e.limit(version)?, e)?,
-                "dynamics" => {
-                    let d = JointDynamics {
+                    Ok(e.numbers::<3>("xyz", true)?.unwrap_or_default())
+                })?,
+                "limit" => first(&mut parts.limit, e, &o, w, || e.limit(version))?,
+                "dynamics" => first(&mut parts.dynamics, e, &o, w, || {
+                    Ok(JointDynamics {
                         damping: e.number("damping", true)?.unwrap_or_default(),
                         friction: e.number("friction", true)?.unwrap_or_default(),
-                    };
-                    once(&mut parts.dynamics, d, e)?
-                }
-                "mimic" => {
-                    let m = Mimic {
+                    })
+                })?,
+                "mimic" => first(&mut parts.mimic, e, &o, w, || {
+                    Ok(Mimic {
                         joint: e.required("joint")?.to_string(),
                         multiplier: e.number("multiplier", false)?,
                         offset: e.number("offset", false)?,
-                    };
-                    once(&mut parts.mimic, m, e)?
-                }
+                    })
+                })?,
                 _ => {}
             }
         }
@@ -267,6 +288,16 @@ fn close(
                     };
                     let parent = parts.parent.clone().ok_or_else(|| missing("parent"))?;
                     let child = parts.child.clone().ok_or_else(|| missing("child"))?;
+                    let mut mimic = parts.mimic;
+                    if joint_type == JointType::Fixed
+                        && let Some(m) = mimic.take()
+                    {
+                        robot.warnings.push(ModelWarning::MimicOnFixedJoint {
+                            file: file.to_string(),
+                            joint: name.clone(),
+                            mimicked: m.joint,
+                        });
+                    }
                     robot.joints.push(Joint {
                         joint_type,
                         origin: parts.origin.unwrap_or_default(),
@@ -275,7 +306,7 @@ fn close(
                         axis: parts.axis.unwrap_or([1.0, 0.0, 0.0]),
                         limit: parts.limit.unwrap_or_default(),
                         dynamics: parts.dynamics,
-                        mimic: parts.mimic,
+                        mimic,
                         name,
                     });
                 }

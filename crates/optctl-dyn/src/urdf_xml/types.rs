@@ -103,4 +103,6 @@ pub(crate) struct Robot {
     pub links: Vec<Link>,
     /// Joints in document order.
     pub joints: Vec<Joint>,
+    /// What the reader accepted with a remark (repeated elements, ignored `<mimic>`).
+    pub warnings: Vec<crate::warning::ModelWarning>,
 }

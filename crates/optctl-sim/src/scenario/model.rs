@@ -9,7 +9,8 @@ use std::sync::Arc;
 
 use optctl_dyn::payload::lump_into;
 use optctl_dyn::{
-    CoriolisVariant, LinearInParameters, Model, TwoLinkArm, TwoLinkParams, UrdfDynamics, point_mass,
+    CoriolisVariant, LinearInParameters, Model, ModelWarning, TwoLinkArm, TwoLinkParams,
+    UrdfDynamics, UrdfOptions, point_mass,
 };
 use serde::Deserialize;
 
@@ -91,13 +92,17 @@ pub struct TwoLinkSpec {
     pub payload: Vec<Payload>,
 }
 
-/// `model = "urdf"`: the file (relative to the scenario), gravity, scale factors and
-/// point-mass payloads.
+/// `model = "urdf"`: the file (relative to the scenario), strict loading, gravity, scale
+/// factors and point-mass payloads.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct UrdfSpec {
     /// Path, relative to the scenario file.
     pub urdf: String,
+    /// Refuse what the loader otherwise accepts with a warning (inertias violating the
+    /// triangle inequality): [`UrdfOptions::strict`]. Default `false`.
+    #[serde(default)]
+    pub strict: bool,
     /// Gravity in the root frame \[m/s^2\] (default [0, 0, -9.81]).
     #[serde(default)]
     pub gravity: Option<[f64; 3]>,
@@ -173,6 +178,15 @@ impl BuiltModel {
         match &self.source {
             Source::TwoLink(p, v) => Box::new(TwoLinkArm::new(*p, *v)),
             Source::Urdf(m) => Box::new(UrdfDynamics::new(Model::clone(m))),
+        }
+    }
+
+    /// What loading the URDF model accepted with a remark ([`Model::warnings`]; none for
+    /// the analytic arm). The library returns them; a front end shows them.
+    pub fn warnings(&self) -> &[ModelWarning] {
+        match &self.source {
+            Source::Urdf(m) => m.warnings(),
+            Source::TwoLink(..) => &[],
         }
     }
 
@@ -264,15 +278,17 @@ impl TwoLinkSpec {
 }
 
 impl UrdfSpec {
-    /// Reads the URDF (relative to `base`) and applies gravity, scale and payloads.
+    /// Reads the URDF (relative to `base`, strict if `strict`) and applies gravity, scale
+    /// and payloads.
     pub fn build(&self, base: &Path) -> Result<BuiltModel, SpecError> {
-        let model = Model::from_urdf_file(base.join(&self.urdf))
+        let options = UrdfOptions::default().strict(self.strict);
+        let model = Model::from_urdf_file_with(base.join(&self.urdf), &options)
             .map_err(|e| SpecError::new("", e.to_string()))?;
         Ok(BuiltModel::from_model(Arc::new(self.apply(&model)?)))
     }
 
     /// `model` with this section's gravity, scale factors and payloads (for a URDF model
-    /// loaded elsewhere).
+    /// loaded elsewhere; `strict` applies to loading only).
     pub fn apply(&self, model: &Model) -> Result<Model, SpecError> {
         let mut model = model.clone();
         if let Some(g) = self.gravity {

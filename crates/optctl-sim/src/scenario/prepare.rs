@@ -7,7 +7,7 @@ use std::path::Path;
 
 use optctl_core::Design;
 use optctl_ctrl::Monitor;
-use optctl_dyn::Dynamics;
+use optctl_dyn::{Dynamics, ModelWarning};
 
 use super::model::{BuiltModel, ModelSpec};
 use super::{Initial, Scenario};
@@ -24,6 +24,20 @@ pub struct Models {
     pub plant: BuiltModel,
     /// The controller's model (the plant's when the scenario gives none).
     pub controller: BuiltModel,
+}
+
+impl Models {
+    /// The warnings of loading the plant, then those of the controller's model that the
+    /// plant's do not already hold (the same file read twice warns once).
+    pub fn warnings(&self) -> Vec<ModelWarning> {
+        let mut out = self.plant.warnings().to_vec();
+        for w in self.controller.warnings() {
+            if !out.contains(w) {
+                out.push(w.clone());
+            }
+        }
+        out
+    }
 }
 
 /// A scenario ready to run.
@@ -46,6 +60,9 @@ pub struct Prepared {
     pub prismatic: Vec<bool>,
     /// Whether the controller is the adaptive law (48)-(49).
     pub adaptive: bool,
+    /// What loading the plant's and the controller's URDF accepted with a remark
+    /// ([`Models::warnings`]), for the caller to show.
+    pub warnings: Vec<ModelWarning>,
 }
 
 impl std::fmt::Debug for Prepared {
@@ -60,6 +77,7 @@ impl std::fmt::Debug for Prepared {
             .field("theta_names", &self.theta_names)
             .field("prismatic", &self.prismatic)
             .field("adaptive", &self.adaptive)
+            .field("warnings", &self.warnings)
             .finish_non_exhaustive()
     }
 }
@@ -129,6 +147,7 @@ impl Scenario {
             theta_names,
             prismatic: models.plant.prismatic().to_vec(),
             adaptive: self.controller.is_adaptive(),
+            warnings: models.warnings(),
         })
     }
 

@@ -1,5 +1,5 @@
-//! `optctl bench [URDF] [--json] [--samples N] [--scenario | --scenario-file FILE]
-//! [--runs N]`: timings of the rigid-body algorithms, the regressors and the control laws
+//! `optctl bench [URDF] [--strict] [--json] [--samples N] [--scenario | --scenario-file
+//! FILE] [--runs N]`: timings of the rigid-body algorithms, the regressors and the control laws
 //! on a URDF robot (median ns per call over batches), and the wall time of a closed loop:
 //! the paper's Fig. 3 (`--scenario`) or a scenario file as written (`--scenario-file`),
 //! with the simulate time per right-hand-side evaluation.
@@ -24,9 +24,12 @@ use optctl_dyn::algorithms::{
     coriolis_matrix, crba, forward_dynamics, gravity, mass_matrix_derivative, rnea,
 };
 use optctl_dyn::regressor::{regressor_paper, regressor_slotine_li, regressor_standard};
-use optctl_dyn::{LinearInParameters, UrdfDynamics};
+use optctl_dyn::{LinearInParameters, ModelWarning, UrdfDynamics};
 use optctl_sim::{Integrator, PAPER_FIG3, Scenario, simulate};
 use serde_json::{Map, Value, json};
+
+use crate::cmd::load_urdf;
+use crate::output::write_warnings;
 
 use crate::cmd::simulate::classify;
 use crate::error::CliError;
@@ -39,6 +42,10 @@ pub struct BenchArgs {
     /// --scenario-file.
     #[arg(required_unless_present_any = ["scenario", "scenario_file"])]
     pub urdf: Option<PathBuf>,
+    /// Refuse what otherwise loads with a warning (inertias violating the triangle
+    /// inequality).
+    #[arg(long)]
+    pub strict: bool,
     /// Print `{"robot", "dof", "samples", "ns_per_call": {name: ns}}` (and, with
     /// --scenario, `"scenario": {...}`) as JSON.
     #[arg(long)]
@@ -229,9 +236,12 @@ pub fn bench_weights(n: usize) -> (DMatrix<f64>, DMatrix<f64>) {
 }
 
 /// The robot timings: names of [`NAMES`] with their statistics.
-fn bench_robot(urdf: &Path, samples: usize) -> Result<(UrdfDynamics, Vec<Stat>), CliError> {
-    let mut dynamics = UrdfDynamics::from_urdf_file(urdf)
-        .map_err(|e| CliError::input(format!("{}: {e}", urdf.display())))?;
+fn bench_robot(
+    urdf: &Path,
+    samples: usize,
+    strict: bool,
+) -> Result<(UrdfDynamics, Vec<Stat>), CliError> {
+    let mut dynamics = UrdfDynamics::new(load_urdf(urdf, strict)?);
     let n = dynamics.model().dof();
     if n == 0 {
         return Err(CliError::input(format!(
@@ -367,11 +377,21 @@ enum Timed<'a> {
     File(&'a Path),
 }
 
-/// One run of the closed loop: (total, simulate only) wall time \[s\], the summary and the
-/// run settings.
-fn scenario_once(
-    which: &Timed<'_>,
-) -> Result<(f64, f64, optctl_sim::Summary, optctl_sim::SimOptions), CliError> {
+/// One run of the closed loop.
+struct Run {
+    /// Parse, prepare and simulate wall time \[s\].
+    total: f64,
+    /// Simulate wall time \[s\].
+    simulate: f64,
+    summary: optctl_sim::Summary,
+    options: optctl_sim::SimOptions,
+    /// What loading the scenario's models accepted with a remark.
+    warnings: Vec<ModelWarning>,
+}
+
+/// One run of the closed loop: wall times, the summary, the run settings and the warnings
+/// of loading its models.
+fn scenario_once(which: &Timed<'_>) -> Result<Run, CliError> {
     const FILE: &str = "<embedded paper-fig3.toml>";
     let t0 = Instant::now();
     let mut prep = match which {
@@ -402,12 +422,13 @@ fn scenario_once(
         simulate(&mut prep.closed_loop, &prep.x0, &prep.options, None).map_err(classify)?;
     let t2 = Instant::now();
     black_box(&result.log);
-    Ok((
-        (t2 - t0).as_secs_f64(),
-        (t2 - t1).as_secs_f64(),
-        result.summary,
-        prep.options,
-    ))
+    Ok(Run {
+        total: (t2 - t0).as_secs_f64(),
+        simulate: (t2 - t1).as_secs_f64(),
+        summary: result.summary,
+        options: prep.options,
+        warnings: prep.warnings,
+    })
 }
 
 /// The closed-loop timing as JSON (times in ms). `ns_per_rhs` is the median simulate time
@@ -417,15 +438,15 @@ fn bench_scenario(which: &Timed<'_>, runs: usize) -> Result<Value, CliError> {
     if runs == 0 {
         return Err(CliError::input("--runs must be at least 1"));
     }
-    scenario_once(which)?; // warm-up
+    write_warnings(&scenario_once(which)?.warnings); // warm-up
     let mut total = Vec::with_capacity(runs);
     let mut sim = Vec::with_capacity(runs);
     let mut last = None;
     for _ in 0..runs {
-        let (a, b, s, o) = scenario_once(which)?;
-        total.push(a * 1e3);
-        sim.push(b * 1e3);
-        last = Some((s, o));
+        let run = scenario_once(which)?;
+        total.push(run.total * 1e3);
+        sim.push(run.simulate * 1e3);
+        last = Some((run.summary, run.options));
     }
     let (s, opts) = last.expect("at least one run");
     let min = |v: &[f64]| v.iter().copied().fold(f64::INFINITY, f64::min);
@@ -473,7 +494,7 @@ pub fn run(args: &BenchArgs) -> Result<(), CliError> {
     let mut out = Map::new();
     let mut text = String::new();
     if let Some(urdf) = &args.urdf {
-        let (dynamics, stats) = bench_robot(urdf, args.samples)?;
+        let (dynamics, stats) = bench_robot(urdf, args.samples, args.strict)?;
         let model = dynamics.model();
         let batch = args.samples.clamp(1, BATCH);
         let nbatch = args.samples.div_ceil(batch);

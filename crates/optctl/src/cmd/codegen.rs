@@ -32,11 +32,15 @@ pub struct CodegenArgs {
     /// paper-two-link).
     #[arg(long, value_enum)]
     pub coriolis: Option<CoriolisArg>,
+    /// Refuse what otherwise loads with a warning (inertias violating the triangle
+    /// inequality).
+    #[arg(long)]
+    pub strict: bool,
 }
 
 /// Run `optctl codegen`.
 pub fn run(args: &CodegenArgs) -> Result<(), CliError> {
-    let robot = Robot::load(&args.robot)?;
+    let robot = Robot::load(&args.robot, args.strict)?;
     let kind = args.kind.kind();
     let coriolis = robot.coriolis(args.coriolis);
     let name = args

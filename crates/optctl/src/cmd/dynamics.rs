@@ -4,10 +4,11 @@
 use std::fmt::Write as _;
 use std::path::PathBuf;
 
+use optctl_dyn::Data;
 use optctl_dyn::algorithms::{coriolis_matrix, crba, gravity, mass_matrix_derivative, rnea};
-use optctl_dyn::{Data, Model};
 use serde::Serialize;
 
+use crate::cmd::load_urdf;
 use crate::error::CliError;
 use crate::output::{json_text, rows, sci_row, write_stdout};
 use crate::states;
@@ -17,11 +18,16 @@ use crate::states;
 pub struct DynamicsArgs {
     /// URDF file of the robot (fixed base; revolute, continuous, prismatic and fixed joints).
     pub urdf: PathBuf,
-    /// States file (JSON): `{"samples": [{"q": [..], "qd": [..], "qdd": [..]}]}`, one value
-    /// per joint in the model's joint order (depth-first, children in document order);
-    /// a missing `qd` or `qdd` means zeros.
+    /// States file (JSON): `{"joints": [..], "samples": [{"q": [..], "qd": [..], "qdd":
+    /// [..]}]}`, one value per joint in the order of `joints` (the robot's joint names, each
+    /// once, mapped by name) or, without `joints`, in the model's joint order (depth-first,
+    /// children in document order; `--json` prints it); a missing `qd` or `qdd` means zeros.
     #[arg(long)]
     pub states: PathBuf,
+    /// Refuse what otherwise loads with a warning (inertias violating the triangle
+    /// inequality).
+    #[arg(long)]
+    pub strict: bool,
     /// Print `{"robot", "joints", "gravity", "samples": [{"tau", "M", "C", "G", "Mdot"}]}`
     /// as JSON (matrices as arrays of rows).
     #[arg(long)]
@@ -54,14 +60,14 @@ const FIELDS: [&str; 3] = ["q", "qd", "qdd"];
 
 /// Run `optctl dynamics`.
 pub fn run(args: &DynamicsArgs) -> Result<(), CliError> {
-    let model = Model::from_urdf_file(&args.urdf).map_err(|e| CliError::input(e.to_string()))?;
+    let model = load_urdf(&args.urdf, args.strict)?;
     let n = model.dof();
     let fields = states::Fields {
         names: &FIELDS,
         required: 1,
         of: None,
     };
-    let states = states::read(&args.states, &fields, n)?;
+    let states = states::read(&args.states, &fields, model.joint_names())?;
     let mut data = Data::new(&model);
     let mut samples = Vec::with_capacity(states.len());
     let zeros = vec![0.0; n];

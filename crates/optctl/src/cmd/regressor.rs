@@ -23,6 +23,7 @@ use optctl_dyn::{
 };
 use serde::Serialize;
 
+use crate::cmd::load_urdf;
 use crate::error::CliError;
 use crate::output::{json_text, rows, sci_row, write_stdout};
 use crate::states;
@@ -69,11 +70,16 @@ pub struct RegressorArgs {
     /// Regressor kind.
     #[arg(long, value_enum, default_value = "standard")]
     pub kind: KindArg,
-    /// States file (JSON): `{"samples": [{...}]}` with, per sample, `q`, `qd` and `qdd`
-    /// (standard), `q`, `qd`, `v`, `a` (slotine-li) or `q`, `qd`, `a`, `z` (paper), one
-    /// value per joint in the model's joint order.
+    /// States file (JSON): `{"joints": [..], "samples": [{...}]}` with, per sample, `q`,
+    /// `qd` and `qdd` (standard), `q`, `qd`, `v`, `a` (slotine-li) or `q`, `qd`, `a`, `z`
+    /// (paper), one value per joint in the order of `joints` (the robot's joint names, each
+    /// once, mapped by name) or, without `joints`, in the model's joint order.
     #[arg(long, conflicts_with = "symbolic")]
     pub states: Option<PathBuf>,
+    /// Refuse what otherwise loads with a warning (inertias violating the triangle
+    /// inequality).
+    #[arg(long)]
+    pub strict: bool,
     /// The scalar t11 of T11 = t11 I (required by --kind paper with --states).
     #[arg(long, allow_negative_numbers = true)]
     pub t11: Option<f64>,
@@ -112,12 +118,13 @@ pub enum Robot {
 }
 
 impl Robot {
-    /// Loads `spec` (a URDF path or [`PAPER_TWO_LINK`]).
-    pub fn load(spec: &str) -> Result<Robot, CliError> {
+    /// Loads `spec` (a URDF path, strict if `strict`, its warnings shown on stderr; or
+    /// [`PAPER_TWO_LINK`]).
+    pub fn load(spec: &str, strict: bool) -> Result<Robot, CliError> {
         if spec == PAPER_TWO_LINK {
             return Ok(Robot::PaperTwoLink(TwoLinkParams::paper()));
         }
-        let model = Model::from_urdf_file(spec).map_err(|e| CliError::input(e.to_string()))?;
+        let model = load_urdf(Path::new(spec), strict)?;
         Ok(Robot::Urdf(Box::new(model)))
     }
 
@@ -167,7 +174,7 @@ fn unknown_indices(
 
 /// Run `optctl regressor`.
 pub fn run(args: &RegressorArgs) -> Result<(), CliError> {
-    let robot = Robot::load(&args.robot)?;
+    let robot = Robot::load(&args.robot, args.strict)?;
     let kind = args.kind.kind();
     let coriolis = robot.coriolis(args.coriolis);
     if args.t11.is_some() && kind != RegressorKind::Paper {
@@ -393,7 +400,7 @@ fn numeric(
         required: names.len(),
         of: Some(format!("--kind {kind}")),
     };
-    let samples: Vec<Vec<Vec<f64>>> = states::read(states, &fields, n)?
+    let samples: Vec<Vec<Vec<f64>>> = states::read(states, &fields, &joints)?
         .into_iter()
         .map(|s| s.into_iter().flatten().collect())
         .collect();

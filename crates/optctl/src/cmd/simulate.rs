@@ -11,7 +11,7 @@ use optctl_sim::output::write_run;
 use optctl_sim::{PAPER_FIG3, Scenario, SimError, simulate};
 
 use crate::error::CliError;
-use crate::output::write_stdout;
+use crate::output::{write_stdout, write_warnings};
 
 /// Arguments of `optctl simulate`.
 #[derive(Args, Debug)]
@@ -53,6 +53,7 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
         ),
     };
     let mut prep = scenario.prepare(&base, &file).map_err(classify)?;
+    write_warnings(&prep.warnings);
     let t_end = prep.options.t_end;
     let show = !args.quiet && std::io::stderr().is_terminal();
     let bar = if show {
