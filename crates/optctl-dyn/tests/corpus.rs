@@ -303,49 +303,36 @@ fn panda_with_gripper_mimic() {
 
 #[test]
 fn talos_left_arm_mimic_on_fixed_joints() {
-    check(
-        "talos_left_arm",
-        Expect::Refused("link 'wrist_left_ft_link': inertia tensor is not positive definite"),
-    );
+    check("talos_left_arm", Expect::Loads);
 }
 
 #[test]
 fn tiago_no_hand_semidefinite_inertia() {
-    check(
-        "tiago_no_hand",
-        Expect::Refused("link 'arm_tool_link': inertia tensor is not positive definite"),
-    );
+    check("tiago_no_hand", Expect::Loads);
 }
 
 #[test]
 fn so101_nano_gram_link() {
-    check(
-        "so101",
-        Expect::Refused("link 'gripper_frame_link': inertia tensor is not positive definite"),
-    );
+    check("so101", Expect::Loads);
 }
 
 #[test]
 fn allegro_hand_triangle_violations() {
-    check(
-        "allegro_right_hand",
-        Expect::Refused("violate the triangle inequality"),
-    );
+    check("allegro_right_hand", Expect::Loads);
 }
 
 #[test]
 fn icub_reduced_texture_without_filename() {
-    check(
-        "icub_reduced",
-        Expect::Refused("inertia tensor is not positive definite"),
-    );
+    check("icub_reduced", Expect::Loads);
 }
 
 #[test]
 fn romeo_mimic_fingers() {
     check(
         "romeo",
-        Expect::Refused("joint 'LHand' adds no motion of its own"),
+        Expect::Refused(
+            "joint 'LHand' moves no mass (body 'LFinger11Link'; every body it moves is massless)",
+        ),
     );
 }
 

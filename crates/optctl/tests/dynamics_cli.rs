@@ -301,6 +301,25 @@ fn mimic_coupled_is_the_reduced_independent_model() {
         let flat = |m: &Vec<Vec<f64>>| m.iter().flatten().copied().collect::<Vec<_>>();
         assert!(close(&flat(&a), &flat(&red)), "{key}");
     }
+    // In coupled mode a states file naming the mimic joint is an error naming it.
+    let named = scratch(
+        "panda_mimic_named.json",
+        &serde_json::json!({"joints": f["joints"], "samples": [{"q": full(&q)}]}).to_string(),
+    );
+    let out = optctl(&[
+        "dynamics",
+        urdf.to_str().unwrap(),
+        "--states",
+        named.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    let e = stderr(&out);
+    assert!(
+        e.contains(
+            "joint 'panda_finger_joint2' is a mimic joint (it follows 'panda_finger_joint1')"
+        ) && e.contains("--mimic independent"),
+        "{e}"
+    );
     // A bad mode is a usage error (exit 2).
     let out = optctl(&[
         "dynamics",

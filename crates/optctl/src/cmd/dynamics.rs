@@ -18,9 +18,10 @@ use crate::states;
 pub struct DynamicsArgs {
     /// URDF file of the robot (fixed base; revolute, continuous, prismatic and fixed joints).
     pub urdf: PathBuf,
-    /// States file (JSON): `{"samples": [{"q": [..], "qd": [..], "qdd": [..]}]}`, one value
-    /// per joint in the model's joint order (depth-first, children in document order);
-    /// a missing `qd` or `qdd` means zeros.
+    /// States file (JSON): `{"joints": [..], "samples": [{"q": [..], "qd": [..], "qdd":
+    /// [..]}]}`, one value per joint in the order of `joints` (the robot's joint names, each
+    /// once, mapped by name) or, without `joints`, in the model's joint order (depth-first,
+    /// children in document order; `--json` prints it); a missing `qd` or `qdd` means zeros.
     #[arg(long)]
     pub states: PathBuf,
     /// Print `{"robot", "joints", "mimic", "gravity", "samples": [{"tau", "M", "C", "G",
@@ -67,7 +68,12 @@ pub fn run(args: &DynamicsArgs) -> Result<(), CliError> {
         required: 1,
         of: None,
     };
-    let states = states::read(&args.states, &fields, n)?;
+    let states = states::read(
+        &args.states,
+        &fields,
+        model.joint_names(),
+        model.mimic_joints(),
+    )?;
     let mut data = Data::new(&model);
     let mut samples = Vec::with_capacity(states.len());
     let zeros = vec![0.0; n];

@@ -1,4 +1,4 @@
-//! One module per `optctl` subcommand.
+//! One module per `optctl` subcommand (the URDF options they share: [`model_args`]).
 pub mod bench;
 pub mod codegen;
 pub mod dynamics;

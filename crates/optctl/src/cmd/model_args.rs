@@ -1,4 +1,4 @@
-//! How the commands that take a URDF read it: `--mimic coupled|independent`.
+//! How the commands that take a URDF read it: `--mimic coupled|independent`, `--strict`.
 
 use std::path::Path;
 
@@ -6,6 +6,7 @@ use optctl_dyn::{MimicMode, Model, UrdfOptions};
 use serde::Serialize;
 
 use crate::error::CliError;
+use crate::output::write_warnings;
 
 /// `--mimic` on the command line.
 #[derive(clap::ValueEnum, Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -25,21 +26,30 @@ pub struct ModelArgs {
     /// `independent` (every mimic joint its own coordinate).
     #[arg(long, value_enum, default_value = "coupled")]
     pub mimic: MimicArg,
+    /// Refuse what otherwise loads with a warning (inertias violating the triangle
+    /// inequality).
+    #[arg(long)]
+    pub strict: bool,
 }
 
 impl ModelArgs {
     /// The library's options.
     pub fn options(&self) -> UrdfOptions {
-        UrdfOptions::default().mimic(match self.mimic {
-            MimicArg::Coupled => MimicMode::Coupled,
-            MimicArg::Independent => MimicMode::Independent,
-        })
+        UrdfOptions::default()
+            .mimic(match self.mimic {
+                MimicArg::Coupled => MimicMode::Coupled,
+                MimicArg::Independent => MimicMode::Independent,
+            })
+            .strict(self.strict)
     }
 
-    /// Loads `path` with these options (a bad file is an input error, exit 2).
+    /// Loads `path` with these options, showing what the loader accepted with a remark as
+    /// `warning: ...` lines on stderr. A refused file is bad input (exit 2).
     pub fn load(&self, path: &Path) -> Result<Model, CliError> {
-        Model::from_urdf_file_with(path, &self.options())
-            .map_err(|e| CliError::input(e.to_string()))
+        let model = Model::from_urdf_file_with(path, &self.options())
+            .map_err(|e| CliError::input(e.to_string()))?;
+        write_warnings(model.warnings());
+        Ok(model)
     }
 }
 

@@ -70,9 +70,10 @@ pub struct RegressorArgs {
     /// Regressor kind.
     #[arg(long, value_enum, default_value = "standard")]
     pub kind: KindArg,
-    /// States file (JSON): `{"samples": [{...}]}` with, per sample, `q`, `qd` and `qdd`
-    /// (standard), `q`, `qd`, `v`, `a` (slotine-li) or `q`, `qd`, `a`, `z` (paper), one
-    /// value per joint in the model's joint order.
+    /// States file (JSON): `{"joints": [..], "samples": [{...}]}` with, per sample, `q`,
+    /// `qd` and `qdd` (standard), `q`, `qd`, `v`, `a` (slotine-li) or `q`, `qd`, `a`, `z`
+    /// (paper), one value per joint in the order of `joints` (the robot's joint names, each
+    /// once, mapped by name) or, without `joints`, in the model's joint order.
     #[arg(long, conflicts_with = "symbolic")]
     pub states: Option<PathBuf>,
     /// The scalar t11 of T11 = t11 I (required by --kind paper with --states).
@@ -378,6 +379,10 @@ fn numeric(
         }
         (_, t) => t.unwrap_or(0.0),
     };
+    let mimic = match robot {
+        Robot::Urdf(m) => m.mimic_joints().to_vec(),
+        Robot::PaperTwoLink(_) => Vec::new(),
+    };
     let mut nm: Box<dyn LinearInParameters> = match robot {
         Robot::Urdf(m) => Box::new(UrdfDynamics::new((**m).clone()).with_coriolis(coriolis)),
         Robot::PaperTwoLink(p) => Box::new(TwoLinkArm::new(*p, coriolis)),
@@ -396,7 +401,7 @@ fn numeric(
         required: names.len(),
         of: Some(format!("--kind {kind}")),
     };
-    let samples: Vec<Vec<Vec<f64>>> = states::read(states, &fields, n)?
+    let samples: Vec<Vec<Vec<f64>>> = states::read(states, &fields, &joints, &mimic)?
         .into_iter()
         .map(|s| s.into_iter().flatten().collect())
         .collect();
