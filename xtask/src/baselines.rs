@@ -120,6 +120,7 @@ pub struct Baselines {
 
 /// A controller that also reports tau'tau as the rate of one extra adapted state, so that
 /// the integral of tau'tau is integrated (with error control) along with the loop.
+#[derive(Clone)]
 struct Metered {
     inner: Box<dyn Controller>,
     p: usize,
@@ -192,7 +193,7 @@ impl Setup {
         let mut options = prep.options;
         options.t_end = duration;
         let n = prep.design.n;
-        let reference = scenario
+        let mut reference = scenario
             .reference
             .trajectory(n)
             .map_err(|e| err(e.to_string()))?

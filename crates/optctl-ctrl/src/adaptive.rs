@@ -201,7 +201,7 @@ impl<D: LinearInParameters> AdaptiveLaw<D> {
     }
 }
 
-impl<D: LinearInParameters + Send> Controller for AdaptiveLaw<D> {
+impl<D: LinearInParameters + Clone + Send + Sync + 'static> Controller for AdaptiveLaw<D> {
     fn dof(&self) -> usize {
         self.model.dof()
     }

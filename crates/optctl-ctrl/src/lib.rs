@@ -26,12 +26,12 @@ pub mod waypoints;
 
 pub use adaptive::AdaptiveLaw;
 pub use baselines::{ComputedTorqueLqr, PdGravity, SlotineLi};
-pub use controller::Controller;
+pub use controller::{CloneController, Controller};
 pub use error::CtrlError;
 pub use monitors::{Monitor, MonitorValues};
 pub use optimal::OptimalLaw;
 pub use params::select_parameters;
-pub use reference::{RefSample, Reference};
+pub use reference::{CloneReference, RefSample, Reference};
 pub use reference_model::ReferenceModel;
 pub use trajectory::Trajectory;
 pub use waypoints::Waypoints;

@@ -268,7 +268,7 @@ impl<D: Dynamics> OptimalLaw<D> {
     }
 }
 
-impl<D: Dynamics + Send> Controller for OptimalLaw<D> {
+impl<D: Dynamics + Clone + Send + Sync + 'static> Controller for OptimalLaw<D> {
     fn dof(&self) -> usize {
         self.model.dof()
     }

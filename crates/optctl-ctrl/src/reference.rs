@@ -27,7 +27,11 @@ impl RefSample {
 }
 
 /// A reference trajectory for n joints, possibly with internal state.
-pub trait Reference: Send {
+///
+/// Evaluations take `&mut self` so that an implementation can keep a preallocated
+/// workspace (as the models of optctl-dyn do). A reference is `Send + Sync` and `Clone`
+/// (through [`CloneReference`], implemented for every `Reference + Clone`).
+pub trait Reference: Send + Sync + CloneReference {
     /// Number of joints n.
     fn dof(&self) -> usize;
     /// Size of the internal state (0 for explicit trajectories).
@@ -36,8 +40,28 @@ pub trait Reference: Send {
     }
     /// Initial internal state (length `state_dim()`).
     fn initial_state(&self, _state: &mut [f64]) {}
-    /// Derivative of the internal state at time t.
-    fn state_derivative(&self, _t: f64, _state: &[f64], _dstate: &mut [f64]) {}
+    /// Derivative of the internal state at time t. Allocation-free.
+    fn state_derivative(&mut self, _t: f64, _state: &[f64], _dstate: &mut [f64]) {}
     /// The reference at time t given the internal state. Allocation-free.
-    fn sample(&self, t: f64, state: &[f64], out: &mut RefSample);
+    fn sample(&mut self, t: f64, state: &[f64], out: &mut RefSample);
+}
+
+/// Copies a boxed reference: implemented for every [`Reference`] that is
+/// `Clone + 'static` (not to be implemented by hand). It makes `Box<dyn Reference>`
+/// `Clone`.
+pub trait CloneReference {
+    /// A boxed copy of the reference.
+    fn clone_box(&self) -> Box<dyn Reference>;
+}
+
+impl<T: Reference + Clone + 'static> CloneReference for T {
+    fn clone_box(&self) -> Box<dyn Reference> {
+        Box::new(self.clone())
+    }
+}
+
+impl Clone for Box<dyn Reference> {
+    fn clone(&self) -> Self {
+        (**self).clone_box()
+    }
 }

@@ -2,14 +2,13 @@
 //! bounded signal `r(t)` (any [`Reference`]; its position is used as `r`). Its state
 //! `(q_r, qd_r)` is integrated with the plant.
 
-use std::cell::RefCell;
-
 use nalgebra::DMatrix;
 
 use crate::error::CtrlError;
 use crate::reference::{RefSample, Reference};
 
 /// Eq (4) with gains `K_d`, `K_p`, `K_r` (n x n) and input `r(t)`.
+#[derive(Clone)]
 pub struct ReferenceModel {
     kd: DMatrix<f64>,
     kp: DMatrix<f64>,
@@ -18,7 +17,7 @@ pub struct ReferenceModel {
     q0: Vec<f64>,
     qd0: Vec<f64>,
     /// Preallocated sample of r(t), so evaluating (4) allocates nothing.
-    scratch: RefCell<RefSample>,
+    scratch: RefSample,
 }
 
 impl ReferenceModel {
@@ -76,14 +75,14 @@ impl ReferenceModel {
             r,
             q0,
             qd0,
-            scratch: RefCell::new(RefSample::zeros(n)),
+            scratch: RefSample::zeros(n),
         })
     }
 
-    fn qdd(&self, t: f64, state: &[f64], out: &mut [f64]) {
+    fn qdd(&mut self, t: f64, state: &[f64], out: &mut [f64]) {
         let n = self.r.dof();
-        let mut r = self.scratch.borrow_mut();
-        self.r.sample(t, &[], &mut r);
+        let r = &mut self.scratch;
+        self.r.sample(t, &[], r);
         let (q, qd) = state.split_at(n);
         for i in 0..n {
             let mut acc = 0.0;
@@ -107,12 +106,12 @@ impl Reference for ReferenceModel {
         state[..n].copy_from_slice(&self.q0);
         state[n..].copy_from_slice(&self.qd0);
     }
-    fn state_derivative(&self, t: f64, state: &[f64], dstate: &mut [f64]) {
+    fn state_derivative(&mut self, t: f64, state: &[f64], dstate: &mut [f64]) {
         let n = self.r.dof();
         dstate[..n].copy_from_slice(&state[n..]);
         self.qdd(t, state, &mut dstate[n..]);
     }
-    fn sample(&self, t: f64, state: &[f64], out: &mut RefSample) {
+    fn sample(&mut self, t: f64, state: &[f64], out: &mut RefSample) {
         let n = self.r.dof();
         out.q.copy_from_slice(&state[..n]);
         out.qd.copy_from_slice(&state[n..]);

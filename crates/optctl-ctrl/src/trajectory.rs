@@ -110,8 +110,8 @@ impl Reference for Trajectory {
         }
     }
 
-    fn sample(&self, t: f64, _state: &[f64], out: &mut RefSample) {
-        match self {
+    fn sample(&mut self, t: f64, _state: &[f64], out: &mut RefSample) {
+        match &*self {
             Trajectory::Hold { q } => {
                 out.q.copy_from_slice(q);
                 out.qd.fill(0.0);

@@ -151,7 +151,7 @@ impl Reference for Waypoints {
         self.points[0].len()
     }
 
-    fn sample(&self, t: f64, _state: &[f64], out: &mut RefSample) {
+    fn sample(&mut self, t: f64, _state: &[f64], out: &mut RefSample) {
         let last = self.times.len() - 1;
         if t <= self.times[0] || t >= self.times[last] {
             let k = if t <= self.times[0] { 0 } else { last };

@@ -4,7 +4,7 @@
 use nalgebra::DMatrix;
 use optctl_ctrl::{RefSample, Reference, ReferenceModel, Trajectory, Waypoints};
 
-fn fd_check(r: &dyn Reference, t0: f64, t1: f64) {
+fn fd_check(r: &mut dyn Reference, t0: f64, t1: f64) {
     let n = r.dof();
     let (mut a, mut b, mut c) = (
         RefSample::zeros(n),
@@ -37,22 +37,22 @@ fn fd_check(r: &dyn Reference, t0: f64, t1: f64) {
 
 #[test]
 fn sine_and_quintic_derivatives_match_finite_differences() {
-    let sine = Trajectory::Sine {
+    let mut sine = Trajectory::Sine {
         offset: vec![0.1, -0.2],
         amplitude: vec![0.5, 0.3],
         freq_hz: vec![0.7, 1.3],
         phase: vec![0.0, 1.0],
     };
     sine.validate().unwrap();
-    fd_check(&sine, 0.0, 3.0);
-    let quintic = Trajectory::Quintic {
+    fd_check(&mut sine, 0.0, 3.0);
+    let mut quintic = Trajectory::Quintic {
         q0: vec![0.0, 1.0],
         q1: vec![1.0, -1.0],
         t0: 0.5,
         t1: 2.5,
     };
     quintic.validate().unwrap();
-    fd_check(&quintic, 0.6, 2.4);
+    fd_check(&mut quintic, 0.6, 2.4);
     let mut s = RefSample::zeros(2);
     quintic.sample(2.5, &[], &mut s);
     assert_eq!(s.q, vec![1.0, -1.0]);
@@ -64,7 +64,7 @@ fn sine_and_quintic_derivatives_match_finite_differences() {
 #[test]
 fn waypoint_spline_interpolates_is_smooth_and_rests_at_the_ends() {
     let csv = "t,q1,q2\n# a comment\n0,0,1\n1,1,0.5\n2.5,0.2,-0.3\n4,0.5,0\n";
-    let w = Waypoints::from_csv(csv, "test.csv").unwrap();
+    let mut w = Waypoints::from_csv(csv, "test.csv").unwrap();
     let mut s = RefSample::zeros(2);
     for (t, q) in [
         (0.0, [0.0, 1.0]),
@@ -86,7 +86,7 @@ fn waypoint_spline_interpolates_is_smooth_and_rests_at_the_ends() {
     w.sample(1.0 - 1e-9, &[], &mut l);
     w.sample(1.0 + 1e-9, &[], &mut r);
     assert!((l.qd[0] - r.qd[0]).abs() < 1e-6 && (l.qdd[0] - r.qdd[0]).abs() < 1e-5);
-    fd_check(&w, 0.05, 3.9);
+    fd_check(&mut w, 0.05, 3.9);
     // Clamped start: the slope just after t0 tends to zero.
     w.sample(1e-7, &[], &mut s);
     assert!(s.qd[0].abs() < 1e-5);
@@ -128,7 +128,7 @@ fn reference_model_follows_eq_4_and_rejects_unstable_gains() {
     let e = m(-1.0, 4.0).err().unwrap().to_string();
     assert!(e.contains("not stable") && e.contains("eigenvalue"), "{e}");
     // Critically damped: q_r(t) = 1 - (1 + 2t) e^{-2t} for K_d = 4, K_p = 4.
-    let rm = m(4.0, 4.0).unwrap();
+    let mut rm = m(4.0, 4.0).unwrap();
     assert_eq!(rm.state_dim(), 2);
     let mut x = vec![0.0; 2];
     rm.initial_state(&mut x);

@@ -11,10 +11,34 @@ use optctl_dyn::algorithms::AllTerms;
 use crate::error::SimError;
 use crate::ode::OdeSystem;
 
-/// A plant model usable in the loop.
-pub type Plant = Box<dyn Dynamics + Send>;
+/// A plant model the loop can own, copy and move to (or share with) other threads:
+/// implemented for every [`Dynamics`] that is `Clone + Send + Sync + 'static` (not to be
+/// implemented by hand). It makes [`Plant`] `Clone`.
+pub trait PlantModel: Dynamics + Send + Sync {
+    /// A boxed copy of the model (parameters and workspace).
+    fn clone_plant(&self) -> Plant;
+}
 
-/// The closed loop with preallocated buffers; `deriv` allocates nothing.
+impl<T: Dynamics + Clone + Send + Sync + 'static> PlantModel for T {
+    fn clone_plant(&self) -> Plant {
+        Box::new(self.clone())
+    }
+}
+
+impl Clone for Plant {
+    fn clone(&self) -> Self {
+        (**self).clone_plant()
+    }
+}
+
+/// A plant model usable in the loop.
+pub type Plant = Box<dyn PlantModel>;
+
+/// The closed loop with preallocated buffers; `deriv` allocates nothing. Cloning copies
+/// the plant, the law, the reference and every buffer (also the torque-limit counters), so
+/// a clone continues exactly as the original would; it is `Send + Sync`, so copies can run
+/// on other threads.
+#[derive(Clone)]
 pub struct ClosedLoop {
     plant: Plant,
     controller: Box<dyn Controller>,
@@ -176,6 +200,16 @@ impl ClosedLoop {
     /// Back to continuous-time control.
     pub fn release_hold(&mut self) {
         self.held = false;
+    }
+
+    /// Starts a new run: continuous-time control and the torque-limit counters of
+    /// [`ClosedLoop::torque_limit_report`] at zero ([`crate::simulate()`] calls it first,
+    /// so running a loop again reports that run alone).
+    pub fn reset_run(&mut self) {
+        self.held = false;
+        self.clipped = false;
+        self.limit_hits = 0;
+        self.max_limit_excess = 0.0;
     }
 
     /// Marks the end of an accepted integrator step (continuous-time control): the step

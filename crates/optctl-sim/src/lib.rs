@@ -17,7 +17,7 @@ pub mod rk4;
 pub mod scenario;
 pub mod simulate;
 
-pub use closed_loop::{ClosedLoop, Plant};
+pub use closed_loop::{ClosedLoop, Plant, PlantModel};
 pub use dopri5::{Dopri5, StepStats, Tolerances};
 pub use error::{SimError, SpecError};
 pub use ode::OdeSystem;

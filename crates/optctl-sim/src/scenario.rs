@@ -30,7 +30,9 @@ use serde::Deserialize;
 
 pub use controller::{AdaptiveSetup, AdaptiveSpec, ControllerSpec};
 pub use integrator::{IntegratorSpec, Method};
-pub use model::{BoxModel, BuiltModel, Coriolis, ModelSpec, Payload, TwoLinkSpec, UrdfSpec};
+pub use model::{
+    BoxModel, BuiltModel, Coriolis, ModelSpec, Payload, SimModel, TwoLinkSpec, UrdfSpec,
+};
 pub use prepare::{Models, Prepared};
 pub use reference::ReferenceSpec;
 pub use weights::{MatrixSpec, Weights};

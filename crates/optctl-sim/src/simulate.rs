@@ -308,6 +308,7 @@ pub fn simulate(
             x0.len()
         )));
     }
+    cl.reset_run();
     let mut x = x0.to_vec();
     let mut logger = Logger {
         period: 1.0 / opts.log_rate,

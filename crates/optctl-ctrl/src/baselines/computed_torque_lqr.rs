@@ -143,7 +143,7 @@ impl<D: Dynamics> ComputedTorqueLqr<D> {
     }
 }
 
-impl<D: Dynamics + Send> Controller for ComputedTorqueLqr<D> {
+impl<D: Dynamics + Clone + Send + Sync + 'static> Controller for ComputedTorqueLqr<D> {
     fn dof(&self) -> usize {
         self.model.dof()
     }

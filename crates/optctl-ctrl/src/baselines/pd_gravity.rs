@@ -123,7 +123,7 @@ impl<D: Dynamics> PdGravity<D> {
     }
 }
 
-impl<D: Dynamics + Send> Controller for PdGravity<D> {
+impl<D: Dynamics + Clone + Send + Sync + 'static> Controller for PdGravity<D> {
     fn dof(&self) -> usize {
         self.model.dof()
     }

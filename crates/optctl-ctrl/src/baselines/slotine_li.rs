@@ -241,7 +241,7 @@ pub fn gamma_matching(design: &Design, ktheta: &DMatrix<f64>) -> Result<DMatrix<
     Ok(ktheta / (t11 * t11))
 }
 
-impl<D: LinearInParameters + Send> Controller for SlotineLi<D> {
+impl<D: LinearInParameters + Clone + Send + Sync + 'static> Controller for SlotineLi<D> {
     fn dof(&self) -> usize {
         self.model.dof()
     }

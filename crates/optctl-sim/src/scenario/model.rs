@@ -13,6 +13,7 @@ use optctl_dyn::{
 };
 use serde::Deserialize;
 
+use crate::closed_loop::PlantModel;
 use crate::error::SpecError;
 
 /// A model: the paper's analytic arm or a URDF, optionally with changed parameters.
@@ -138,8 +139,29 @@ pub struct BuiltModel {
     prismatic: Vec<bool>,
 }
 
+/// A model usable as plant or controller model, copyable when boxed: implemented for
+/// every [`LinearInParameters`] model that is `Clone + Send + Sync + 'static` (not to be
+/// implemented by hand). It makes [`BoxModel`] `Clone`, and a `BoxModel` converts into a
+/// [`Plant`](crate::Plant) (`let plant: Plant = model;`).
+pub trait SimModel: LinearInParameters + PlantModel {
+    /// A boxed copy of the model (parameters and workspace).
+    fn clone_model(&self) -> BoxModel;
+}
+
+impl<T: LinearInParameters + Clone + Send + Sync + 'static> SimModel for T {
+    fn clone_model(&self) -> BoxModel {
+        Box::new(self.clone())
+    }
+}
+
+impl Clone for BoxModel {
+    fn clone(&self) -> Self {
+        (**self).clone_model()
+    }
+}
+
 /// A boxed model usable as plant or controller model.
-pub type BoxModel = Box<dyn LinearInParameters + Send>;
+pub type BoxModel = Box<dyn SimModel>;
 
 impl BuiltModel {
     /// A shared URDF model, used as it is (injected instead of read from a file).

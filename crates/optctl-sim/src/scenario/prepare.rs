@@ -26,7 +26,10 @@ pub struct Models {
     pub controller: BuiltModel,
 }
 
-/// A scenario ready to run.
+/// A scenario ready to run. Cloning copies the closed loop (plant, law, reference and
+/// workspaces; the models are copies, not shared), so each copy can be simulated on its
+/// own thread and gives the same trajectory, to the bit, as the original.
+#[derive(Clone)]
 pub struct Prepared {
     /// The scenario's `name`.
     pub name: String,
