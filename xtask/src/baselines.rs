@@ -15,8 +15,8 @@ use nalgebra::DMatrix;
 use optctl_core::Design;
 use optctl_ctrl::baselines::{linearized_gains, slotine_li::gamma_matching};
 use optctl_ctrl::{
-    AdaptiveLaw, ComputedTorqueLqr, Controller, Monitor, OptimalLaw, PdGravity, RefSample,
-    Reference, SlotineLi, Trajectory,
+    AdaptiveLaw, ComputedTorqueLqr, ControlInput, ControlOutput, Controller, CtrlError, Monitor,
+    OptimalLaw, PdGravity, RefSample, Reference, SlotineLi, Trajectory,
 };
 use optctl_dyn::Dynamics;
 use optctl_sim::scenario::{AdaptiveSetup, BoxModel, Coriolis, ModelSpec};
@@ -133,20 +133,13 @@ impl Controller for Metered {
     fn num_adapted(&self) -> usize {
         self.p + 1
     }
-    fn control(
-        &mut self,
-        q: &[f64],
-        qd: &[f64],
-        r: &RefSample,
-        thetahat: &[f64],
-        tau: &mut [f64],
-        dthetahat: &mut [f64],
-    ) -> bool {
-        let ok = self
-            .inner
-            .control(q, qd, r, &thetahat[..self.p], tau, &mut dthetahat[..self.p]);
-        dthetahat[self.p] = tau.iter().map(|t| t * t).sum();
-        ok
+    fn control(&mut self, x: &ControlInput<'_>, out: ControlOutput<'_>) -> Result<(), CtrlError> {
+        let (dth, meter) = out.dthetahat.split_at_mut(self.p);
+        let inner = x.with_thetahat(&x.thetahat[..self.p]);
+        self.inner
+            .control(&inner, ControlOutput::new(&mut *out.tau, dth))?;
+        meter[0] = out.tau.iter().map(|t| t * t).sum();
+        Ok(())
     }
 }
 

@@ -4,7 +4,7 @@
 
 use nalgebra::DMatrix;
 use optctl_core::{synthesize, synthesize_literal};
-use optctl_ctrl::{AdaptiveLaw, Controller, RefSample};
+use optctl_ctrl::{AdaptiveLaw, ControlInput, ControlOutput, RefSample};
 use optctl_dyn::{CoriolisVariant, TwoLinkArm};
 use optctl_sim::LogRow;
 use serde::Serialize;
@@ -298,7 +298,14 @@ pub fn check(runs: &[Run]) -> Vec<Claim> {
         let r0 = RefSample::zeros(2);
         for row in until(&f4.result.log, 10.0) {
             let (mut tau, mut dth) = ([0.0; 2], [0.0; 1]);
-            law.control(&row.q, &row.qd, &r0, &row.thetahat, &mut tau, &mut dth);
+            let x = ControlInput::new(&row.q, &row.qd, &r0).with_thetahat(&row.thetahat);
+            if law
+                .step(&x, ControlOutput::new(&mut tau, &mut dth))
+                .is_err()
+            {
+                d60 = f64::INFINITY;
+                break;
+            }
             let (psi, psi0) = paper_psi(&row.q, &row.qd);
             let th = row.thetahat[0];
             let dth60 = -(s2 / 3.0) * (psi[0] * row.qd[0] + psi[1] * row.qd[1])

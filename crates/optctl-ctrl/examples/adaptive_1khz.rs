@@ -9,7 +9,7 @@
 
 use nalgebra::DMatrix;
 use optctl_core::synthesize;
-use optctl_ctrl::{AdaptiveLaw, RefSample};
+use optctl_ctrl::{AdaptiveLaw, ControlInput, ControlOutput, RefSample};
 use optctl_dyn::{CoriolisVariant, Dynamics, TwoLinkArm};
 
 /// qdd of the plant under a held torque.
@@ -45,7 +45,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     for k in 0..10_000 {
         // Reference: hold the origin (q_r = qd_r = qdd_r = 0).
         let t = k as f64 * dt;
-        law.step(&q, &qd, &r, &thetahat, &mut tau, &mut dthetahat)?;
+        law.step(
+            &ControlInput::new(&q, &qd, &r).with_thetahat(&thetahat),
+            ControlOutput::new(&mut tau, &mut dthetahat),
+        )?;
         for (th, d) in thetahat.iter_mut().zip(&dthetahat) {
             *th += dt * d;
         }

@@ -12,8 +12,8 @@ use nalgebra::{DMatrix, DVector};
 use optctl_core::Design;
 use optctl_dyn::LinearInParameters;
 
-use crate::controller::Controller;
-use crate::error::{CtrlError, check_len, check_step};
+use crate::controller::{ControlInput, ControlOutput, Controller};
+use crate::error::{CtrlError, check_len};
 use crate::optimal::{LawScratch, check_dof};
 use crate::params::select_parameters;
 use crate::reference::RefSample;
@@ -152,21 +152,15 @@ impl<D: LinearInParameters> AdaptiveLaw<D> {
     ///
     /// Fails when a slice has the wrong length (state, reference sample and `tau`: n;
     /// `thetahat` and `dthetahat`: p), checked once per call.
-    pub fn step(
-        &mut self,
-        q: &[f64],
-        qd: &[f64],
-        r: &RefSample,
-        thetahat: &[f64],
-        tau: &mut [f64],
-        dthetahat: &mut [f64],
-    ) -> Result<(), CtrlError> {
+    pub fn step(&mut self, x: &ControlInput<'_>, out: ControlOutput<'_>) -> Result<(), CtrlError> {
         let (n, p) = (self.a.len(), self.unknown.len());
-        check_step(n, q, qd, r, tau)?;
-        check_len("thetahat", thetahat, p)?;
-        check_len("dthetahat", dthetahat, p)?;
-        self.s.errors(q, qd, r, &self.t1_tr, &self.gain_tr);
-        self.inputs(r);
+        x.check(n)?;
+        check_len("thetahat", x.thetahat, p)?;
+        out.check(n, p)?;
+        let (q, qd, thetahat) = (x.q, x.qd, x.thetahat);
+        let ControlOutput { tau, dthetahat } = out;
+        self.s.errors(x, &self.t1_tr, &self.gain_tr);
+        self.inputs(x.r);
         let (t11, inv) = (self.t11, 1.0 / self.t11);
         for i in 0..n {
             self.s.a[i] = self.a[i] * inv;
@@ -208,15 +202,7 @@ impl<D: LinearInParameters + Clone + Send + Sync + 'static> Controller for Adapt
     fn num_adapted(&self) -> usize {
         self.unknown.len()
     }
-    fn control(
-        &mut self,
-        q: &[f64],
-        qd: &[f64],
-        r: &RefSample,
-        thetahat: &[f64],
-        tau: &mut [f64],
-        dthetahat: &mut [f64],
-    ) -> bool {
-        self.step(q, qd, r, thetahat, tau, dthetahat).is_ok()
+    fn control(&mut self, x: &ControlInput<'_>, out: ControlOutput<'_>) -> Result<(), CtrlError> {
+        self.step(x, out)
     }
 }

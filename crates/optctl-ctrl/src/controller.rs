@@ -1,6 +1,86 @@
-//! The interface the simulator drives: a torque law with optional adapted parameters.
+//! The interface the simulator drives: a torque law with optional adapted parameters,
+//! evaluated at a [`ControlInput`] into a [`ControlOutput`].
 
+use crate::error::{CtrlError, check_len};
 use crate::reference::RefSample;
+
+/// The state a law is evaluated at: the plant's joint positions and velocities, the
+/// reference sample and the estimates thetahat of the adapted parameters (empty for a
+/// fixed law).
+#[derive(Debug, Clone, Copy)]
+pub struct ControlInput<'a> {
+    /// Joint positions q (length n).
+    pub q: &'a [f64],
+    /// Joint velocities qd (length n).
+    pub qd: &'a [f64],
+    /// Reference sample q_r, qd_r, qdd_r (each of length n).
+    pub r: &'a RefSample,
+    /// Estimates thetahat of the adapted parameters (length p).
+    pub thetahat: &'a [f64],
+}
+
+impl<'a> ControlInput<'a> {
+    /// The state `(q, qd)` with the reference sample `r`, no adapted parameters.
+    pub fn new(q: &'a [f64], qd: &'a [f64], r: &'a RefSample) -> Self {
+        Self {
+            q,
+            qd,
+            r,
+            thetahat: &[],
+        }
+    }
+
+    /// The same state with the estimates `thetahat`.
+    pub fn with_thetahat(self, thetahat: &'a [f64]) -> Self {
+        Self { thetahat, ..self }
+    }
+
+    /// The error state of eq (5), `x~ = (qd~, q~) = (qd - qd_r, q - q_r)`, into `x_tilde`
+    /// (length 2n).
+    #[inline]
+    pub fn error_state(&self, x_tilde: &mut [f64]) {
+        let n = self.q.len();
+        let (qd_tilde, q_tilde) = x_tilde.split_at_mut(n);
+        for i in 0..n {
+            qd_tilde[i] = self.qd[i] - self.r.qd[i];
+            q_tilde[i] = self.q[i] - self.r.q[i];
+        }
+    }
+
+    /// Checks the lengths of the state and the reference sample against `n` joints (no
+    /// allocation on success; thetahat is checked by the laws that use it).
+    #[inline]
+    pub fn check(&self, n: usize) -> Result<(), CtrlError> {
+        check_len("q", self.q, n)?;
+        check_len("qd", self.qd, n)?;
+        check_len("reference q_r", &self.r.q, n)?;
+        check_len("reference qd_r", &self.r.qd, n)?;
+        check_len("reference qdd_r", &self.r.qdd, n)
+    }
+}
+
+/// What one law evaluation writes: the torque and the rate of the estimates.
+#[derive(Debug)]
+pub struct ControlOutput<'a> {
+    /// Torque tau (length n).
+    pub tau: &'a mut [f64],
+    /// Rate thetahat' of the estimates (length p; empty for a fixed law).
+    pub dthetahat: &'a mut [f64],
+}
+
+impl<'a> ControlOutput<'a> {
+    /// The torque `tau` and the rate `dthetahat`.
+    pub fn new(tau: &'a mut [f64], dthetahat: &'a mut [f64]) -> Self {
+        Self { tau, dthetahat }
+    }
+
+    /// Checks the lengths against `n` joints and `p` parameters.
+    #[inline]
+    pub fn check(&self, n: usize, p: usize) -> Result<(), CtrlError> {
+        check_len("tau", self.tau, n)?;
+        check_len("dthetahat", self.dthetahat, p)
+    }
+}
 
 /// A control law `tau = law(q, qd, reference, thetahat)` with adaptation
 /// `thetahat' = f(q, qd, reference, thetahat)` (empty for non-adaptive laws).
@@ -15,18 +95,10 @@ pub trait Controller: Send + Sync + CloneController {
     fn num_adapted(&self) -> usize {
         0
     }
-    /// Computes `tau` (length n) and `dthetahat` (length p) at the given state. No
-    /// allocation. Returns false when the law cannot be evaluated (e.g. the model's M(q)
-    /// is not positive definite in the general law (36)).
-    fn control(
-        &mut self,
-        q: &[f64],
-        qd: &[f64],
-        r: &RefSample,
-        thetahat: &[f64],
-        tau: &mut [f64],
-        dthetahat: &mut [f64],
-    ) -> bool;
+    /// Computes `out.tau` (length n) and `out.dthetahat` (length p) at the state `x`. No
+    /// allocation. Fails when a slice has the wrong length or the law cannot be evaluated
+    /// (e.g. the model's M(q) is not positive definite in the general law (36)).
+    fn control(&mut self, x: &ControlInput<'_>, out: ControlOutput<'_>) -> Result<(), CtrlError>;
 }
 
 /// Copies a boxed law: implemented for every [`Controller`] that is `Clone + 'static`

@@ -99,24 +99,6 @@ pub(crate) fn check_len(name: &'static str, v: &[f64], n: usize) -> Result<(), C
     }
 }
 
-/// Checks the state, the reference sample and the torque of one law evaluation (lengths
-/// n), once per call.
-#[inline]
-pub(crate) fn check_step(
-    n: usize,
-    q: &[f64],
-    qd: &[f64],
-    r: &crate::reference::RefSample,
-    tau: &[f64],
-) -> Result<(), CtrlError> {
-    check_len("q", q, n)?;
-    check_len("qd", qd, n)?;
-    check_len("reference q_r", &r.q, n)?;
-    check_len("reference qd_r", &r.qd, n)?;
-    check_len("reference qdd_r", &r.qdd, n)?;
-    check_len("tau", tau, n)
-}
-
 /// Checks that `v` has length `n` and only finite entries.
 pub(crate) fn check_vec(name: &str, v: &[f64], n: usize) -> Result<(), CtrlError> {
     if v.len() != n {

@@ -26,7 +26,7 @@ pub mod waypoints;
 
 pub use adaptive::AdaptiveLaw;
 pub use baselines::{ComputedTorqueLqr, PdGravity, SlotineLi};
-pub use controller::{CloneController, Controller};
+pub use controller::{CloneController, ControlInput, ControlOutput, Controller};
 pub use error::CtrlError;
 pub use monitors::{Monitor, MonitorValues};
 pub use optimal::OptimalLaw;

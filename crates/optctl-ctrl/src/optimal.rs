@@ -14,9 +14,8 @@ use nalgebra::{Cholesky, DMatrix, DVector};
 use optctl_core::Design;
 use optctl_dyn::Dynamics;
 
-use crate::controller::Controller;
-use crate::error::{CtrlError, check_step};
-use crate::reference::RefSample;
+use crate::controller::{ControlInput, ControlOutput, Controller};
+use crate::error::{CtrlError, check_len};
 
 /// Preallocated vectors and matrices of one law evaluation.
 #[derive(Debug, Clone)]
@@ -52,19 +51,9 @@ impl LawScratch {
 
     /// x~ = (qd - qd_r, q - q_r), z1 = T1 x~, u* = -gain x~, given the transposes `t1_tr`
     /// = T1' and `gain_tr` = gain' (2n x n: their columns are the rows, contiguous).
-    pub fn errors(
-        &mut self,
-        q: &[f64],
-        qd: &[f64],
-        r: &RefSample,
-        t1_tr: &DMatrix<f64>,
-        gain_tr: &DMatrix<f64>,
-    ) {
-        let n = q.len();
-        for i in 0..n {
-            self.x_tilde[i] = qd[i] - r.qd[i];
-            self.x_tilde[n + i] = q[i] - r.q[i];
-        }
+    pub fn errors(&mut self, x: &ControlInput<'_>, t1_tr: &DMatrix<f64>, gain_tr: &DMatrix<f64>) {
+        let n = x.q.len();
+        x.error_state(self.x_tilde.as_mut_slice());
         // Each entry summed over the columns in order, as `gemv` does (the same bits).
         let x = self.x_tilde.as_slice();
         for i in 0..n {
@@ -158,32 +147,24 @@ impl<D: Dynamics> OptimalLaw<D> {
         &self.model
     }
 
-    /// tau* of (36) or (37). Fails when a slice (state, reference sample, `tau`) does not
-    /// have length n, or (general law only) when `M(q)` of the model is not positive
-    /// definite.
+    /// tau* of (36) or (37) at the state `x` (its thetahat is not used). Fails when a
+    /// slice (state, reference sample, `tau`) does not have length n, or (general law
+    /// only) when `M(q)` of the model is not positive definite.
     ///
     /// (37) is evaluated as `tau = D(q, qd, a, z) + u* / t11` with the model's operator
     /// `D = M a + C qd + G - 1/2 Mdot z` ([`Dynamics::inverse_dynamics_mdot`]),
     /// `a = qdd_r - T12 qd~ / t11` and `z = z1 / t11`.
-    pub fn torque(
-        &mut self,
-        q: &[f64],
-        qd: &[f64],
-        r: &RefSample,
-        tau: &mut [f64],
-    ) -> Result<(), CtrlError> {
+    pub fn torque(&mut self, x: &ControlInput<'_>, tau: &mut [f64]) -> Result<(), CtrlError> {
         let n = self.s.z1.len();
-        check_step(n, q, qd, r, tau)?;
+        x.check(n)?;
+        check_len("tau", tau, n)?;
         let s = &mut self.s;
         let Some(t11) = self.t11 else {
-            return self.general(q, qd, r, tau);
+            return self.general(x, tau);
         };
         // With T11 = t11 I, z1 = t11 qd~ + T12 q~, and without S, u* = -R^-1 z1 (eq 23).
-        let inv = 1.0 / t11;
-        for i in 0..n {
-            s.x_tilde[i] = qd[i] - r.qd[i];
-            s.x_tilde[n + i] = q[i] - r.q[i];
-        }
+        let (r, inv) = (x.r, 1.0 / t11);
+        x.error_state(s.x_tilde.as_mut_slice());
         let (qdt, qt) = s.x_tilde.as_slice().split_at(n);
         for i in 0..n {
             let row = self.t12_tr.column(i);
@@ -219,7 +200,7 @@ impl<D: Dynamics> OptimalLaw<D> {
             }
             s.u_star[i] = u;
         }
-        self.model.inverse_dynamics_mdot(q, qd, &s.a, &s.z, tau);
+        self.model.inverse_dynamics_mdot(x.q, x.qd, &s.a, &s.z, tau);
         for i in 0..n {
             tau[i] += s.u_star[i] * inv;
         }
@@ -228,16 +209,11 @@ impl<D: Dynamics> OptimalLaw<D> {
 
     /// The general law (36): `tau = M (qdd_r + T11^-1 (y - T12 qd~)) + C qd + G` with
     /// `M y = u* - 1/2 Mdot z1` solved by Cholesky.
-    fn general(
-        &mut self,
-        q: &[f64],
-        qd: &[f64],
-        r: &RefSample,
-        tau: &mut [f64],
-    ) -> Result<(), CtrlError> {
+    fn general(&mut self, x: &ControlInput<'_>, tau: &mut [f64]) -> Result<(), CtrlError> {
+        let (q, qd, r) = (x.q, x.qd, x.r);
         let n = q.len();
         let s = &mut self.s;
-        s.errors(q, qd, r, &self.t1_tr, &self.gain_tr);
+        s.errors(x, &self.t1_tr, &self.gain_tr);
         self.model.mass_matrix(q, &mut s.m);
         self.model.mass_matrix_derivative(q, qd, &mut s.mdot);
         self.model.bias(q, qd, &mut s.bias);
@@ -272,22 +248,15 @@ impl<D: Dynamics + Clone + Send + Sync + 'static> Controller for OptimalLaw<D> {
     fn dof(&self) -> usize {
         self.model.dof()
     }
-    fn control(
-        &mut self,
-        q: &[f64],
-        qd: &[f64],
-        r: &RefSample,
-        _thetahat: &[f64],
-        tau: &mut [f64],
-        _dthetahat: &mut [f64],
-    ) -> bool {
-        self.torque(q, qd, r, tau).is_ok()
+    fn control(&mut self, x: &ControlInput<'_>, out: ControlOutput<'_>) -> Result<(), CtrlError> {
+        self.torque(x, out.tau)
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::reference::RefSample;
 
     /// The written-out products are bit for bit those of `gemv`.
     #[test]
@@ -311,7 +280,8 @@ mod tests {
                     qd: (0..n).map(|_| rnd()).collect(),
                     qdd: vec![0.0; n],
                 };
-                s.errors(&q, &qd, &r, &t1.transpose(), &gain.transpose());
+                let x = ControlInput::new(&q, &qd, &r);
+                s.errors(&x, &t1.transpose(), &gain.transpose());
                 let mut z1 = DVector::zeros(n);
                 let mut u = DVector::zeros(n);
                 z1.gemv(1.0, &t1, &s.x_tilde, 0.0);

@@ -9,7 +9,8 @@ use nalgebra::DMatrix;
 use optctl_core::{Design, care::care_residual, synthesize};
 use optctl_ctrl::baselines::{linearized_gains, slotine_li::gamma_matching};
 use optctl_ctrl::{
-    AdaptiveLaw, ComputedTorqueLqr, Controller, OptimalLaw, PdGravity, RefSample, SlotineLi,
+    AdaptiveLaw, ComputedTorqueLqr, ControlInput, ControlOutput, Controller, CtrlError, OptimalLaw,
+    PdGravity, RefSample, SlotineLi,
 };
 use optctl_dyn::{CoriolisVariant, Dynamics, LinearInParameters, TwoLinkArm, UrdfDynamics};
 
@@ -105,7 +106,13 @@ fn random_ref(rng: &mut Lcg) -> RefSample {
 fn torque(c: &mut dyn Controller, q: &[f64], qd: &[f64], r: &RefSample, th: &[f64]) -> Vec<f64> {
     let mut tau = vec![0.0; c.dof()];
     let mut dth = vec![0.0; c.num_adapted()];
-    assert!(c.control(q, qd, r, th, &mut tau, &mut dth));
+    assert!(
+        c.control(
+            &ControlInput::new(q, qd, r).with_thetahat(th),
+            ControlOutput::new(&mut tau, &mut dth)
+        )
+        .is_ok()
+    );
     tau
 }
 
@@ -199,8 +206,21 @@ fn slotine_li_equals_the_adaptive_law_48_49_when_c_is_half_mdot() {
         let th = [10.0 + 5.0 * rng.next()];
         let (mut t1, mut t2) = ([0.0; 2], [0.0; 2]);
         let (mut d1, mut d2) = ([0.0; 1], [0.0; 1]);
-        assert!(paper.control(&q, &qd, &r, &th, &mut t1, &mut d1));
-        assert!(sl.control(&q, &qd, &r, &th, &mut t2, &mut d2));
+        assert!(
+            paper
+                .control(
+                    &ControlInput::new(&q, &qd, &r).with_thetahat(&th),
+                    ControlOutput::new(&mut t1, &mut d1)
+                )
+                .is_ok()
+        );
+        assert!(
+            sl.control(
+                &ControlInput::new(&q, &qd, &r).with_thetahat(&th),
+                ControlOutput::new(&mut t2, &mut d2)
+            )
+            .is_ok()
+        );
         for i in 0..2 {
             assert!(
                 (t1[i] - t2[i]).abs() < 1e-9 * t1[i].abs().max(1.0),
@@ -225,7 +245,11 @@ fn slotine_li_v_and_rate(
     theta_true: &[f64],
 ) -> (f64, f64, f64) {
     let (mut tau, mut dth) = ([0.0; 2], vec![0.0; th.len()]);
-    sl.step(q, qd, r, th, &mut tau, &mut dth);
+    sl.step(
+        &ControlInput::new(q, qd, r).with_thetahat(th),
+        ControlOutput::new(&mut tau, &mut dth),
+    )
+    .unwrap();
     let s = sl.sliding_variable().clone();
     let lambda = sl.lambda().clone();
     let gamma = sl.gamma().clone();
@@ -376,10 +400,10 @@ impl Loop<'_> {
     fn deriv(&mut self, x: &[f64], dx: &mut [f64]) {
         let p = self.ctrl.num_adapted();
         let (mut tau, mut dth) = ([0.0; 2], vec![0.0; p]);
-        assert!(
-            self.ctrl
-                .control(&x[..2], &x[2..4], &self.r, &x[4..], &mut tau, &mut dth)
-        );
+        let input = ControlInput::new(&x[..2], &x[2..4], &self.r).with_thetahat(&x[4..]);
+        self.ctrl
+            .control(&input, ControlOutput::new(&mut tau, &mut dth))
+            .unwrap();
         let mut qdd = [0.0; 2];
         assert!(
             self.plant
@@ -566,7 +590,13 @@ fn allocations_of(c: &mut dyn Controller, rng: &mut Lcg, calls: usize) -> usize 
     let mut r = RefSample::zeros(n);
     let th = vec![0.5; p];
     let (mut tau, mut dth) = (vec![0.0; n], vec![0.0; p]);
-    assert!(c.control(&q, &qd, &r, &th, &mut tau, &mut dth));
+    assert!(
+        c.control(
+            &ControlInput::new(&q, &qd, &r).with_thetahat(&th),
+            ControlOutput::new(&mut tau, &mut dth)
+        )
+        .is_ok()
+    );
     let before = allocations();
     for _ in 0..calls {
         for i in 0..n {
@@ -576,7 +606,13 @@ fn allocations_of(c: &mut dyn Controller, rng: &mut Lcg, calls: usize) -> usize 
             r.qd[i] = rng.next();
             r.qdd[i] = rng.next();
         }
-        assert!(c.control(&q, &qd, &r, &th, &mut tau, &mut dth));
+        assert!(
+            c.control(
+                &ControlInput::new(&q, &qd, &r).with_thetahat(&th),
+                ControlOutput::new(&mut tau, &mut dth)
+            )
+            .is_ok()
+        );
     }
     allocations() - before
 }
@@ -640,5 +676,77 @@ fn control_calls_do_not_allocate() {
     for (name, law) in &mut laws {
         let a = allocations_of(law.as_mut(), &mut rng, 50);
         assert_eq!(a, 0, "{name}: {a} allocations in 50 calls");
+    }
+}
+
+#[test]
+fn every_law_reports_a_wrong_slice_length_by_name() {
+    let d = paper_design();
+    let model = || arm(CoriolisVariant::Exact);
+    let unknown = ["link2.m".to_string()];
+    let mut laws: Vec<(&str, Box<dyn Controller>)> = vec![
+        ("optimal", Box::new(OptimalLaw::new(&d, model()).unwrap())),
+        (
+            "adaptive",
+            Box::new(AdaptiveLaw::new(&d, model(), &unknown, DMatrix::identity(1, 1)).unwrap()),
+        ),
+        (
+            "PD+",
+            Box::new(PdGravity::matched(&d, model(), &[0.0, 0.0]).unwrap()),
+        ),
+        (
+            "CT + LQR",
+            Box::new(ComputedTorqueLqr::from_design(&d, model()).unwrap()),
+        ),
+        (
+            "Slotine-Li",
+            Box::new(
+                SlotineLi::matched(&d, model(), &[0.0, 0.0], &unknown, DMatrix::identity(1, 1))
+                    .unwrap(),
+            ),
+        ),
+    ];
+    let (q, qd, r) = ([0.3, -0.2], [0.1, 0.0], rest(&[0.0, 0.0]));
+    for (name, law) in laws.iter_mut() {
+        let p = law.num_adapted();
+        let th = vec![1.0; p];
+        let length = |res: Result<(), CtrlError>| match res {
+            Err(CtrlError::Length {
+                name,
+                expected,
+                got,
+            }) => (name, expected, got),
+            other => panic!("expected a length error, got {other:?}"),
+        };
+        // A short q.
+        let mut tau = [0.0; 2];
+        let mut dth = vec![0.0; p];
+        let res = law.control(
+            &ControlInput::new(&q[..1], &qd, &r).with_thetahat(&th),
+            ControlOutput::new(&mut tau, &mut dth),
+        );
+        assert_eq!(length(res), ("q", 2, 1), "{name}");
+        // A long tau.
+        let mut tau3 = [0.0; 3];
+        let res = law.control(
+            &ControlInput::new(&q, &qd, &r).with_thetahat(&th),
+            ControlOutput::new(&mut tau3, &mut dth),
+        );
+        assert_eq!(length(res), ("tau", 2, 3), "{name}");
+        // The right lengths evaluate.
+        let res = law.control(
+            &ControlInput::new(&q, &qd, &r).with_thetahat(&th),
+            ControlOutput::new(&mut tau, &mut dth),
+        );
+        assert!(res.is_ok(), "{name}: {res:?}");
+        assert!(tau.iter().all(|t| t.is_finite() && *t != 0.0), "{name}");
+        if p > 0 {
+            // A thetahat of the wrong length.
+            let res = law.control(
+                &ControlInput::new(&q, &qd, &r).with_thetahat(&[]),
+                ControlOutput::new(&mut tau, &mut dth),
+            );
+            assert_eq!(length(res), ("thetahat", p, 0), "{name}");
+        }
     }
 }

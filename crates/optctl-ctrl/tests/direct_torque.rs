@@ -5,7 +5,7 @@
 
 use nalgebra::{DMatrix, DVector};
 use optctl_core::{Design, synthesize};
-use optctl_ctrl::{AdaptiveLaw, Controller, OptimalLaw, RefSample};
+use optctl_ctrl::{AdaptiveLaw, ControlInput, ControlOutput, Controller, OptimalLaw, RefSample};
 use optctl_dyn::{DynError, Dynamics, LinearInParameters, RneaMdotPass, UrdfDynamics};
 
 /// A model whose operator and adjoint come from the matrices `M`, `Mdot`, the bias and the
@@ -218,8 +218,16 @@ fn optimal_law_37_direct_equals_matrix_path() {
                     qdd: rng.vec(n),
                 };
                 let (mut t1, mut t2) = (vec![0.0; n], vec![0.0; n]);
-                assert!(direct.torque(&q, &qd, &r, &mut t1).is_ok());
-                assert!(matrix.torque(&q, &qd, &r, &mut t2).is_ok());
+                assert!(
+                    direct
+                        .torque(&ControlInput::new(&q, &qd, &r), &mut t1)
+                        .is_ok()
+                );
+                assert!(
+                    matrix
+                        .torque(&ControlInput::new(&q, &qd, &r), &mut t2)
+                        .is_ok()
+                );
                 close(&t1, &t2, &format!("{robot} tau"));
             }
         }
@@ -268,8 +276,22 @@ fn adaptive_law_direct_equals_matrix_path() {
                     let th = rng.vec(k);
                     let (mut t1, mut t2) = (vec![0.0; n], vec![0.0; n]);
                     let (mut d1, mut d2) = (vec![0.0; k], vec![0.0; k]);
-                    assert!(direct.control(&q, &qd, &r, &th, &mut t1, &mut d1));
-                    assert!(matrix.control(&q, &qd, &r, &th, &mut t2, &mut d2));
+                    assert!(
+                        direct
+                            .control(
+                                &ControlInput::new(&q, &qd, &r).with_thetahat(&th),
+                                ControlOutput::new(&mut t1, &mut d1)
+                            )
+                            .is_ok()
+                    );
+                    assert!(
+                        matrix
+                            .control(
+                                &ControlInput::new(&q, &qd, &r).with_thetahat(&th),
+                                ControlOutput::new(&mut t2, &mut d2)
+                            )
+                            .is_ok()
+                    );
                     close(&t1, &t2, &format!("{robot} {unknown:?} tau"));
                     close(&d1, &d2, &format!("{robot} {unknown:?} dthetahat"));
                 }

@@ -13,7 +13,9 @@
 
 use nalgebra::{DMatrix, DVector};
 use optctl_core::{Design, synthesize};
-use optctl_ctrl::{AdaptiveLaw, Controller, CtrlError, OptimalLaw, RefSample};
+use optctl_ctrl::{
+    AdaptiveLaw, ControlInput, ControlOutput, Controller, CtrlError, OptimalLaw, RefSample,
+};
 use optctl_dyn::{Dynamics, LinearInParameters, UrdfDynamics};
 use proptest::prelude::*;
 use std::fmt::Write;
@@ -256,7 +258,7 @@ proptest! {
         let (q, qd) = (rng.vec(k, 3.0), rng.vec(k, 3.0));
         let r = reference(&mut rng, k);
         let mut tau = vec![0.0; k];
-        prop_assert!(law.control(&q, &qd, &r, &[], &mut tau, &mut []));
+        prop_assert!(law.control(&ControlInput::new(&q, &qd, &r), ControlOutput::new(&mut tau, &mut [])).is_ok());
         finite("tau", &tau)?;
         // Rounding grows with the conditioning of M (solved twice) and of T11.
         let mut m = DMatrix::zeros(k, k);
@@ -308,11 +310,11 @@ proptest! {
         let mut tau = vec![0.0; k];
         let mut dth = vec![0.0; p];
         // With the true parameters, (48) is (37).
-        prop_assert!(law.control(&q, &qd, &r, &truth, &mut tau, &mut dth));
+        prop_assert!(law.control(&ControlInput::new(&q, &qd, &r).with_thetahat(&truth), ControlOutput::new(&mut tau, &mut dth)).is_ok());
         finite("tau", &tau)?;
         finite("thetahat rate", &dth)?;
         let mut tau37 = vec![0.0; k];
-        prop_assert!(optimal.control(&q, &qd, &r, &[], &mut tau37, &mut []));
+        prop_assert!(optimal.control(&ControlInput::new(&q, &qd, &r), ControlOutput::new(&mut tau37, &mut [])).is_ok());
         let scale = max_abs(&tau37).max(1e-9);
         let diff = tau.iter().zip(&tau37).fold(0.0f64, |a, (x, y)| a.max((x - y).abs()));
         prop_assert!(diff <= 1e-9 * scale, "(48) with true theta vs (37): {diff:e} (scale {scale:e})");
@@ -321,7 +323,7 @@ proptest! {
         let thetahat: Vec<f64> = truth.iter().map(|x| x + rng.uniform(-2.0, 2.0) * x.abs().max(0.1)).collect();
         let mut tau_h = vec![0.0; k];
         let mut dth_h = vec![0.0; p];
-        prop_assert!(law.control(&q, &qd, &r, &thetahat, &mut tau_h, &mut dth_h));
+        prop_assert!(law.control(&ControlInput::new(&q, &qd, &r).with_thetahat(&thetahat), ControlOutput::new(&mut tau_h, &mut dth_h)).is_ok());
         finite("tau(thetahat)", &tau_h)?;
         finite("thetahat rate", &dth_h)?;
         let mut psi = DMatrix::zeros(k, p);
@@ -330,7 +332,7 @@ proptest! {
             th[c] += 1.0;
             let mut t = vec![0.0; k];
             let mut d = vec![0.0; p];
-            prop_assert!(law.control(&q, &qd, &r, &th, &mut t, &mut d));
+            prop_assert!(law.control(&ControlInput::new(&q, &qd, &r).with_thetahat(&th), ControlOutput::new(&mut t, &mut d)).is_ok());
             for i in 0..k {
                 psi[(i, c)] = t11 * (t[i] - tau_h[i]);
             }

@@ -4,7 +4,9 @@
 
 use nalgebra::DMatrix;
 use optctl_core::{Design, synthesize};
-use optctl_ctrl::{AdaptiveLaw, Controller, Monitor, OptimalLaw, RefSample};
+use optctl_ctrl::{
+    AdaptiveLaw, ControlInput, ControlOutput, Controller, Monitor, OptimalLaw, RefSample,
+};
 use optctl_dyn::{CoriolisVariant, Dynamics, LinearInParameters, TwoLinkArm};
 
 /// Small deterministic generator (tests must not depend on a random seed source).
@@ -88,7 +90,10 @@ fn general_law_36_gives_dv_dt_equal_minus_l_for_general_q() {
             let mut mon = Monitor::new(&design, None);
             for p in probes(&mut rng) {
                 let mut tau = [0.0; 2];
-                assert!(law.torque(&p.q, &p.qd, &p.r, &mut tau).is_ok());
+                assert!(
+                    law.torque(&ControlInput::new(&p.q, &p.qd, &p.r), &mut tau)
+                        .is_ok()
+                );
                 let mv = closed_loop_monitor(&mut plant, &mut mon, &p, &tau, &[], &[]);
                 let scale = 1.0 + mv.lagrangian_star.abs();
                 assert!(
@@ -116,8 +121,15 @@ fn fast_law_37_equals_general_law_36_for_scalar_t11() {
     let mut rng = Lcg(11);
     for p in probes(&mut rng) {
         let (mut a, mut b) = ([0.0; 2], [0.0; 2]);
-        assert!(fast.torque(&p.q, &p.qd, &p.r, &mut a).is_ok());
-        assert!(general.torque(&p.q, &p.qd, &p.r, &mut b).is_ok());
+        assert!(
+            fast.torque(&ControlInput::new(&p.q, &p.qd, &p.r), &mut a)
+                .is_ok()
+        );
+        assert!(
+            general
+                .torque(&ControlInput::new(&p.q, &p.qd, &p.r), &mut b)
+                .is_ok()
+        );
         assert!(
             (a[0] - b[0]).abs() < 1e-10 * (1.0 + a[0].abs()),
             "{a:?} vs {b:?}"
@@ -136,7 +148,10 @@ fn paper_law_59_at_rest_at_the_reference() {
     let r = RefSample::zeros(2);
     let h = std::f64::consts::FRAC_PI_2;
     let mut tau = [0.0; 2];
-    assert!(law.torque(&[h, h], &[0.0, 0.0], &r, &mut tau).is_ok());
+    assert!(
+        law.torque(&ControlInput::new(&[h, h], &[0.0, 0.0], &r), &mut tau)
+            .is_ok()
+    );
     let mut arm = TwoLinkArm::paper(CoriolisVariant::PaperHalfMdot);
     let mut g = [0.0; 2];
     arm.gravity(&[h, h], &mut g);
@@ -167,7 +182,13 @@ fn adaptive_law_satisfies_theorem_3_identity_for_any_estimate() {
         for p in probes(&mut rng) {
             let thetahat = [1.0 + 15.0 * rng.next().abs()];
             let (mut tau, mut dth) = ([0.0; 2], [0.0; 1]);
-            assert!(law.control(&p.q, &p.qd, &p.r, &thetahat, &mut tau, &mut dth));
+            assert!(
+                law.control(
+                    &ControlInput::new(&p.q, &p.qd, &p.r).with_thetahat(&thetahat),
+                    ControlOutput::new(&mut tau, &mut dth)
+                )
+                .is_ok()
+            );
             let mv =
                 closed_loop_monitor(&mut plant, &mut mon, &p, &tau, &[thetahat[0] - theta], &dth);
             let scale = 1.0 + mv.lagrangian_star.abs();
@@ -177,8 +198,14 @@ fn adaptive_law_satisfies_theorem_3_identity_for_any_estimate() {
             );
             // With the true parameter the adaptive law is the optimal law (eq 38).
             let (mut ta, mut to) = ([0.0; 2], [0.0; 2]);
-            law.control(&p.q, &p.qd, &p.r, &[theta], &mut ta, &mut dth);
-            optimal.torque(&p.q, &p.qd, &p.r, &mut to).unwrap();
+            law.control(
+                &ControlInput::new(&p.q, &p.qd, &p.r).with_thetahat(&[theta]),
+                ControlOutput::new(&mut ta, &mut dth),
+            )
+            .unwrap();
+            optimal
+                .torque(&ControlInput::new(&p.q, &p.qd, &p.r), &mut to)
+                .unwrap();
             assert!((ta[0] - to[0]).abs() < 1e-9 * (1.0 + to[0].abs()));
             assert!((ta[1] - to[1]).abs() < 1e-9 * (1.0 + to[1].abs()));
         }

@@ -11,15 +11,12 @@ fn tf() -> Transform<f64> {
     )
 }
 
+/// 2.5 kg with the centre of mass at (0.1, -0.2, 0.3) and, about it, the inertia
+/// [[0.3, 0.01, -0.02], [0.01, 0.25, 0.03], [-0.02, 0.03, 0.2]]: by parallel axes about the
+/// origin [[0.625, 0.06, -0.095], [0.06, 0.5, 0.18], [-0.095, 0.18, 0.325]], given by its
+/// parameters [m, m c, Ixx, Ixy, Iyy, Ixz, Iyz, Izz].
 fn inertia() -> Inertia<f64> {
-    let c = Vector3::new(0.1, -0.2, 0.3);
-    let m = 2.5;
-    let ic = Matrix3::new(0.3, 0.01, -0.02, 0.01, 0.25, 0.03, -0.02, 0.03, 0.2);
-    Inertia {
-        mass: m,
-        h: c * m,
-        i: ic - skew(&c) * skew(&c) * m,
-    }
+    Inertia::from_params(&[2.5, 0.25, -0.5, 0.75, 0.625, 0.06, 0.5, -0.095, 0.18, 0.325])
 }
 
 #[test]

@@ -4,7 +4,9 @@
 //! `J52' = x~'Q x~ + (tau - G)'R(tau - G)` of eq (52) and `J*' = L(x~, u*)`, the integrand
 //! of the bound (46).
 
-use optctl_ctrl::{Controller, Monitor, MonitorValues, RefSample, Reference};
+use optctl_ctrl::{
+    ControlInput, ControlOutput, Controller, Monitor, MonitorValues, RefSample, Reference,
+};
 use optctl_dyn::Dynamics;
 use optctl_dyn::algorithms::AllTerms;
 
@@ -234,13 +236,14 @@ impl ClosedLoop {
             self.dth.copy_from_slice(&self.held_dth);
         } else {
             let o = self.theta_offset();
-            let th = &x[o..o + self.p];
-            if !self
-                .controller
-                .control(q, qd, &self.r, th, &mut self.tau, &mut self.dth)
-            {
-                return Err(SimError::ControllerFailed { t });
-            }
+            let input = ControlInput::new(q, qd, &self.r).with_thetahat(&x[o..o + self.p]);
+            let out = ControlOutput::new(&mut self.tau, &mut self.dth);
+            self.controller
+                .control(&input, out)
+                .map_err(|e| SimError::ControllerFailed {
+                    t,
+                    reason: Box::new(e),
+                })?;
         }
         if let Some(lim) = &self.torque_limit {
             for i in 0..n {

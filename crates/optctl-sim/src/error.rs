@@ -54,12 +54,13 @@ pub enum SimError {
         t: f64,
     },
     /// The controller could not evaluate its law.
-    #[error(
-        "at t = {t:.6} s the control law could not be evaluated (controller model M(q) not positive definite)"
-    )]
+    #[error("at t = {t:.6} s the control law could not be evaluated: {reason}")]
     ControllerFailed {
         /// Time of the failed control step \[s\].
         t: f64,
+        /// Why (e.g. the controller model's M(q) not positive definite in law (36)).
+        #[source]
+        reason: Box<optctl_ctrl::CtrlError>,
     },
     /// Invalid settings (step sizes, durations, rates, sizes).
     #[error("{0}")]

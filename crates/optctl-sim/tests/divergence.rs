@@ -212,3 +212,76 @@ fn simulate_validates_its_options() {
         Err(SimError::Config(_))
     ));
 }
+
+/// A law that fails from t = 0.5 s on (as law (36) does when its model's M(q) is not
+/// positive definite).
+#[derive(Clone)]
+struct FailsLater {
+    law: optctl_ctrl::OptimalLaw<optctl_dyn::TwoLinkArm>,
+}
+
+impl optctl_ctrl::Controller for FailsLater {
+    fn dof(&self) -> usize {
+        2
+    }
+    fn control(
+        &mut self,
+        x: &optctl_ctrl::ControlInput<'_>,
+        out: optctl_ctrl::ControlOutput<'_>,
+    ) -> Result<(), optctl_ctrl::CtrlError> {
+        if x.r.q[0] > 0.0 {
+            return Err(optctl_ctrl::CtrlError::MassMatrixNotPositiveDefinite);
+        }
+        self.law.torque(x, out.tau)
+    }
+}
+
+#[test]
+fn a_failing_law_stops_the_run_with_its_reason() {
+    let d = optctl_core::synthesize(
+        &(nalgebra::DMatrix::identity(4, 4) * 100.0),
+        &(nalgebra::DMatrix::identity(2, 2) * 0.02),
+        None,
+    )
+    .unwrap();
+    let arm = || optctl_dyn::TwoLinkArm::paper(optctl_dyn::CoriolisVariant::Exact);
+    let law = FailsLater {
+        law: optctl_ctrl::OptimalLaw::new(&d, arm()).unwrap(),
+    };
+    // The reference steps to q_r = (1, 0) at t = 0.5 s.
+    let step = optctl_ctrl::Trajectory::Step {
+        t_step: 0.5,
+        before: vec![0.0, 0.0],
+        after: vec![1.0, 0.0],
+    };
+    let mut cl = optctl_sim::ClosedLoop::new(
+        Box::new(arm()),
+        Box::new(law),
+        Box::new(step),
+        optctl_ctrl::Monitor::new(&d, None),
+        vec![],
+        None,
+    )
+    .unwrap();
+    let x0 = cl.initial_state(&[0.1, 0.0], &[0.0, 0.0], &[]).unwrap();
+    let opts = SimOptions {
+        t_end: 1.0,
+        integrator: Integrator::Rk4 { h: 0.01 },
+        log_rate: 10.0,
+        control_period: None,
+        blowup: 1e8,
+    };
+    match simulate(&mut cl, &x0, &opts, None) {
+        Err(e @ SimError::ControllerFailed { t, .. }) => {
+            assert!((t - 0.5).abs() < 0.011, "t = {t}");
+            let msg = e.to_string();
+            assert!(
+                msg.contains(
+                    "could not be evaluated: M(q) of the controller model is not positive definite"
+                ),
+                "{msg}"
+            );
+        }
+        other => panic!("expected ControllerFailed, got {other:?}"),
+    }
+}

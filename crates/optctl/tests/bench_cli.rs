@@ -5,19 +5,29 @@ mod common;
 
 use common::{optctl, repo, stderr};
 
-const NAMES: [&str; 11] = [
-    "rnea",
-    "crba",
-    "coriolis",
-    "gravity",
-    "mdot",
-    "forward_dynamics",
-    "regressor",
-    "regressor_slotine_li",
-    "psi",
-    "optimal_step",
-    "adaptive_step",
-];
+/// The timed paths as `docs/performance.md` lists them (its "What is timed" table): the
+/// output has exactly these, so every timed path is documented and every documented one
+/// timed.
+fn documented_names() -> Vec<String> {
+    let doc = std::fs::read_to_string(repo("docs/performance.md")).expect("docs/performance.md");
+    let table = doc
+        .split("| name | what one call computes |")
+        .nth(1)
+        .expect("the table of timed paths");
+    let names: Vec<String> = table
+        .lines()
+        .skip(2)
+        .take_while(|l| l.starts_with("| `"))
+        .map(|l| {
+            l.split('`')
+                .nth(1)
+                .expect("a name in backticks")
+                .to_string()
+        })
+        .collect();
+    assert_eq!(names.len(), 11, "{names:?}");
+    names
+}
 
 #[test]
 fn json_has_every_timed_path() {
@@ -35,7 +45,7 @@ fn json_has_every_timed_path() {
         let ns = v["ns_per_call"].as_object().expect("ns_per_call object");
         let mut keys: Vec<&str> = ns.keys().map(String::as_str).collect();
         keys.sort_unstable();
-        let mut want = NAMES.to_vec();
+        let mut want = documented_names();
         want.sort_unstable();
         assert_eq!(keys, want);
         for (name, x) in ns {
@@ -59,9 +69,9 @@ fn text_table_and_scenario() {
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
     let text = String::from_utf8_lossy(&o.stdout);
-    for name in NAMES {
+    for name in documented_names() {
         assert!(
-            text.lines().any(|l| l.starts_with(name)),
+            text.lines().any(|l| l.starts_with(&name)),
             "{name} missing:\n{text}"
         );
     }

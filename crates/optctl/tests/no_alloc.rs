@@ -14,7 +14,7 @@ use common::repo;
 use nalgebra::DMatrix;
 use optctl::rng::SplitMix64;
 use optctl_core::synthesize;
-use optctl_ctrl::{AdaptiveLaw, Controller, OptimalLaw, RefSample};
+use optctl_ctrl::{AdaptiveLaw, ControlInput, ControlOutput, Controller, OptimalLaw, RefSample};
 use optctl_dyn::algorithms::{
     RneaMdotAdjoint, bias, coriolis_matrix, crba, forward_dynamics, gravity,
     mass_matrix_derivative, rnea, rnea_mdot,
@@ -328,8 +328,11 @@ fn control_laws_do_not_allocate() {
     audit.check("OptimalLaw::torque (37)", |k| {
         let s = st.get(k);
         assert!(
-            law.torque(&s[0], &s[1], &refs[k % refs.len()], &mut tau)
-                .is_ok()
+            law.torque(
+                &ControlInput::new(&s[0], &s[1], &refs[k % refs.len()]),
+                &mut tau
+            )
+            .is_ok()
         );
     });
     let mut general = OptimalLaw::new(&d, dynamics.clone())
@@ -339,7 +342,10 @@ fn control_laws_do_not_allocate() {
         let s = st.get(k);
         assert!(
             general
-                .torque(&s[0], &s[1], &refs[k % refs.len()], &mut tau)
+                .torque(
+                    &ControlInput::new(&s[0], &s[1], &refs[k % refs.len()]),
+                    &mut tau
+                )
                 .is_ok()
         );
     });
@@ -352,14 +358,15 @@ fn control_laws_do_not_allocate() {
     let mut dth = vec![0.0; 10];
     audit.check("AdaptiveLaw via Controller::control", |k| {
         let s = st.get(k);
-        assert!(adaptive.control(
-            &s[0],
-            &s[1],
-            &refs[k % refs.len()],
-            &thetahat,
-            &mut tau,
-            &mut dth
-        ));
+        assert!(
+            adaptive
+                .control(
+                    &ControlInput::new(&s[0], &s[1], &refs[k % refs.len()])
+                        .with_thetahat(&thetahat),
+                    ControlOutput::new(&mut tau, &mut dth)
+                )
+                .is_ok()
+        );
     });
     audit.finish();
 }

@@ -23,9 +23,8 @@ use optctl_core::{Design, solve_care};
 use optctl_dyn::Dynamics;
 
 use crate::baselines::{check_matrix, check_positive};
-use crate::controller::Controller;
-use crate::error::CtrlError;
-use crate::reference::RefSample;
+use crate::controller::{ControlInput, ControlOutput, Controller};
+use crate::error::{CtrlError, check_len};
 
 /// Computed torque + LQR on a controller model `D`.
 #[derive(Clone, Debug)]
@@ -128,18 +127,19 @@ impl<D: Dynamics> ComputedTorqueLqr<D> {
         &self.model
     }
 
-    /// The torque at the state.
-    pub fn torque(&mut self, q: &[f64], qd: &[f64], r: &RefSample, tau: &mut [f64]) {
-        let n = q.len();
-        for i in 0..n {
-            self.x_tilde[i] = qd[i] - r.qd[i];
-            self.x_tilde[n + i] = q[i] - r.q[i];
-        }
+    /// `tau = M(q) (qdd_r - K_lqr x~) + C(q, qd) qd + G(q)` at the state `x` (its
+    /// thetahat is not used). Fails when a slice does not have length n.
+    pub fn torque(&mut self, x: &ControlInput<'_>, tau: &mut [f64]) -> Result<(), CtrlError> {
+        let n = self.v.len();
+        x.check(n)?;
+        check_len("tau", tau, n)?;
+        x.error_state(self.x_tilde.as_mut_slice());
         self.w.gemv(-1.0, &self.gain, &self.x_tilde, 0.0);
         for i in 0..n {
-            self.v[i] = r.qdd[i] + self.w[i];
+            self.v[i] = x.r.qdd[i] + self.w[i];
         }
-        self.model.inverse_dynamics(q, qd, &self.v, tau);
+        self.model.inverse_dynamics(x.q, x.qd, &self.v, tau);
+        Ok(())
     }
 }
 
@@ -147,16 +147,7 @@ impl<D: Dynamics + Clone + Send + Sync + 'static> Controller for ComputedTorqueL
     fn dof(&self) -> usize {
         self.model.dof()
     }
-    fn control(
-        &mut self,
-        q: &[f64],
-        qd: &[f64],
-        r: &RefSample,
-        _thetahat: &[f64],
-        tau: &mut [f64],
-        _dthetahat: &mut [f64],
-    ) -> bool {
-        self.torque(q, qd, r, tau);
-        true
+    fn control(&mut self, x: &ControlInput<'_>, out: ControlOutput<'_>) -> Result<(), CtrlError> {
+        self.torque(x, out.tau)
     }
 }

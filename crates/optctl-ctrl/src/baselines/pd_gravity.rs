@@ -14,9 +14,8 @@ use optctl_core::Design;
 use optctl_dyn::Dynamics;
 
 use crate::baselines::{check_matrix, linearized_gains};
-use crate::controller::Controller;
-use crate::error::CtrlError;
-use crate::reference::RefSample;
+use crate::controller::{ControlInput, ControlOutput, Controller};
+use crate::error::{CtrlError, check_len};
 
 /// PD + gravity compensation (optionally PD+ with model feedforward) on a controller
 /// model `D`.
@@ -29,8 +28,8 @@ pub struct PdGravity<D: Dynamics> {
     m: DMatrix<f64>,
     c: DMatrix<f64>,
     g: Vec<f64>,
-    e: DVector<f64>,
-    ed: DVector<f64>,
+    /// x~ = (qd~, q~).
+    x_tilde: DVector<f64>,
     acc: DVector<f64>,
     vel: DVector<f64>,
     out: DVector<f64>,
@@ -50,8 +49,7 @@ impl<D: Dynamics> PdGravity<D> {
             m: DMatrix::zeros(n, n),
             c: DMatrix::zeros(n, n),
             g: vec![0.0; n],
-            e: DVector::zeros(n),
-            ed: DVector::zeros(n),
+            x_tilde: DVector::zeros(2 * n),
             acc: DVector::zeros(n),
             vel: DVector::zeros(n),
             out: DVector::zeros(n),
@@ -97,16 +95,19 @@ impl<D: Dynamics> PdGravity<D> {
         &self.model
     }
 
-    /// The torque at the state.
-    pub fn torque(&mut self, q: &[f64], qd: &[f64], r: &RefSample, tau: &mut [f64]) {
-        let n = q.len();
-        for i in 0..n {
-            self.e[i] = q[i] - r.q[i];
-            self.ed[i] = qd[i] - r.qd[i];
-        }
+    /// `tau = G(q) - K_p q~ - K_d qd~` (plus `M(q) qdd_r + C(q, qd) qd_r` with the
+    /// feedforward) at the state `x` (its thetahat is not used). Fails when a slice does
+    /// not have length n.
+    pub fn torque(&mut self, x: &ControlInput<'_>, tau: &mut [f64]) -> Result<(), CtrlError> {
+        let (q, qd, r) = (x.q, x.qd, x.r);
+        let n = self.g.len();
+        x.check(n)?;
+        check_len("tau", tau, n)?;
+        x.error_state(self.x_tilde.as_mut_slice());
         self.model.gravity(q, &mut self.g);
-        self.out.gemv(-1.0, &self.kp, &self.e, 0.0);
-        self.out.gemv(-1.0, &self.kd, &self.ed, 1.0);
+        let (qd_tilde, q_tilde) = (self.x_tilde.rows(0, n), self.x_tilde.rows(n, n));
+        self.out.gemv(-1.0, &self.kp, &q_tilde, 0.0);
+        self.out.gemv(-1.0, &self.kd, &qd_tilde, 1.0);
         if self.feedforward {
             self.model.mass_matrix(q, &mut self.m);
             self.model.coriolis_matrix(q, qd, &mut self.c);
@@ -120,6 +121,7 @@ impl<D: Dynamics> PdGravity<D> {
         for i in 0..n {
             tau[i] = self.out[i] + self.g[i];
         }
+        Ok(())
     }
 }
 
@@ -127,16 +129,7 @@ impl<D: Dynamics + Clone + Send + Sync + 'static> Controller for PdGravity<D> {
     fn dof(&self) -> usize {
         self.model.dof()
     }
-    fn control(
-        &mut self,
-        q: &[f64],
-        qd: &[f64],
-        r: &RefSample,
-        _thetahat: &[f64],
-        tau: &mut [f64],
-        _dthetahat: &mut [f64],
-    ) -> bool {
-        self.torque(q, qd, r, tau);
-        true
+    fn control(&mut self, x: &ControlInput<'_>, out: ControlOutput<'_>) -> Result<(), CtrlError> {
+        self.torque(x, out.tau)
     }
 }

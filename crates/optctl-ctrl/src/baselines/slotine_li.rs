@@ -30,10 +30,9 @@ use optctl_core::Design;
 use optctl_dyn::LinearInParameters;
 
 use crate::baselines::{check_matrix, check_positive, inverses};
-use crate::controller::Controller;
-use crate::error::CtrlError;
+use crate::controller::{ControlInput, ControlOutput, Controller};
+use crate::error::{CtrlError, check_len};
 use crate::params::select_parameters;
-use crate::reference::RefSample;
 
 /// The Slotine-Li adaptive law on a controller model `D`.
 #[derive(Clone, Debug)]
@@ -46,8 +45,8 @@ pub struct SlotineLi<D: LinearInParameters> {
     unknown: Vec<usize>,
     /// Known parameter values of the controller model, zero at unknown indices.
     theta_known: DVector<f64>,
-    e: DVector<f64>,
-    ed: DVector<f64>,
+    /// x~ = (qd~, q~).
+    x_tilde: DVector<f64>,
     s: DVector<f64>,
     v: Vec<f64>,
     a: Vec<f64>,
@@ -103,8 +102,7 @@ impl<D: LinearInParameters> SlotineLi<D> {
             gamma_inv,
             unknown: idx,
             theta_known,
-            e: DVector::zeros(n),
-            ed: DVector::zeros(n),
+            x_tilde: DVector::zeros(2 * n),
             s: DVector::zeros(n),
             v: vec![0.0; n],
             a: vec![0.0; n],
@@ -177,28 +175,24 @@ impl<D: LinearInParameters> SlotineLi<D> {
         &self.s
     }
 
-    /// tau and thetahat' at the state.
-    pub fn step(
-        &mut self,
-        q: &[f64],
-        qd: &[f64],
-        r: &RefSample,
-        thetahat: &[f64],
-        tau: &mut [f64],
-        dthetahat: &mut [f64],
-    ) {
-        let n = q.len();
-        for i in 0..n {
-            self.e[i] = q[i] - r.q[i];
-            self.ed[i] = qd[i] - r.qd[i];
-        }
+    /// tau and thetahat' at the state `x`. Fails when a slice has the wrong length
+    /// (state, reference sample and `tau`: n; `thetahat` and `dthetahat`: p).
+    pub fn step(&mut self, x: &ControlInput<'_>, out: ControlOutput<'_>) -> Result<(), CtrlError> {
+        let (n, p) = (self.s.len(), self.unknown.len());
+        x.check(n)?;
+        check_len("thetahat", x.thetahat, p)?;
+        out.check(n, p)?;
+        let (q, qd, r, thetahat) = (x.q, x.qd, x.r, x.thetahat);
+        let ControlOutput { tau, dthetahat } = out;
+        x.error_state(self.x_tilde.as_mut_slice());
+        let (qd_tilde, q_tilde) = (self.x_tilde.rows(0, n), self.x_tilde.rows(n, n));
         // s = qd~ + Lambda q~ ; qd_s = qd - s ; qdd_s = qdd_r - Lambda qd~.
-        self.tmp.gemv(1.0, &self.lambda, &self.e, 0.0);
+        self.tmp.gemv(1.0, &self.lambda, &q_tilde, 0.0);
         for i in 0..n {
-            self.s[i] = self.ed[i] + self.tmp[i];
+            self.s[i] = qd_tilde[i] + self.tmp[i];
             self.v[i] = r.qd[i] - self.tmp[i];
         }
-        self.tmp.gemv(1.0, &self.lambda, &self.ed, 0.0);
+        self.tmp.gemv(1.0, &self.lambda, &qd_tilde, 0.0);
         for i in 0..n {
             self.a[i] = r.qdd[i] - self.tmp[i];
         }
@@ -225,6 +219,7 @@ impl<D: LinearInParameters> SlotineLi<D> {
             }
             *d = acc;
         }
+        Ok(())
     }
 }
 
@@ -248,16 +243,7 @@ impl<D: LinearInParameters + Clone + Send + Sync + 'static> Controller for Sloti
     fn num_adapted(&self) -> usize {
         self.unknown.len()
     }
-    fn control(
-        &mut self,
-        q: &[f64],
-        qd: &[f64],
-        r: &RefSample,
-        thetahat: &[f64],
-        tau: &mut [f64],
-        dthetahat: &mut [f64],
-    ) -> bool {
-        self.step(q, qd, r, thetahat, tau, dthetahat);
-        true
+    fn control(&mut self, x: &ControlInput<'_>, out: ControlOutput<'_>) -> Result<(), CtrlError> {
+        self.step(x, out)
     }
 }

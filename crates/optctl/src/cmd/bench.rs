@@ -19,7 +19,7 @@ use clap::Args;
 use nalgebra::DMatrix;
 use optctl::rng::SplitMix64;
 use optctl_core::synthesize;
-use optctl_ctrl::{AdaptiveLaw, Controller, OptimalLaw, RefSample};
+use optctl_ctrl::{AdaptiveLaw, ControlInput, ControlOutput, Controller, OptimalLaw, RefSample};
 use optctl_dyn::algorithms::{
     coriolis_matrix, crba, forward_dynamics, gravity, mass_matrix_derivative, rnea,
 };
@@ -341,7 +341,8 @@ fn bench_robot(urdf: &Path, samples: usize) -> Result<(UrdfDynamics, Vec<Stat>),
         let mut law = optimal;
         let mut tau = vec![0.0; n];
         algs.push(Box::new(Alg(move |k| {
-            let _ = black_box(law.torque(&st.q[k], &st.qd[k], &st.r[k], &mut tau));
+            let _ =
+                black_box(law.torque(&ControlInput::new(&st.q[k], &st.qd[k], &st.r[k]), &mut tau));
             black_box(&tau);
         })));
     }
@@ -350,8 +351,11 @@ fn bench_robot(urdf: &Path, samples: usize) -> Result<(UrdfDynamics, Vec<Stat>),
         let mut tau = vec![0.0; n];
         let mut dth = vec![0.0; 10];
         algs.push(Box::new(Alg(move |k| {
-            black_box(Controller::control(
-                &mut law, &st.q[k], &st.qd[k], &st.r[k], &thetahat, &mut tau, &mut dth,
+            let x = ControlInput::new(&st.q[k], &st.qd[k], &st.r[k]).with_thetahat(&thetahat);
+            let _ = black_box(Controller::control(
+                &mut law,
+                &x,
+                ControlOutput::new(&mut tau, &mut dth),
             ));
             black_box((&tau, &dth));
         })));
