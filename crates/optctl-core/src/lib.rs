@@ -20,6 +20,9 @@ pub mod factor;
 pub mod literal;
 pub mod lyapunov;
 pub mod residual;
+/// Seeded generators for reproducible test and benchmark inputs (not part of the math API).
+#[doc(hidden)]
+pub mod rng;
 pub mod synthesis;
 pub mod validate;
 pub mod value;

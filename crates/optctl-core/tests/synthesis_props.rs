@@ -4,6 +4,7 @@ mod common;
 
 use common::*;
 use nalgebra::DMatrix;
+use optctl_core::rng::{Lcg64, Rng64};
 use optctl_core::{lagrangian, residual_22, synthesize};
 use proptest::collection::vec;
 use proptest::prelude::*;
@@ -153,13 +154,8 @@ proptest! {
 fn twelve_joints_with_coupling() {
     let n = 12;
     // Deterministic pseudo-random entries (a fixed linear congruential sequence).
-    let mut state = 12345u64;
-    let mut next = move || {
-        state = state
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        ((state >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
-    };
+    let mut rng = Lcg64::new(12345);
+    let mut next = move || rng.symmetric(1.0);
     let xq: Vec<f64> = (0..4 * n * n).map(|_| next()).collect();
     let yr: Vec<f64> = (0..n * n).map(|_| next()).collect();
     let q = coupled_q(&xq, n, 3.0, 0.01);

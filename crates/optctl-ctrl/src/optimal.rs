@@ -261,13 +261,9 @@ mod tests {
     /// The written-out products are bit for bit those of `gemv`.
     #[test]
     fn errors_match_gemv_bitwise() {
-        let mut seed = 0x1234_5678_9abc_def1u64;
-        let mut rnd = move || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            (seed >> 11) as f64 / (1u64 << 53) as f64 * 20.0 - 10.0
-        };
+        use optctl_core::rng::{Rng64, SplitMix64};
+        let mut rng = SplitMix64::new(0x1234_5678_9abc_def1);
+        let mut rnd = move || rng.uniform(-10.0, 10.0);
         for n in [1, 2, 3, 7, 12] {
             let t1 = DMatrix::from_fn(n, 2 * n, |_, _| rnd());
             let gain = DMatrix::from_fn(n, 2 * n, |_, _| rnd());

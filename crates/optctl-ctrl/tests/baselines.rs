@@ -5,7 +5,11 @@
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 
+mod common;
+
+use common::{paper_design, spd};
 use nalgebra::DMatrix;
+use optctl_core::rng::{Lcg64, Rng64};
 use optctl_core::{Design, care::care_residual, synthesize};
 use optctl_ctrl::baselines::{linearized_gains, slotine_li::gamma_matching};
 use optctl_ctrl::{
@@ -52,33 +56,8 @@ fn allocations() -> usize {
     ALLOCATIONS.with(Cell::get)
 }
 
-/// Small deterministic generator (tests must not depend on a random seed source).
-struct Lcg(u64);
-impl Lcg {
-    fn next(&mut self) -> f64 {
-        self.0 = self
-            .0
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        ((self.0 >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
-    }
-    fn spd(&mut self, n: usize, coupling: f64) -> DMatrix<f64> {
-        let a = DMatrix::from_fn(n, n, |_, _| self.next());
-        &a * a.transpose() * coupling + DMatrix::identity(n, n) * (0.5 + self.next().abs())
-    }
-}
-
-fn paper_design() -> Design {
-    synthesize(
-        &(DMatrix::identity(4, 4) * 100.0),
-        &(DMatrix::identity(2, 2) * 0.02),
-        None,
-    )
-    .unwrap()
-}
-
-fn general_design(rng: &mut Lcg) -> Design {
-    let d = synthesize(&rng.spd(4, 3.0), &rng.spd(2, 0.05), None).unwrap();
+fn general_design(rng: &mut Lcg64) -> Design {
+    let d = synthesize(&spd(rng, 4, 3.0), &spd(rng, 2, 0.05), None).unwrap();
     assert!(d.scalar_t11.is_none(), "the test wants a non-scalar T11");
     d
 }
@@ -95,11 +74,11 @@ fn rest(q: &[f64]) -> RefSample {
     }
 }
 
-fn random_ref(rng: &mut Lcg) -> RefSample {
+fn random_ref(rng: &mut Lcg64) -> RefSample {
     RefSample {
-        q: vec![rng.next(), rng.next()],
-        qd: vec![rng.next(), rng.next()],
-        qdd: vec![rng.next(), rng.next()],
+        q: vec![rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0)],
+        qd: vec![rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0)],
+        qdd: vec![rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0)],
     }
 }
 
@@ -165,7 +144,7 @@ fn linearized_gains_of_the_paper_example() {
 
 #[test]
 fn matched_pd_and_slotine_li_have_the_linearization_of_law_36() {
-    let mut rng = Lcg(11);
+    let mut rng = Lcg64::new(11);
     let q0 = [0.3, -0.7];
     for design in [
         paper_design(),
@@ -198,12 +177,12 @@ fn slotine_li_equals_the_adaptive_law_48_49_when_c_is_half_mdot() {
     let gamma = gamma_matching(&d, &kt).unwrap();
     assert!((gamma[(0, 0)] - 1.5).abs() < 1e-12);
     let mut sl = SlotineLi::matched(&d, model(), &[0.0, 0.0], &unknown, gamma).unwrap();
-    let mut rng = Lcg(3);
+    let mut rng = Lcg64::new(3);
     for _ in 0..20 {
-        let q = [2.0 * rng.next(), 2.0 * rng.next()];
-        let qd = [2.0 * rng.next(), 2.0 * rng.next()];
+        let q = [2.0 * rng.uniform(-1.0, 1.0), 2.0 * rng.uniform(-1.0, 1.0)];
+        let qd = [2.0 * rng.uniform(-1.0, 1.0), 2.0 * rng.uniform(-1.0, 1.0)];
         let r = random_ref(&mut rng);
-        let th = [10.0 + 5.0 * rng.next()];
+        let th = [10.0 + 5.0 * rng.uniform(-1.0, 1.0)];
         let (mut t1, mut t2) = ([0.0; 2], [0.0; 2]);
         let (mut d1, mut d2) = ([0.0; 1], [0.0; 1]);
         assert!(
@@ -275,17 +254,17 @@ fn slotine_li_v_and_rate(
 fn slotine_li_lyapunov_rate_is_minus_s_kd_s_for_any_estimate() {
     let d = paper_design();
     let unknown = vec!["link2.m".to_string()];
-    let mut rng = Lcg(5);
+    let mut rng = Lcg64::new(5);
     for variant in [CoriolisVariant::PaperHalfMdot, CoriolisVariant::Exact] {
         let mut plant = arm(variant);
         let truth = [plant.params()[1]];
         let gamma = DMatrix::from_element(1, 1, 1.5);
         let mut sl = SlotineLi::matched(&d, arm(variant), &[0.0, 0.0], &unknown, gamma).unwrap();
         for _ in 0..20 {
-            let q = [2.0 * rng.next(), 2.0 * rng.next()];
-            let qd = [2.0 * rng.next(), 2.0 * rng.next()];
+            let q = [2.0 * rng.uniform(-1.0, 1.0), 2.0 * rng.uniform(-1.0, 1.0)];
+            let qd = [2.0 * rng.uniform(-1.0, 1.0), 2.0 * rng.uniform(-1.0, 1.0)];
             let r = random_ref(&mut rng);
-            let th = [10.0 + 8.0 * rng.next()];
+            let th = [10.0 + 8.0 * rng.uniform(-1.0, 1.0)];
             let (_, dv, expected) =
                 slotine_li_v_and_rate(&mut sl, &mut plant, &q, &qd, &r, &th, &truth);
             assert!(expected <= 0.0);
@@ -301,13 +280,13 @@ fn slotine_li_lyapunov_rate_is_minus_s_kd_s_for_any_estimate() {
 fn pd_plus_error_dynamics_are_linear_with_the_exact_model() {
     // tau = M qdd_r + C qd_r + G - K_p q~ - K_d qd~  =>  M q~'' + C q~' = -K_p q~ - K_d q~'.
     let d = paper_design();
-    let mut rng = Lcg(8);
+    let mut rng = Lcg64::new(8);
     let mut plant = arm(CoriolisVariant::Exact);
     let mut pd = PdGravity::matched(&d, arm(CoriolisVariant::Exact), &[0.0, 0.0]).unwrap();
     let (kp, kd) = (pd.kp().clone(), pd.kd().clone());
     for _ in 0..20 {
-        let q = [2.0 * rng.next(), 2.0 * rng.next()];
-        let qd = [2.0 * rng.next(), 2.0 * rng.next()];
+        let q = [2.0 * rng.uniform(-1.0, 1.0), 2.0 * rng.uniform(-1.0, 1.0)];
+        let qd = [2.0 * rng.uniform(-1.0, 1.0), 2.0 * rng.uniform(-1.0, 1.0)];
         let r = random_ref(&mut rng);
         let tau = torque(&mut pd, &q, &qd, &r, &[]);
         let mut qdd = [0.0; 2];
@@ -339,7 +318,7 @@ fn pd_plus_error_dynamics_are_linear_with_the_exact_model() {
 
 #[test]
 fn lqr_gain_solves_its_riccati_equation() {
-    let mut rng = Lcg(21);
+    let mut rng = Lcg64::new(21);
     type Weights = (DMatrix<f64>, DMatrix<f64>, Option<DMatrix<f64>>);
     let cases: Vec<Weights> = vec![
         (
@@ -347,7 +326,7 @@ fn lqr_gain_solves_its_riccati_equation() {
             DMatrix::identity(2, 2) * 0.02,
             None,
         ),
-        (rng.spd(4, 3.0), rng.spd(2, 0.05), None),
+        (spd(&mut rng, 4, 3.0), spd(&mut rng, 2, 0.05), None),
         (
             DMatrix::identity(4, 4) * 10.0,
             DMatrix::identity(2, 2) * 0.1,
@@ -582,7 +561,7 @@ fn bad_gains_are_rejected_with_the_quantity_named() {
 }
 
 /// Allocations of `calls` evaluations of `c` at varying states, after one warm-up call.
-fn allocations_of(c: &mut dyn Controller, rng: &mut Lcg, calls: usize) -> usize {
+fn allocations_of(c: &mut dyn Controller, rng: &mut Lcg64, calls: usize) -> usize {
     let n = c.dof();
     let p = c.num_adapted();
     let mut q = vec![0.0; n];
@@ -600,11 +579,11 @@ fn allocations_of(c: &mut dyn Controller, rng: &mut Lcg, calls: usize) -> usize 
     let before = allocations();
     for _ in 0..calls {
         for i in 0..n {
-            q[i] = rng.next();
-            qd[i] = rng.next();
-            r.q[i] = rng.next();
-            r.qd[i] = rng.next();
-            r.qdd[i] = rng.next();
+            q[i] = rng.uniform(-1.0, 1.0);
+            qd[i] = rng.uniform(-1.0, 1.0);
+            r.q[i] = rng.uniform(-1.0, 1.0);
+            r.qd[i] = rng.uniform(-1.0, 1.0);
+            r.qdd[i] = rng.uniform(-1.0, 1.0);
         }
         assert!(
             c.control(
@@ -623,7 +602,7 @@ fn control_calls_do_not_allocate() {
     let b = allocations();
     std::hint::black_box(vec![1u8; 16]);
     assert!(allocations() > b);
-    let mut rng = Lcg(99);
+    let mut rng = Lcg64::new(99);
     let d = paper_design();
     let unknown = vec!["link2.m".to_string()];
     let model = || arm(CoriolisVariant::Exact);

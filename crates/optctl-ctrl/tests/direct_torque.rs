@@ -4,6 +4,7 @@
 //! model behind a wrapper that evaluates the operator from its matrices is the reference.
 
 use nalgebra::{DMatrix, DVector};
+use optctl_core::rng::{Lcg64, Rng64};
 use optctl_core::{Design, synthesize};
 use optctl_ctrl::{AdaptiveLaw, ControlInput, ControlOutput, Controller, OptimalLaw, RefSample};
 use optctl_dyn::{DynError, Dynamics, LinearInParameters, RneaMdotPass, UrdfDynamics};
@@ -163,20 +164,6 @@ fn design_with_s(n: usize, s1: f64, s2: f64) -> Design {
     synthesize(&q, &(DMatrix::identity(n, n) * 0.1), Some(&s)).expect("design with S")
 }
 
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 = self
-            .0
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        ((self.0 >> 11) as f64 / (1u64 << 53) as f64) * 4.0 - 2.0
-    }
-    fn vec(&mut self, n: usize) -> Vec<f64> {
-        (0..n).map(|_| self.next()).collect()
-    }
-}
-
 fn close(a: &[f64], b: &[f64], what: &str) {
     let scale = b.iter().fold(1.0f64, |m, x| m.max(x.abs()));
     for (i, (x, y)) in a.iter().zip(b).enumerate() {
@@ -195,7 +182,7 @@ const ROBOTS: [&str; 3] = [
 
 #[test]
 fn optimal_law_37_direct_equals_matrix_path() {
-    let mut rng = Rng(7);
+    let mut rng = Lcg64::new(7);
     for robot in ROBOTS {
         let model = fixture(robot);
         let n = model.dof();
@@ -211,11 +198,11 @@ fn optimal_law_37_direct_equals_matrix_path() {
             let mut direct = OptimalLaw::new(&d, model.clone()).unwrap();
             let mut matrix = OptimalLaw::new(&d, MatrixPath(model.clone())).unwrap();
             for _ in 0..10 {
-                let (q, qd) = (rng.vec(n), rng.vec(n));
+                let (q, qd) = (rng.vector(n, -2.0, 2.0), rng.vector(n, -2.0, 2.0));
                 let r = RefSample {
-                    q: rng.vec(n),
-                    qd: rng.vec(n),
-                    qdd: rng.vec(n),
+                    q: rng.vector(n, -2.0, 2.0),
+                    qd: rng.vector(n, -2.0, 2.0),
+                    qdd: rng.vector(n, -2.0, 2.0),
                 };
                 let (mut t1, mut t2) = (vec![0.0; n], vec![0.0; n]);
                 assert!(
@@ -236,7 +223,7 @@ fn optimal_law_37_direct_equals_matrix_path() {
 
 #[test]
 fn adaptive_law_direct_equals_matrix_path() {
-    let mut rng = Rng(11);
+    let mut rng = Lcg64::new(11);
     for robot in ROBOTS {
         let model = fixture(robot);
         let n = model.dof();
@@ -267,13 +254,13 @@ fn adaptive_law_direct_equals_matrix_path() {
                 let mut matrix =
                     AdaptiveLaw::new(&d, MatrixPath(model.clone()), unknown, kt.clone()).unwrap();
                 for _ in 0..8 {
-                    let (q, qd) = (rng.vec(n), rng.vec(n));
+                    let (q, qd) = (rng.vector(n, -2.0, 2.0), rng.vector(n, -2.0, 2.0));
                     let r = RefSample {
-                        q: rng.vec(n),
-                        qd: rng.vec(n),
-                        qdd: rng.vec(n),
+                        q: rng.vector(n, -2.0, 2.0),
+                        qd: rng.vector(n, -2.0, 2.0),
+                        qdd: rng.vector(n, -2.0, 2.0),
                     };
-                    let th = rng.vec(k);
+                    let th = rng.vector(k, -2.0, 2.0);
                     let (mut t1, mut t2) = (vec![0.0; n], vec![0.0; n]);
                     let (mut d1, mut d2) = (vec![0.0; k], vec![0.0; k]);
                     assert!(
@@ -306,7 +293,7 @@ fn adaptive_law_direct_equals_matrix_path() {
 /// `Yd theta` is its torque.
 #[test]
 fn direct_regressor_and_adjoint_are_the_paper_regressor() {
-    let mut rng = Rng(23);
+    let mut rng = Lcg64::new(23);
     for robot in ROBOTS {
         let mut model = fixture(robot);
         let n = model.dof();
@@ -316,7 +303,12 @@ fn direct_regressor_and_adjoint_are_the_paper_regressor() {
         let scattered = vec![np - 6, 2, 10 * (n / 2) + 9, 10 * (n / 2), 0];
         for cols in [last, scattered] {
             for t11 in [1.0, 2.5] {
-                let (q, qd, a, z) = (rng.vec(n), rng.vec(n), rng.vec(n), rng.vec(n));
+                let (q, qd, a, z) = (
+                    rng.vector(n, -2.0, 2.0),
+                    rng.vector(n, -2.0, 2.0),
+                    rng.vector(n, -2.0, 2.0),
+                    rng.vector(n, -2.0, 2.0),
+                );
                 let mut y = DMatrix::zeros(n, np);
                 model.regressor_paper(&q, &qd, &a, &z, t11, &mut y);
                 let (a1, z1): (Vec<f64>, Vec<f64>) =

@@ -12,6 +12,7 @@
 //!   `CtrlError::NonScalarT11`.
 
 use nalgebra::{DMatrix, DVector};
+use optctl_core::rng::{Rng64, SplitMix64};
 use optctl_core::{Design, synthesize};
 use optctl_ctrl::{
     AdaptiveLaw, ControlInput, ControlOutput, Controller, CtrlError, OptimalLaw, RefSample,
@@ -20,37 +21,13 @@ use optctl_dyn::{Dynamics, LinearInParameters, UrdfDynamics};
 use proptest::prelude::*;
 use std::fmt::Write;
 
-/// splitmix64, driven by the proptest seed.
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * ((self.next() >> 11) as f64 / (1u64 << 53) as f64)
-    }
-    fn log_uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        self.uniform(lo.ln(), hi.ln()).exp()
-    }
-    fn below(&mut self, n: usize) -> usize {
-        (self.next() % n as u64) as usize
-    }
-    fn vec(&mut self, n: usize, amp: f64) -> Vec<f64> {
-        (0..n).map(|_| self.uniform(-amp, amp)).collect()
-    }
-    /// A random symmetric positive definite matrix of scale `scale`.
-    fn spd(&mut self, n: usize, scale: f64) -> DMatrix<f64> {
-        let a = DMatrix::from_fn(n, n, |_, _| self.uniform(-1.0, 1.0));
-        (&a * a.transpose() + DMatrix::identity(n, n) * self.uniform(0.2, 1.0)) * scale
-    }
+/// A random symmetric positive definite matrix of scale `scale`.
+fn spd(rng: &mut SplitMix64, n: usize, scale: f64) -> DMatrix<f64> {
+    let a = DMatrix::from_fn(n, n, |_, _| rng.uniform(-1.0, 1.0));
+    (&a * a.transpose() + DMatrix::identity(n, n) * rng.uniform(0.2, 1.0)) * scale
 }
 
-fn inertial(rng: &mut Rng) -> String {
+fn inertial(rng: &mut SplitMix64) -> String {
     let m = rng.log_uniform(0.05, 20.0);
     let (a, b) = (rng.uniform(0.3, 1.5), rng.uniform(0.3, 1.5));
     let c = rng.uniform((a - b).abs() + 0.05, a + b - 0.05);
@@ -70,7 +47,7 @@ fn inertial(rng: &mut Rng) -> String {
     )
 }
 
-fn origin(rng: &mut Rng) -> String {
+fn origin(rng: &mut SplitMix64) -> String {
     format!(
         r#"<origin xyz="{} {} {}" rpy="{} {} {}"/>"#,
         rng.uniform(-0.4, 0.4),
@@ -84,7 +61,7 @@ fn origin(rng: &mut Rng) -> String {
 
 /// A random tree with `n` moving joints.
 fn random_urdf(seed: u64, n: usize) -> String {
-    let mut rng = Rng(seed);
+    let mut rng = SplitMix64::new(seed);
     let mut s = String::from(r#"<?xml version="1.0"?><robot name="rand"><link name="l0"/>"#);
     let (mut links, mut moving, mut fixed) = (1usize, 0usize, 0usize);
     while moving < n {
@@ -150,9 +127,9 @@ fn model(seed: u64, n: usize) -> UrdfDynamics {
 }
 
 /// Q (2n x 2n) and R: a general SPD pair, or one with R = t11^2 Q11^-1 (T11 = t11 I).
-fn weights(rng: &mut Rng, n: usize, scalar_t11: bool) -> (DMatrix<f64>, DMatrix<f64>) {
+fn weights(rng: &mut SplitMix64, n: usize, scalar_t11: bool) -> (DMatrix<f64>, DMatrix<f64>) {
     let scale = rng.log_uniform(0.1, 100.0);
-    let q = rng.spd(2 * n, scale);
+    let q = spd(rng, 2 * n, scale);
     let r = if scalar_t11 {
         let t11 = rng.log_uniform(0.1, 10.0);
         let q11 = q.view((0, 0), (n, n)).into_owned();
@@ -160,16 +137,16 @@ fn weights(rng: &mut Rng, n: usize, scalar_t11: bool) -> (DMatrix<f64>, DMatrix<
         (&inv + inv.transpose()) * (0.5 * t11 * t11)
     } else {
         let scale = rng.log_uniform(0.01, 10.0);
-        rng.spd(n, scale)
+        spd(rng, n, scale)
     };
     (q, r)
 }
 
-fn reference(rng: &mut Rng, n: usize) -> RefSample {
+fn reference(rng: &mut SplitMix64, n: usize) -> RefSample {
     let mut r = RefSample::zeros(n);
-    r.q = rng.vec(n, 2.0);
-    r.qd = rng.vec(n, 2.0);
-    r.qdd = rng.vec(n, 5.0);
+    r.q = rng.vector(n, -2.0, 2.0);
+    r.qd = rng.vector(n, -2.0, 2.0);
+    r.qdd = rng.vector(n, -5.0, 5.0);
     r
 }
 
@@ -241,7 +218,7 @@ proptest! {
         scalar in any::<bool>(),
         force_general in any::<bool>(),
     ) {
-        let mut rng = Rng(seed ^ 0xAB);
+        let mut rng = SplitMix64::new(seed ^ 0xAB);
         let (q_w, r_w) = weights(&mut rng, n, scalar);
         let design = synthesize(&q_w, &r_w, None)
             .map_err(|e| TestCaseError::fail(format!("synthesis: {e}")))?;
@@ -255,7 +232,7 @@ proptest! {
         }
         let mut plant = model(seed, n);
         let k = plant.dof();
-        let (q, qd) = (rng.vec(k, 3.0), rng.vec(k, 3.0));
+        let (q, qd) = (rng.vector(k, -3.0, 3.0), rng.vector(k, -3.0, 3.0));
         let r = reference(&mut rng, k);
         let mut tau = vec![0.0; k];
         prop_assert!(law.control(&ControlInput::new(&q, &qd, &r), ControlOutput::new(&mut tau, &mut [])).is_ok());
@@ -274,7 +251,7 @@ proptest! {
         n in 1usize..=6,
         pick in any::<u64>(),
     ) {
-        let mut rng = Rng(seed ^ 0xCD);
+        let mut rng = SplitMix64::new(seed ^ 0xCD);
         let (q_w, r_w) = weights(&mut rng, n, true);
         let design = synthesize(&q_w, &r_w, None)
             .map_err(|e| TestCaseError::fail(format!("synthesis: {e}")))?;
@@ -284,7 +261,7 @@ proptest! {
         // Unknown set: one whole body, or a few single parameters.
         let names = ctrl_model.param_names().to_vec();
         let bodies = ctrl_model.body_names().to_vec();
-        let mut pr = Rng(pick);
+        let mut pr = SplitMix64::new(pick);
         let unknown: Vec<String> = if pr.below(2) == 0 {
             vec![bodies[pr.below(bodies.len())].clone()]
         } else {
@@ -297,7 +274,7 @@ proptest! {
             .map_err(|e| TestCaseError::fail(e.to_string()))?;
         let p = idx.len();
         let kscale = rng.log_uniform(0.1, 100.0);
-        let ktheta = rng.spd(p, kscale);
+        let ktheta = spd(&mut rng, p, kscale);
         let truth: Vec<f64> = idx.iter().map(|&i| ctrl_model.params()[i]).collect();
         let mut law = AdaptiveLaw::new(&design, ctrl_model, &unknown, ktheta.clone())
             .map_err(|e| TestCaseError::fail(e.to_string()))?;
@@ -305,7 +282,7 @@ proptest! {
         let mut optimal = OptimalLaw::new(&design, model(seed, n))
             .map_err(|e| TestCaseError::fail(e.to_string()))?;
 
-        let (q, qd) = (rng.vec(k, 3.0), rng.vec(k, 3.0));
+        let (q, qd) = (rng.vector(k, -3.0, 3.0), rng.vector(k, -3.0, 3.0));
         let r = reference(&mut rng, k);
         let mut tau = vec![0.0; k];
         let mut dth = vec![0.0; p];
@@ -357,7 +334,7 @@ proptest! {
 
     #[test]
     fn adaptive_law_refuses_a_non_scalar_t11(seed in any::<u64>(), n in 2usize..=5) {
-        let mut rng = Rng(seed ^ 0xEF);
+        let mut rng = SplitMix64::new(seed ^ 0xEF);
         let (q_w, r_w) = weights(&mut rng, n, false);
         let design = synthesize(&q_w, &r_w, None)
             .map_err(|e| TestCaseError::fail(format!("synthesis: {e}")))?;

@@ -2,37 +2,16 @@
 //! closed loop satisfies dV/dt = -L(x~, u*) (eq 33) for ANY Q > 0, R > 0 (general T11,
 //! law 36), and with adaptation dV_X/dt = -L(x~, u*) (eq 51) for any thetahat.
 
+mod common;
+
+use common::{paper_design, spd};
 use nalgebra::DMatrix;
-use optctl_core::{Design, synthesize};
+use optctl_core::rng::{Lcg64, Rng64};
+use optctl_core::synthesize;
 use optctl_ctrl::{
     AdaptiveLaw, ControlInput, ControlOutput, Controller, Monitor, OptimalLaw, RefSample,
 };
 use optctl_dyn::{CoriolisVariant, Dynamics, LinearInParameters, TwoLinkArm};
-
-/// Small deterministic generator (tests must not depend on a random seed source).
-struct Lcg(u64);
-impl Lcg {
-    fn next(&mut self) -> f64 {
-        self.0 = self
-            .0
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        ((self.0 >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
-    }
-    fn spd(&mut self, n: usize, coupling: f64) -> DMatrix<f64> {
-        let a = DMatrix::from_fn(n, n, |_, _| self.next());
-        &a * a.transpose() * coupling + DMatrix::identity(n, n) * (0.5 + self.next().abs())
-    }
-}
-
-fn paper_design() -> Design {
-    synthesize(
-        &(DMatrix::identity(4, 4) * 100.0),
-        &(DMatrix::identity(2, 2) * 0.02),
-        None,
-    )
-    .unwrap()
-}
 
 struct Probe {
     q: [f64; 2],
@@ -40,15 +19,15 @@ struct Probe {
     r: RefSample,
 }
 
-fn probes(rng: &mut Lcg) -> Vec<Probe> {
+fn probes(rng: &mut Lcg64) -> Vec<Probe> {
     (0..12)
         .map(|_| Probe {
-            q: [2.0 * rng.next(), 2.0 * rng.next()],
-            qd: [2.0 * rng.next(), 2.0 * rng.next()],
+            q: [2.0 * rng.uniform(-1.0, 1.0), 2.0 * rng.uniform(-1.0, 1.0)],
+            qd: [2.0 * rng.uniform(-1.0, 1.0), 2.0 * rng.uniform(-1.0, 1.0)],
             r: RefSample {
-                q: vec![rng.next(), rng.next()],
-                qd: vec![rng.next(), rng.next()],
-                qdd: vec![rng.next(), rng.next()],
+                q: vec![rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0)],
+                qd: vec![rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0)],
+                qdd: vec![rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0)],
             },
         })
         .collect()
@@ -75,10 +54,10 @@ fn closed_loop_monitor(
 
 #[test]
 fn general_law_36_gives_dv_dt_equal_minus_l_for_general_q() {
-    let mut rng = Lcg(7);
+    let mut rng = Lcg64::new(7);
     for trial in 0..6 {
-        let q = rng.spd(4, 3.0);
-        let r = rng.spd(2, 0.05);
+        let q = spd(&mut rng, 4, 3.0);
+        let r = spd(&mut rng, 2, 0.05);
         let design = synthesize(&q, &r, None).unwrap();
         assert!(
             design.scalar_t11.is_none(),
@@ -118,7 +97,7 @@ fn fast_law_37_equals_general_law_36_for_scalar_t11() {
     let mut general = OptimalLaw::new(&design, TwoLinkArm::paper(CoriolisVariant::Exact))
         .unwrap()
         .force_general();
-    let mut rng = Lcg(11);
+    let mut rng = Lcg64::new(11);
     for p in probes(&mut rng) {
         let (mut a, mut b) = ([0.0; 2], [0.0; 2]);
         assert!(
@@ -178,9 +157,9 @@ fn adaptive_law_satisfies_theorem_3_identity_for_any_estimate() {
         let mut plant = TwoLinkArm::paper(variant);
         let theta = plant.params()[1];
         let mut mon = Monitor::new(&design, Some(ktheta.clone()));
-        let mut rng = Lcg(3);
+        let mut rng = Lcg64::new(3);
         for p in probes(&mut rng) {
-            let thetahat = [1.0 + 15.0 * rng.next().abs()];
+            let thetahat = [1.0 + 15.0 * rng.uniform(-1.0, 1.0).abs()];
             let (mut tau, mut dth) = ([0.0; 2], [0.0; 1]);
             assert!(
                 law.control(
@@ -214,8 +193,8 @@ fn adaptive_law_satisfies_theorem_3_identity_for_any_estimate() {
 
 #[test]
 fn adaptive_law_rejects_non_scalar_t11_and_unknown_names() {
-    let mut rng = Lcg(5);
-    let design = synthesize(&rng.spd(4, 3.0), &rng.spd(2, 0.05), None).unwrap();
+    let mut rng = Lcg64::new(5);
+    let design = synthesize(&spd(&mut rng, 4, 3.0), &spd(&mut rng, 2, 0.05), None).unwrap();
     let k = DMatrix::from_element(1, 1, 3.0);
     let err = AdaptiveLaw::new(
         &design,

@@ -14,7 +14,9 @@ use std::hint::black_box;
 use std::path::PathBuf;
 use std::time::Duration;
 
-const NSTATES: usize = 1000;
+mod common;
+
+use common::{NSTATES, positions, rates};
 
 struct States {
     q: Vec<Vec<f64>>,
@@ -24,13 +26,7 @@ struct States {
 }
 
 fn states(model: &Model) -> States {
-    let mut s: u64 = 12345;
-    let mut uniform = |lo: f64, hi: f64| {
-        s = s
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        lo + (hi - lo) * ((s >> 11) as f64 / (1u64 << 53) as f64)
-    };
+    let mut rng = common::rng();
     let n = model.dof();
     let mut out = States {
         q: vec![],
@@ -40,18 +36,9 @@ fn states(model: &Model) -> States {
     };
     let mut data = Data::new(model);
     for _ in 0..NSTATES {
-        let q: Vec<f64> = (0..n)
-            .map(|i| {
-                let l = model.limits(i);
-                if l.lower.is_finite() && l.upper.is_finite() && l.upper > l.lower {
-                    uniform(l.lower, l.upper)
-                } else {
-                    uniform(-std::f64::consts::PI, std::f64::consts::PI)
-                }
-            })
-            .collect();
-        let qd: Vec<f64> = (0..n).map(|_| uniform(-2.0, 2.0)).collect();
-        let qdd: Vec<f64> = (0..n).map(|_| uniform(-2.0, 2.0)).collect();
+        let q = positions(model, &mut rng);
+        let qd = rates(n, &mut rng);
+        let qdd = rates(n, &mut rng);
         out.tau.push(rnea(model, &mut data, &q, &qd, &qdd).to_vec());
         out.q.push(q);
         out.qd.push(qd);

@@ -20,7 +20,9 @@ mod generated {
     include!("generated/panda_paper.rs");
 }
 
-const NSTATES: usize = 1000;
+mod common;
+
+use common::{NSTATES, positions, rates};
 
 /// q (within the joint limits), qd, qdd, and the second pair of vectors (v, a or a, z).
 struct States {
@@ -31,13 +33,7 @@ struct States {
 }
 
 fn states(model: &Model) -> States {
-    let mut s: u64 = 12345;
-    let mut uniform = |lo: f64, hi: f64| {
-        s = s
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        lo + (hi - lo) * ((s >> 11) as f64 / (1u64 << 53) as f64)
-    };
+    let mut rng = common::rng();
     let n = model.dof();
     let mut out = States {
         q: vec![],
@@ -46,21 +42,10 @@ fn states(model: &Model) -> States {
         w: vec![],
     };
     for _ in 0..NSTATES {
-        out.q.push(
-            (0..n)
-                .map(|i| {
-                    let l = model.limits(i);
-                    if l.lower.is_finite() && l.upper.is_finite() && l.upper > l.lower {
-                        uniform(l.lower, l.upper)
-                    } else {
-                        uniform(-std::f64::consts::PI, std::f64::consts::PI)
-                    }
-                })
-                .collect(),
-        );
-        out.qd.push((0..n).map(|_| uniform(-2.0, 2.0)).collect());
-        out.qdd.push((0..n).map(|_| uniform(-2.0, 2.0)).collect());
-        out.w.push((0..n).map(|_| uniform(-2.0, 2.0)).collect());
+        out.q.push(positions(model, &mut rng));
+        out.qd.push(rates(n, &mut rng));
+        out.qdd.push(rates(n, &mut rng));
+        out.w.push(rates(n, &mut rng));
     }
     out
 }

@@ -3,6 +3,7 @@
 //! prismatic joint and the analytic two-link arm (the trait's default).
 
 use nalgebra::DMatrix;
+use optctl_core::rng::{Lcg64, Rng64};
 use optctl_dyn::algorithms::{
     AllTerms, all_terms, bias, crba, forward_dynamics, gravity, mass_matrix_derivative,
 };
@@ -12,25 +13,17 @@ fn fixture(name: &str) -> String {
     format!("{}/../../fixtures/{name}", env!("CARGO_MANIFEST_DIR"))
 }
 
-/// A deterministic pseudo-random value in [-1, 1).
-fn noise(k: &mut u64) -> f64 {
-    *k = k
-        .wrapping_mul(6_364_136_223_846_793_005)
-        .wrapping_add(1_442_695_040_888_963_407);
-    ((*k >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
-}
-
 fn check_model(name: &str) {
     let model = Model::from_urdf_file(fixture(name)).unwrap();
     let n = model.dof();
     let mut data = Data::new(&model);
     let mut terms = AllTerms::new(n);
-    let mut seed = 7u64;
+    let mut rng = Lcg64::new(7);
     for _ in 0..20 {
-        let q: Vec<f64> = (0..n).map(|_| 2.0 * noise(&mut seed)).collect();
-        let qd: Vec<f64> = (0..n).map(|_| 2.0 * noise(&mut seed)).collect();
-        let tau: Vec<f64> = (0..n).map(|_| 20.0 * noise(&mut seed)).collect();
-        let z: Vec<f64> = (0..n).map(|_| noise(&mut seed)).collect();
+        let q = rng.symmetric_vector(n, 2.0);
+        let qd = rng.symmetric_vector(n, 2.0);
+        let tau = rng.symmetric_vector(n, 20.0);
+        let z = rng.symmetric_vector(n, 1.0);
         all_terms(&model, &mut terms, &q, &qd, &tau, &z).unwrap();
 
         let b = bias(&model, &mut data, &q, &qd).to_vec();

@@ -4,6 +4,7 @@
 //! the torques.
 
 use nalgebra::{DMatrix, DVector};
+use optctl_core::rng::{Lcg64, Rng64};
 use optctl_dyn::base_params::{BaseParamError, qr_column_pivoting, stacked_regressor};
 use optctl_dyn::regressor::paper_two_link_model;
 use optctl_dyn::{
@@ -14,18 +15,6 @@ use std::path::PathBuf;
 
 fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
-fn values(n: usize, seed: u64, amp: f64) -> Vec<f64> {
-    let mut s = seed;
-    (0..n)
-        .map(|_| {
-            s = s
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            amp * (((s >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0)
-        })
-        .collect()
 }
 
 /// Rank for several sample counts (all equal), and the reduced regressor reproducing tau
@@ -64,9 +53,9 @@ fn check(label: &str, model: &mut dyn LinearInParameters) -> usize {
     let mut worst: f64 = 0.0;
     for seed in 0..20u64 {
         let (q, qd, qdd) = (
-            values(n, seed, 3.0),
-            values(n, seed + 99, 2.0),
-            values(n, seed + 7, 2.0),
+            Lcg64::new(seed).symmetric_vector(n, 3.0),
+            Lcg64::new(seed + 99).symmetric_vector(n, 2.0),
+            Lcg64::new(seed + 7).symmetric_vector(n, 2.0),
         );
         model.regressor_standard(&q, &qd, &qdd, &mut y);
         b.reduce(&y, &mut yb);
@@ -74,7 +63,7 @@ fn check(label: &str, model: &mut dyn LinearInParameters) -> usize {
         let t = DVector::from_column_slice(&tau);
         let e = (&yb * &beta - &t).amax() / t.amax();
         // Any theta': the reduced regressor reproduces Y theta' with beta(theta').
-        let theta2 = values(p, seed + 1000, 1.0);
+        let theta2 = Lcg64::new(seed + 1000).symmetric_vector(p, 1.0);
         let e2 = (&yb * DVector::from_vec(b.beta(&theta2))
             - &y * DVector::from_column_slice(&theta2))
         .amax()

@@ -13,6 +13,7 @@
 //! non-finite terms: coaxial joints with massless links between, overflowing numbers.
 
 use nalgebra::{DMatrix, DVector};
+use optctl_core::rng::{Rng64, SplitMix64};
 use optctl_dyn::algorithms::{
     bias, coriolis_matrix, crba, forward_dynamics, gravity, kinetic_energy, mass_matrix_derivative,
     potential_energy, rnea,
@@ -21,38 +22,9 @@ use optctl_dyn::{Data, Dynamics, LinearInParameters, Model, ModelError, UrdfDyna
 use proptest::prelude::*;
 use std::fmt::Write;
 
-/// splitmix64, driven by the proptest seed.
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * ((self.next() >> 11) as f64 / (1u64 << 53) as f64)
-    }
-    /// Log-uniform in [lo, hi].
-    fn log_uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        self.uniform(lo.ln(), hi.ln()).exp()
-    }
-    fn below(&mut self, n: usize) -> usize {
-        (self.next() % n as u64) as usize
-    }
-    fn signed(&mut self, amp: f64) -> f64 {
-        self.uniform(-amp, amp)
-    }
-    fn vec(&mut self, n: usize, amp: f64) -> Vec<f64> {
-        (0..n).map(|_| self.signed(amp)).collect()
-    }
-}
-
 /// A physical inertial: mass log-uniform in [1e-3, 1e3], principal moments with a random
 /// aspect ratio (rods and plates included, triangle inequality kept), a rotated frame.
-fn inertial(rng: &mut Rng) -> String {
+fn inertial(rng: &mut SplitMix64) -> String {
     let m = rng.log_uniform(1e-3, 1e3);
     let size = rng.log_uniform(1e-3, 0.5);
     let (a, b) = (rng.log_uniform(1e-3, 1.0), rng.log_uniform(1e-3, 1.0));
@@ -62,32 +34,32 @@ fn inertial(rng: &mut Rng) -> String {
     format!(
         r#"<inertial><origin xyz="{} {} {}" rpy="{} {} {}"/><mass value="{m:e}"/>
         <inertia ixx="{:e}" ixy="0" ixz="0" iyy="{:e}" iyz="0" izz="{:e}"/></inertial>"#,
-        rng.signed(0.5),
-        rng.signed(0.5),
-        rng.signed(0.5),
-        rng.signed(3.0),
-        rng.signed(1.5),
-        rng.signed(3.0),
+        rng.uniform(-0.5, 0.5),
+        rng.uniform(-0.5, 0.5),
+        rng.uniform(-0.5, 0.5),
+        rng.uniform(-3.0, 3.0),
+        rng.uniform(-1.5, 1.5),
+        rng.uniform(-3.0, 3.0),
         a * s,
         b * s,
         c * s
     )
 }
 
-fn origin(rng: &mut Rng) -> String {
+fn origin(rng: &mut SplitMix64) -> String {
     let l = rng.log_uniform(1e-3, 3.0);
     format!(
         r#"<origin xyz="{} {} {}" rpy="{} {} {}"/>"#,
-        l * rng.signed(1.0),
-        l * rng.signed(1.0),
-        l * rng.signed(1.0),
-        rng.signed(3.0),
-        rng.signed(1.5),
-        rng.signed(3.0)
+        l * rng.uniform(-1.0, 1.0),
+        l * rng.uniform(-1.0, 1.0),
+        l * rng.uniform(-1.0, 1.0),
+        rng.uniform(-3.0, 3.0),
+        rng.uniform(-1.5, 1.5),
+        rng.uniform(-3.0, 3.0)
     )
 }
 
-fn axis(rng: &mut Rng) -> String {
+fn axis(rng: &mut SplitMix64) -> String {
     match rng.below(5) {
         0 => "1 0 0".into(),
         1 => "0 -1 0".into(),
@@ -95,14 +67,14 @@ fn axis(rng: &mut Rng) -> String {
         // Unnormalized and of odd magnitude.
         3 => format!(
             "{:e} {:e} {:e}",
-            1e3 * rng.signed(1.0),
-            1e3 * rng.signed(1.0),
+            1e3 * rng.uniform(-1.0, 1.0),
+            1e3 * rng.uniform(-1.0, 1.0),
             1e3 * rng.uniform(0.2, 1.0)
         ),
         _ => format!(
             "{} {} {}",
-            rng.signed(1.0),
-            rng.signed(1.0),
+            rng.uniform(-1.0, 1.0),
+            rng.uniform(-1.0, 1.0),
             rng.uniform(0.2, 1.0)
         ),
     }
@@ -111,7 +83,7 @@ fn axis(rng: &mut Rng) -> String {
 /// A random tree with `n` moving joints; some links massless (always with a massive child
 /// through a joint whose axis differs), some attached by fixed joints.
 fn random_urdf(seed: u64, n: usize) -> String {
-    let mut rng = Rng(seed);
+    let mut rng = SplitMix64::new(seed);
     let mut s = String::from(r#"<?xml version="1.0"?><robot name="wide"><link name="l0"/>"#);
     let mut links = 1usize;
     let mut moving = 0usize;
@@ -210,8 +182,8 @@ proptest! {
     fn rigid_body_terms_are_finite_and_consistent(seed in any::<u64>(), n in 1usize..=12) {
         let model = load(seed, n);
         let k = model.dof();
-        let mut rng = Rng(seed ^ 0x5EED);
-        let (q, qd, qdd) = (rng.vec(k, 50.0), rng.vec(k, 20.0), rng.vec(k, 50.0));
+        let mut rng = SplitMix64::new(seed ^ 0x5EED);
+        let (q, qd, qdd) = (rng.vector(k, -50.0, 50.0), rng.vector(k, -20.0, 20.0), rng.vector(k, -50.0, 50.0));
         let mut data = Data::new(&model);
 
         let tau = rnea(&model, &mut data, &q, &qd, &qdd).to_vec();
@@ -275,8 +247,8 @@ proptest! {
         prop_assert_eq!(p, 10 * k);
         let theta = dynamics.params().to_vec();
         all_finite("theta", &theta)?;
-        let mut rng = Rng(seed ^ 0xC0FFEE);
-        let (q, qd, a, v) = (rng.vec(k, 50.0), rng.vec(k, 20.0), rng.vec(k, 50.0), rng.vec(k, 20.0));
+        let mut rng = SplitMix64::new(seed ^ 0xC0FFEE);
+        let (q, qd, a, v) = (rng.vector(k, -50.0, 50.0), rng.vector(k, -20.0, 20.0), rng.vector(k, -50.0, 50.0), rng.vector(k, -20.0, 20.0));
         let mut y = DMatrix::zeros(k, p);
         let mut m = DMatrix::zeros(k, k);
         let mut c = DMatrix::zeros(k, k);
@@ -455,8 +427,12 @@ fn every_fixture_has_finite_terms_at_large_states() {
         let k = model.dof();
         let mut data = Data::new(&model);
         for (amp_q, amp_v) in [(0.0, 0.0), (3.0, 2.0), (1e3, 1e2)] {
-            let mut rng = Rng(k as u64 + amp_q as u64);
-            let (q, qd, qdd) = (rng.vec(k, amp_q), rng.vec(k, amp_v), rng.vec(k, amp_v));
+            let mut rng = SplitMix64::new(k as u64 + amp_q as u64);
+            let (q, qd, qdd) = (
+                rng.vector(k, -amp_q, amp_q),
+                rng.vector(k, -amp_v, amp_v),
+                rng.vector(k, -amp_v, amp_v),
+            );
             let tau = rnea(&model, &mut data, &q, &qd, &qdd).to_vec();
             assert!(tau.iter().all(|x| x.is_finite()), "{name}: tau {tau:?}");
             let m = crba(&model, &mut data, &q).clone();

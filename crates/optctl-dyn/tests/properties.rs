@@ -14,6 +14,7 @@
 //! - `with_params(params())` reproduces the model.
 
 use nalgebra::{DMatrix, DVector, SymmetricEigen};
+use optctl_core::rng::{Rng64, SplitMix64};
 use optctl_dyn::algorithms::{
     bias, coriolis_matrix, crba, forward_dynamics, gravity, kinetic_energy, mass_matrix_derivative,
     potential_energy, rnea,
@@ -22,26 +23,7 @@ use optctl_dyn::{Data, Dual, Model};
 use proptest::prelude::*;
 use std::fmt::Write;
 
-/// splitmix64: a tiny deterministic generator driven by the proptest seed.
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * ((self.next() >> 11) as f64 / (1u64 << 53) as f64)
-    }
-    fn below(&mut self, n: usize) -> usize {
-        (self.next() % n as u64) as usize
-    }
-}
-
-fn inertial(rng: &mut Rng) -> String {
+fn inertial(rng: &mut SplitMix64) -> String {
     let m = rng.uniform(0.2, 3.0);
     let (a, b) = (rng.uniform(0.5, 1.5), rng.uniform(0.5, 1.5));
     let c = rng.uniform((a - b).abs() + 0.05, a + b - 0.05);
@@ -61,7 +43,7 @@ fn inertial(rng: &mut Rng) -> String {
     )
 }
 
-fn origin(rng: &mut Rng) -> String {
+fn origin(rng: &mut SplitMix64) -> String {
     format!(
         r#"<origin xyz="{} {} {}" rpy="{} {} {}"/>"#,
         rng.uniform(-0.3, 0.3),
@@ -75,7 +57,7 @@ fn origin(rng: &mut Rng) -> String {
 
 /// A random tree with `n` moving joints (chains of depth up to `n`) and a few fixed joints.
 fn random_urdf(seed: u64, n: usize) -> String {
-    let mut rng = Rng(seed);
+    let mut rng = SplitMix64::new(seed);
     let mut s = String::from(r#"<?xml version="1.0"?><robot name="random"><link name="l0"/>"#);
     let mut links = 1usize;
     let mut moving = 0usize;
@@ -156,7 +138,7 @@ struct Case {
 fn case(seed: u64, n: usize) -> Case {
     let xml = random_urdf(seed, n);
     let model = Model::from_urdf_str(&xml).unwrap_or_else(|e| panic!("{e}\n{xml}"));
-    let mut rng = Rng(seed ^ 0xDEAD_BEEF);
+    let mut rng = SplitMix64::new(seed ^ 0xDEAD_BEEF);
     let k = model.dof();
     let q = (0..k).map(|_| rng.uniform(-2.0, 2.0)).collect();
     let qd = (0..k).map(|_| rng.uniform(-2.0, 2.0)).collect();

@@ -10,6 +10,7 @@
 //! and the standard one equals Pinocchio's `computeJointTorqueRegressor` to 1e-9.
 
 use nalgebra::{DMatrix, DVector};
+use optctl_core::rng::{Lcg64, Rng64};
 use optctl_dyn::algorithms::{coriolis_matrix, crba, gravity, mass_matrix_derivative, rnea};
 use optctl_dyn::regressor::{
     ParamPartition, RegressorInput, regressor, regressor_paper, regressor_slotine_li,
@@ -27,34 +28,14 @@ fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
 }
 
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 = self
-            .0
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        self.0
-    }
-    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * ((self.next() >> 11) as f64 / (1u64 << 53) as f64)
-    }
-    fn below(&mut self, n: usize) -> usize {
-        (self.next() >> 33) as usize % n
-    }
-    fn vec(&mut self, n: usize, amp: f64) -> Vec<f64> {
-        (0..n).map(|_| self.uniform(-amp, amp)).collect()
-    }
-}
-
 /// A random URDF tree with `n` moving joints (revolute, continuous, prismatic; aligned,
 /// negative and unaligned axes), random origins and inertias with rotated inertial
 /// frames, and a few fixed joints carrying mass.
 fn random_urdf(seed: u64, n: usize) -> String {
-    let mut rng = Rng(seed ^ 0x9e37_79b9_7f4a_7c15);
+    let mut rng = Lcg64::new(seed ^ 0x9e37_79b9_7f4a_7c15);
     let mut s = String::from(r#"<?xml version="1.0"?><robot name="random"><link name="base"/>"#);
     let mut links = vec!["base".to_string()];
-    let xyz = |rng: &mut Rng| {
+    let xyz = |rng: &mut Lcg64| {
         format!(
             "{} {} {}",
             rng.uniform(-0.5, 0.5),
@@ -62,7 +43,7 @@ fn random_urdf(seed: u64, n: usize) -> String {
             rng.uniform(-0.5, 0.5)
         )
     };
-    let rpy = |rng: &mut Rng| {
+    let rpy = |rng: &mut Lcg64| {
         format!(
             "{} {} {}",
             rng.uniform(-3.0, 3.0),
@@ -70,7 +51,7 @@ fn random_urdf(seed: u64, n: usize) -> String {
             rng.uniform(-3.0, 3.0)
         )
     };
-    let inertial = |rng: &mut Rng| {
+    let inertial = |rng: &mut Lcg64| {
         let m = rng.uniform(0.2, 3.0);
         let (a, b) = (rng.uniform(0.01, 0.2), rng.uniform(0.01, 0.2));
         let c = rng.uniform((a - b).abs() + 0.005, a + b);
@@ -172,15 +153,15 @@ fn check_model(label: &str, model: &Model, states: usize, seed: u64) -> [f64; 6]
     let theta = model.params();
     let mut data = Data::new(model);
     let mut y = DMatrix::zeros(n, 10 * n);
-    let mut rng = Rng(seed);
+    let mut rng = Lcg64::new(seed);
     let mut worst = [0.0f64; 6];
     for s in 0..states {
-        let q = rng.vec(n, 3.0);
-        let qd = rng.vec(n, 2.0);
-        let qdd = rng.vec(n, 2.0);
-        let v = rng.vec(n, 2.0);
-        let a = rng.vec(n, 2.0);
-        let z = rng.vec(n, 2.0);
+        let q = rng.vector(n, -3.0, 3.0);
+        let qd = rng.vector(n, -2.0, 2.0);
+        let qdd = rng.vector(n, -2.0, 2.0);
+        let v = rng.vector(n, -2.0, 2.0);
+        let a = rng.vector(n, -2.0, 2.0);
+        let z = rng.vector(n, -2.0, 2.0);
         let t11 = rng.uniform(0.3, 3.0);
         let m = crba(model, &mut data, &q).clone();
         let c = coriolis_matrix(model, &mut data, &q, &qd).clone();
@@ -351,12 +332,12 @@ fn urdf_dynamics_implements_linear_in_parameters() {
     assert_eq!(theta, d.model().params());
     // The same slice is lent out every time.
     assert!(std::ptr::eq(d.params(), d.params()));
-    let mut rng = Rng(3);
+    let mut rng = Lcg64::new(3);
     let (q, qd, a, z) = (
-        rng.vec(n, 2.0),
-        rng.vec(n, 1.0),
-        rng.vec(n, 1.0),
-        rng.vec(n, 1.0),
+        rng.vector(n, -2.0, 2.0),
+        rng.vector(n, -1.0, 1.0),
+        rng.vector(n, -1.0, 1.0),
+        rng.vector(n, -1.0, 1.0),
     );
     let t11 = std::f64::consts::SQRT_2;
     let mut y = DMatrix::zeros(n, p);
@@ -400,13 +381,13 @@ fn partition_of_the_paper_arm_gives_eqs_57_58() {
     let part = ParamPartition::new(arm.params(), &[1]).unwrap();
     assert_eq!(part.known(), [0]);
     let (l1, l2, g, m1, t11) = (1.0, 1.0, 9.81, 1.0, std::f64::consts::SQRT_2);
-    let mut rng = Rng(11);
+    let mut rng = Lcg64::new(11);
     for _ in 0..20 {
         let (q, qd, a, z) = (
-            rng.vec(2, 3.0),
-            rng.vec(2, 2.0),
-            rng.vec(2, 2.0),
-            rng.vec(2, 2.0),
+            rng.vector(2, -3.0, 3.0),
+            rng.vector(2, -2.0, 2.0),
+            rng.vector(2, -2.0, 2.0),
+            rng.vector(2, -2.0, 2.0),
         );
         let mut y = DMatrix::zeros(2, 2);
         arm.regressor_paper(&q, &qd, &a, &z, t11, &mut y);

@@ -3,6 +3,7 @@
 //! committed under benches/generated/ are current and agree too.
 
 use nalgebra::DMatrix;
+use optctl_core::rng::{Lcg64, Rng64};
 use optctl_dyn::regressor::{
     RegressorKind, regressor_paper, regressor_slotine_li, regressor_standard, symbolic_regressor,
 };
@@ -19,18 +20,6 @@ mod generated {
 
 fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
-fn values(n: usize, seed: u64, amp: f64) -> Vec<f64> {
-    let mut s = seed;
-    (0..n)
-        .map(|_| {
-            s = s
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            amp * (((s >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0)
-        })
-        .collect()
 }
 
 /// The numeric regressor of `kind` at inputs `x` (q, qd, two vectors, t11).
@@ -53,9 +42,12 @@ fn numeric(model: &Model, kind: RegressorKind, x: &[Vec<f64>]) -> DMatrix<f64> {
 }
 
 fn inputs(kind: RegressorKind, n: usize, seed: u64) -> Vec<Vec<f64>> {
-    let mut x = vec![values(n, seed, 3.0), values(n, seed + 1, 2.0)];
+    let mut x = vec![
+        Lcg64::new(seed).symmetric_vector(n, 3.0),
+        Lcg64::new(seed + 1).symmetric_vector(n, 2.0),
+    ];
     for (k, _) in kind.vector_inputs().iter().enumerate() {
-        x.push(values(n, seed + 2 + k as u64, 2.0));
+        x.push(Lcg64::new(seed + 2 + k as u64).symmetric_vector(n, 2.0));
     }
     if kind == RegressorKind::Paper {
         x.push(vec![1.3]);

@@ -2,6 +2,7 @@
 //! and the paper's arm: psi of eq (57) and psi0 of eq (58) from the URDF of Fig. 2.
 
 use nalgebra::DMatrix;
+use optctl_core::rng::{Lcg64, Rng64};
 use optctl_dyn::regressor::{
     RegressorInput, RegressorKind, paper_two_link_symbolic, paper_two_link_urdf, regressor,
     symbolic_regressor,
@@ -13,25 +14,11 @@ fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
 }
 
-struct Rng(u64);
-impl Rng {
-    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        self.0 = self
-            .0
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        lo + (hi - lo) * ((self.0 >> 11) as f64 / (1u64 << 53) as f64)
-    }
-    fn vec(&mut self, n: usize, amp: f64) -> Vec<f64> {
-        (0..n).map(|_| self.uniform(-amp, amp)).collect()
-    }
-}
-
 /// Random values for every input of `kind` (q, qd, the kind's vectors, t11).
-fn inputs(rng: &mut Rng, kind: RegressorKind, n: usize) -> Vec<Vec<f64>> {
-    let mut v = vec![rng.vec(n, 3.0), rng.vec(n, 2.0)];
+fn inputs(rng: &mut Lcg64, kind: RegressorKind, n: usize) -> Vec<Vec<f64>> {
+    let mut v = vec![rng.vector(n, -3.0, 3.0), rng.vector(n, -2.0, 2.0)];
     for _ in kind.vector_inputs() {
-        v.push(rng.vec(n, 2.0));
+        v.push(rng.vector(n, -2.0, 2.0));
     }
     if kind == RegressorKind::Paper {
         v.push(vec![rng.uniform(0.5, 2.0)]);
@@ -64,7 +51,7 @@ fn numeric(
 fn check_urdf(file: &str) {
     let model = Model::from_urdf_file(root().join(file)).unwrap();
     let n = model.dof();
-    let mut rng = Rng(5);
+    let mut rng = Lcg64::new(5);
     for kind in RegressorKind::ALL {
         for coriolis in [CoriolisVariant::Exact, CoriolisVariant::PaperHalfMdot] {
             let s = symbolic_regressor(&model, kind, coriolis);
@@ -126,7 +113,7 @@ fn symbolic_psi_of_the_paper_arm_is_eqs_57_58() {
         println!("  psi0_{} = {} * ({})", i + 1, p.m1, s.y[i][0].to_text());
     }
     println!("  LaTeX psi_1: {}", s.y[0][1].to_latex());
-    let mut rng = Rng(57);
+    let mut rng = Lcg64::new(57);
     for _ in 0..50 {
         let x = inputs(&mut rng, RegressorKind::Paper, 2);
         let refs: Vec<&[f64]> = x.iter().map(Vec::as_slice).collect();
@@ -148,7 +135,7 @@ fn symbolic_psi_of_the_paper_arm_is_eqs_57_58() {
 #[test]
 fn symbolic_paper_arm_equals_the_analytic_arm_for_every_kind_and_variant() {
     let p = TwoLinkParams::paper();
-    let mut rng = Rng(58);
+    let mut rng = Lcg64::new(58);
     for coriolis in [CoriolisVariant::PaperHalfMdot, CoriolisVariant::Exact] {
         let mut arm = TwoLinkArm::paper(coriolis);
         for kind in RegressorKind::ALL {

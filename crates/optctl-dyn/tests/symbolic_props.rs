@@ -7,6 +7,7 @@
 //! epsilon): the simplified form legitimately computes in another order, so a bound
 //! relative to the result alone would fail on cancellations such as `(x + y) - x - y`.
 
+use optctl_core::rng::{Lcg64, Rng64};
 use optctl_dyn::symbolic::Sym;
 use proptest::prelude::*;
 
@@ -252,10 +253,9 @@ proptest! {
         prop_assert!(close(inc.eval(env).unwrap(), want, scale));
         // Order independence of one-step construction.
         let mut shuffled = parts.clone();
-        let mut r = seed;
+        let mut rng = Lcg64::new(seed);
         for i in (1..shuffled.len()).rev() {
-            r = r.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-            shuffled.swap(i, (r >> 33) as usize % (i + 1));
+            shuffled.swap(i, rng.below(i + 1));
         }
         prop_assert_eq!(Sym::sum_of(shuffled), s);
         // Simplify keeps the value.

@@ -8,6 +8,7 @@
 //! Sizes and timings are printed (run with `--nocapture`), not asserted.
 
 use nalgebra::{Matrix3, Vector3};
+use optctl_core::rng::{Lcg64, Rng64};
 use optctl_dyn::Scalar;
 use optctl_dyn::symbolic::{Program, RustFunction, Sym};
 use std::time::Instant;
@@ -97,19 +98,6 @@ fn rnea<T: Scalar>(joints: &[Joint], q: &[T], qd: &[T], qdd: &[T], theta: &[T]) 
     tau
 }
 
-/// Deterministic pseudo-random values in [-1, 1].
-fn values(n: usize, seed: u64) -> Vec<f64> {
-    let mut s = seed;
-    (0..n)
-        .map(|_| {
-            s = s
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            ((s >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
-        })
-        .collect()
-}
-
 struct Case {
     q: Vec<f64>,
     qd: Vec<f64>,
@@ -118,14 +106,14 @@ struct Case {
 }
 
 fn case(n: usize, seed: u64) -> Case {
-    let mut theta = values(10 * n, seed + 3);
+    let mut theta = Lcg64::new(seed + 3).symmetric_vector(10 * n, 1.0);
     for i in 0..n {
         theta[10 * i] = 1.0 + theta[10 * i].abs(); // positive masses
     }
     Case {
-        q: values(n, seed).iter().map(|v| 3.0 * v).collect(),
-        qd: values(n, seed + 1).iter().map(|v| 2.0 * v).collect(),
-        qdd: values(n, seed + 2),
+        q: Lcg64::new(seed).symmetric_vector(n, 3.0),
+        qd: Lcg64::new(seed + 1).symmetric_vector(n, 2.0),
+        qdd: Lcg64::new(seed + 2).symmetric_vector(n, 1.0),
         theta,
     }
 }

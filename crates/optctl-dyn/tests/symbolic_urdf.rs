@@ -4,6 +4,7 @@
 //!
 //! Sizes and timings are printed (run with `--nocapture`), not asserted.
 
+use optctl_core::rng::{Lcg64, Rng64};
 use optctl_dyn::algorithms::rnea;
 use optctl_dyn::symbolic::{Program, RustFunction, Sym};
 use optctl_dyn::{Data, Model};
@@ -14,18 +15,6 @@ fn fixture(name: &str) -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
         .join("../../fixtures")
         .join(name)
-}
-
-fn values(n: usize, seed: u64, amp: f64) -> Vec<f64> {
-    let mut s = seed;
-    (0..n)
-        .map(|_| {
-            s = s
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            amp * (((s >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0)
-        })
-        .collect()
 }
 
 struct Symbolic {
@@ -83,9 +72,9 @@ fn check_arm(file: &str) {
     let theta = model.params();
     let mut data = Data::new(&model);
     for seed in [1, 2, 3] {
-        let q = values(n, seed, 2.5);
-        let qd = values(n, seed + 10, 1.5);
-        let qdd = values(n, seed + 20, 1.0);
+        let q = Lcg64::new(seed).symmetric_vector(n, 2.5);
+        let qd = Lcg64::new(seed + 10).symmetric_vector(n, 1.5);
+        let qdd = Lcg64::new(seed + 20).symmetric_vector(n, 1.0);
         let want = rnea(&model, &mut data, &q, &qd, &qdd).to_vec();
         let got = Sym::eval_many(&s.tau, env(&q, &qd, &qdd, &theta)).unwrap();
         let scale = want.iter().fold(1.0f64, |m, v| m.max(v.abs()));
@@ -110,9 +99,9 @@ fn check_arm(file: &str) {
         .collect();
     let t_diff = t1.elapsed();
     let flat = y.concat();
-    let q = values(n, 7, 2.5);
-    let qd = values(n, 8, 1.5);
-    let qdd = values(n, 9, 1.0);
+    let q = Lcg64::new(7).symmetric_vector(n, 2.5);
+    let qd = Lcg64::new(8).symmetric_vector(n, 1.5);
+    let qdd = Lcg64::new(9).symmetric_vector(n, 1.0);
     let yv = Sym::eval_many(&flat, env(&q, &qd, &qdd, &[])).unwrap();
     let tau = rnea(&model, &mut data, &q, &qd, &qdd).to_vec();
     let p = 10 * n;

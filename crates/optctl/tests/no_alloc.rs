@@ -12,7 +12,7 @@ use std::path::Path;
 
 use common::repo;
 use nalgebra::DMatrix;
-use optctl::rng::SplitMix64;
+use optctl::rng::{Rng64, SplitMix64};
 use optctl_core::synthesize;
 use optctl_ctrl::{AdaptiveLaw, ControlInput, ControlOutput, Controller, OptimalLaw, RefSample};
 use optctl_dyn::algorithms::{

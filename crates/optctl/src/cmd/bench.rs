@@ -17,7 +17,7 @@ use std::time::Instant;
 
 use clap::Args;
 use nalgebra::DMatrix;
-use optctl::rng::SplitMix64;
+use optctl::rng::{Rng64, SplitMix64};
 use optctl_core::synthesize;
 use optctl_ctrl::{AdaptiveLaw, ControlInput, ControlOutput, Controller, OptimalLaw, RefSample};
 use optctl_dyn::algorithms::{
