@@ -6,6 +6,7 @@
 //! the same; plus the resolution rules (chains, branches, later in the document, errors).
 
 use nalgebra::{DMatrix, DVector};
+use optctl_core::rng::{Lcg64, Rng64};
 use optctl_dyn::algorithms::{
     AllTerms, RneaMdotAdjoint, RneaMdotPass, all_terms, coriolis_matrix, crba, forward_dynamics,
     gravity, kinetic_energy, mass_matrix_derivative, rnea, rnea_mdot,
@@ -112,13 +113,6 @@ fn models(finger2_mass: f64) -> (Model, Model, DMatrix<f64>, DVector<f64>) {
     (coupled, full, p, o)
 }
 
-fn noise(k: &mut u64) -> f64 {
-    *k = k
-        .wrapping_mul(6_364_136_223_846_793_005)
-        .wrapping_add(1_442_695_040_888_963_407);
-    ((*k >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
-}
-
 fn close(a: &DMatrix<f64>, b: &DMatrix<f64>, what: &str) {
     assert_eq!(a.shape(), b.shape(), "{what}");
     let scale = b.amax().max(1e-300);
@@ -172,17 +166,16 @@ fn every_term_is_the_reduced_full_term() {
     let (n, nb) = (model.dof(), model.nbodies());
     let mut d = Data::new(&model);
     let mut df = Data::new(&full);
-    let mut seed = 11u64;
+    let mut rng = Lcg64::new(11);
     let pt = p.transpose();
     for _ in 0..8 {
-        let r =
-            |s: &mut u64, k: usize, a: f64| -> Vec<f64> { (0..k).map(|_| a * noise(s)).collect() };
+        let r = |s: &mut Lcg64, k: usize, a: f64| s.symmetric_vector(k, a);
         let (q, qd, qdd, z, v) = (
-            r(&mut seed, n, 1.5),
-            r(&mut seed, n, 2.0),
-            r(&mut seed, n, 3.0),
-            r(&mut seed, n, 1.0),
-            r(&mut seed, n, 1.0),
+            r(&mut rng, n, 1.5),
+            r(&mut rng, n, 2.0),
+            r(&mut rng, n, 3.0),
+            r(&mut rng, n, 1.0),
+            r(&mut rng, n, 1.0),
         );
         let full_of = |x: &[f64]| (&p * DVector::from_column_slice(x)).as_slice().to_vec();
         let qf = (&p * DVector::from_column_slice(&q) + &o)
@@ -273,7 +266,7 @@ fn every_term_is_the_reduced_full_term() {
 
         // The all-terms pass.
         let mut terms = AllTerms::new(n);
-        let tau_in: Vec<f64> = r(&mut seed, n, 5.0);
+        let tau_in: Vec<f64> = r(&mut rng, n, 5.0);
         all_terms(&model, &mut terms, &q, &qd, &tau_in, &z).unwrap();
         close(&terms.m, &m, "all_terms M");
         close(&col(&terms.g), &g, "all_terms G");

@@ -4,17 +4,43 @@
 //! `J52' = x~'Q x~ + (tau - G)'R(tau - G)` of eq (52) and `J*' = L(x~, u*)`, the integrand
 //! of the bound (46).
 
-use optctl_ctrl::{Controller, Monitor, MonitorValues, RefSample, Reference};
+use optctl_ctrl::{
+    ControlInput, ControlOutput, Controller, Monitor, MonitorValues, RefSample, Reference,
+};
 use optctl_dyn::Dynamics;
 use optctl_dyn::algorithms::AllTerms;
 
 use crate::error::SimError;
 use crate::ode::OdeSystem;
 
-/// A plant model usable in the loop.
-pub type Plant = Box<dyn Dynamics + Send>;
+/// A plant model the loop can own, copy and move to (or share with) other threads:
+/// implemented for every [`Dynamics`] that is `Clone + Send + Sync + 'static` (not to be
+/// implemented by hand). It makes [`Plant`] `Clone`.
+pub trait PlantModel: Dynamics + Send + Sync {
+    /// A boxed copy of the model (parameters and workspace).
+    fn clone_plant(&self) -> Plant;
+}
 
-/// The closed loop with preallocated buffers; `deriv` allocates nothing.
+impl<T: Dynamics + Clone + Send + Sync + 'static> PlantModel for T {
+    fn clone_plant(&self) -> Plant {
+        Box::new(self.clone())
+    }
+}
+
+impl Clone for Plant {
+    fn clone(&self) -> Self {
+        (**self).clone_plant()
+    }
+}
+
+/// A plant model usable in the loop.
+pub type Plant = Box<dyn PlantModel>;
+
+/// The closed loop with preallocated buffers; `deriv` allocates nothing. Cloning copies
+/// the plant, the law, the reference and every buffer (also the torque-limit counters), so
+/// a clone continues exactly as the original would; it is `Send + Sync`, so copies can run
+/// on other threads.
+#[derive(Clone)]
 pub struct ClosedLoop {
     plant: Plant,
     controller: Box<dyn Controller>,
@@ -178,6 +204,16 @@ impl ClosedLoop {
         self.held = false;
     }
 
+    /// Starts a new run: continuous-time control and the torque-limit counters of
+    /// [`ClosedLoop::torque_limit_report`] at zero ([`crate::simulate()`] calls it first,
+    /// so running a loop again reports that run alone).
+    pub fn reset_run(&mut self) {
+        self.held = false;
+        self.clipped = false;
+        self.limit_hits = 0;
+        self.max_limit_excess = 0.0;
+    }
+
     /// Marks the end of an accepted integrator step (continuous-time control): the step
     /// counts once in [`ClosedLoop::torque_limit_report`] when a torque was clipped at any
     /// right-hand-side evaluation since the previous accepted step (its stages, those of
@@ -200,13 +236,14 @@ impl ClosedLoop {
             self.dth.copy_from_slice(&self.held_dth);
         } else {
             let o = self.theta_offset();
-            let th = &x[o..o + self.p];
-            if !self
-                .controller
-                .control(q, qd, &self.r, th, &mut self.tau, &mut self.dth)
-            {
-                return Err(SimError::ControllerFailed { t });
-            }
+            let input = ControlInput::new(q, qd, &self.r).with_thetahat(&x[o..o + self.p]);
+            let out = ControlOutput::new(&mut self.tau, &mut self.dth);
+            self.controller
+                .control(&input, out)
+                .map_err(|e| SimError::ControllerFailed {
+                    t,
+                    reason: Box::new(e),
+                })?;
         }
         if let Some(lim) = &self.torque_limit {
             for i in 0..n {
