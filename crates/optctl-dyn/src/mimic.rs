@@ -330,6 +330,13 @@ impl<T: Scalar> Model<T> {
             out[(i, j)] = value;
         }
     }
+    /// The storage indices of entries `(c_i, c_j)` and `(c_j, c_i)` of a column-major
+    /// coordinate matrix with `rows` rows, and the weight `mult_i mult_j`.
+    #[inline(always)]
+    fn coupled_pair(&self, rows: usize, i: usize, j: usize) -> (usize, usize, T) {
+        let ((ci, mi, _), (cj, mj, _)) = (self.coupling.map[i], self.coupling.map[j]);
+        (ci + cj * rows, cj + ci * rows, mi * mj)
+    }
     /// Entries `(i, j)` and `(j, i)` (`i != j`) of a symmetric full joint matrix, both
     /// `value`, into `out = P' X P` ([`Model::put_entry`] twice, one lookup).
     #[inline(always)]
@@ -341,12 +348,10 @@ impl<T: Scalar> Model<T> {
         value: T,
     ) {
         if C {
-            let ((a, ma, _), (b, mb, _)) = (self.coupling.map[i], self.coupling.map[j]);
-            let rows = out.nrows();
-            let w = ma * mb * value;
+            let (k, l, w) = self.coupled_pair(out.nrows(), i, j);
             let s = out.as_mut_slice();
-            s[a + b * rows] += w;
-            s[b + a * rows] += w;
+            s[k] += w * value;
+            s[l] += w * value;
         } else {
             out[(i, j)] = value;
             out[(j, i)] = value;
@@ -365,10 +370,7 @@ impl<T: Scalar> Model<T> {
         v: T,
     ) {
         if C {
-            let ((ci, mi, _), (cj, mj, _)) = (self.coupling.map[i], self.coupling.map[j]);
-            let rows = a.nrows();
-            let w = mi * mj;
-            let (k, l) = (ci + cj * rows, cj + ci * rows);
+            let (k, l, w) = self.coupled_pair(a.nrows(), i, j);
             let (sa, sb) = (a.as_mut_slice(), b.as_mut_slice());
             sa[k] += w * u;
             sa[l] += w * u;

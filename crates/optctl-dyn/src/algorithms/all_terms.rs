@@ -165,11 +165,7 @@ pub fn all_terms(
     tau: &[f64],
     z: &[f64],
 ) -> Result<(), NotPositiveDefinite> {
-    if model.is_coupled() {
-        pass::<true>(model, terms, q, qd, tau, z)
-    } else {
-        pass::<false>(model, terms, q, qd, tau, z)
-    }
+    dispatch_coupled!(model, pass(model, terms, q, qd, tau, z))
 }
 
 #[inline(always)]

@@ -23,12 +23,7 @@ pub fn coriolis_matrix<'a, T: Scalar>(
     q: &[T],
     qd: &[T],
 ) -> &'a DMatrix<T> {
-    if model.is_coupled() {
-        pass::<T, true>(model, data, q, qd)
-    } else {
-        pass::<T, false>(model, data, q, qd)
-    }
-    &data.c
+    dispatch_coupled!(model, pass::<T>(model, data, q, qd)) & data.c
 }
 
 #[inline(always)]

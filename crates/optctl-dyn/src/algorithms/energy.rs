@@ -22,11 +22,7 @@ pub fn potential_energy<T: Scalar>(model: &Model<T>, data: &mut Data<T>, q: &[T]
 
 /// Kinetic energy `1/2 qd' M(q) qd = 1/2 sum_i v_i' I_i v_i` (body-frame twists).
 pub fn kinetic_energy<T: Scalar>(model: &Model<T>, data: &mut Data<T>, q: &[T], qd: &[T]) -> T {
-    if model.is_coupled() {
-        kinetic::<T, true>(model, data, q, qd)
-    } else {
-        kinetic::<T, false>(model, data, q, qd)
-    }
+    dispatch_coupled!(model, kinetic::<T>(model, data, q, qd))
 }
 
 fn kinetic<T: Scalar, const C: bool>(model: &Model<T>, data: &mut Data<T>, q: &[T], qd: &[T]) -> T {

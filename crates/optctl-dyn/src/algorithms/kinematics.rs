@@ -69,11 +69,7 @@ pub(crate) fn joint_transform<T: Scalar, const C: bool>(
 /// `0Xi = 0Xp pXi` into `data.o_x` (poses of the body frames in the root frame).
 #[inline]
 pub fn forward_kinematics<T: Scalar>(model: &Model<T>, data: &mut Data<T>, q: &[T]) {
-    if model.is_coupled() {
-        forward_kinematics_impl::<T, true>(model, data, q)
-    } else {
-        forward_kinematics_impl::<T, false>(model, data, q)
-    }
+    dispatch_coupled!(model, forward_kinematics_impl::<T>(model, data, q))
 }
 
 #[inline(always)]

@@ -18,12 +18,7 @@ pub fn mass_matrix_derivative<'a, T: Scalar>(
     q: &[T],
     qd: &[T],
 ) -> &'a DMatrix<T> {
-    if model.is_coupled() {
-        pass::<T, true>(model, data, q, qd)
-    } else {
-        pass::<T, false>(model, data, q, qd)
-    }
-    &data.mdot
+    dispatch_coupled!(model, pass::<T>(model, data, q, qd)) & data.mdot
 }
 
 #[inline(always)]

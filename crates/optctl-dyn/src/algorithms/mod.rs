@@ -38,6 +38,27 @@
 // Index loops over bodies read like the recursions they implement.
 #![allow(clippy::needless_range_loop)]
 
+/// `f::<G.., true>(args)` for a model with coupled mimic joints, else `f::<G.., false>(args)`:
+/// the one runtime branch of an algorithm on [`Model::is_coupled`](crate::Model::is_coupled),
+/// whose passes take the coupling as a compile-time parameter (see [`crate::mimic`]).
+macro_rules! dispatch_coupled {
+    ($model:expr, $f:ident::<$($g:tt),*>($($arg:expr),* $(,)?)) => {
+        if $model.is_coupled() {
+            $f::<$($g,)* true>($($arg),*)
+        } else {
+            $f::<$($g,)* false>($($arg),*)
+        }
+    };
+    ($model:expr, $f:ident($($arg:expr),* $(,)?)) => {
+        if $model.is_coupled() {
+            $f::<true>($($arg),*)
+        } else {
+            $f::<false>($($arg),*)
+        }
+    };
+}
+pub(crate) use dispatch_coupled;
+
 pub mod all_terms;
 pub mod bias;
 pub mod coriolis;

@@ -35,11 +35,7 @@ pub(crate) fn rnea_impl<T: Scalar>(
     qd: &[T],
     qdd: Option<&[T]>,
 ) {
-    if model.is_coupled() {
-        rnea_pass::<T, true>(model, data, q, qd, qdd)
-    } else {
-        rnea_pass::<T, false>(model, data, q, qd, qdd)
-    }
+    dispatch_coupled!(model, rnea_pass::<T>(model, data, q, qd, qdd))
 }
 
 #[inline(always)]

@@ -202,11 +202,7 @@ fn run<T: Scalar, const ADJOINT: bool>(
     a: &[T],
     z: &[T],
 ) {
-    if model.is_coupled() {
-        pass::<T, ADJOINT, true>(model, data, q, qd, a, z)
-    } else {
-        pass::<T, ADJOINT, false>(model, data, q, qd, a, z)
-    }
+    dispatch_coupled!(model, pass::<T, ADJOINT>(model, data, q, qd, a, z))
 }
 
 #[inline(always)]

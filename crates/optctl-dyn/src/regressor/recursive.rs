@@ -30,6 +30,7 @@
 
 use super::body::{BodyRegressor, inertia_pairing};
 use crate::algorithms::check_len;
+use crate::algorithms::dispatch_coupled;
 use crate::coriolis_variant::CoriolisVariant;
 use crate::data::Data;
 use crate::joint::{Joint, JointKind};
@@ -232,11 +233,7 @@ pub fn regressor<T: Scalar>(
             (a, vel, t11)
         }
     };
-    if model.is_coupled() {
-        run::<T, true>(model, data, q, qd, acc, vel, c, y)
-    } else {
-        run::<T, false>(model, data, q, qd, acc, vel, c, y)
-    }
+    dispatch_coupled!(model, run::<T>(model, data, q, qd, acc, vel, c, y))
 }
 
 #[allow(clippy::too_many_arguments)]
