@@ -23,7 +23,8 @@ pub fn coriolis_matrix<'a, T: Scalar>(
     q: &[T],
     qd: &[T],
 ) -> &'a DMatrix<T> {
-    dispatch_coupled!(model, pass::<T>(model, data, q, qd)) & data.c
+    dispatch_coupled!(model, pass::<T>(model, data, q, qd));
+    &data.c
 }
 
 #[inline(always)]

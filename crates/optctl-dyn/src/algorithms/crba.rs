@@ -11,7 +11,8 @@ use nalgebra::DMatrix;
 /// `F = Ic_i S_i`, `M_ii = S_i' F`, and up the path to the root `F <- pXj F`,
 /// `M_ij = M_ji = S_j' F` for each ancestor `j`. Result (full, symmetric) in `data.m`.
 pub fn crba<'a, T: Scalar>(model: &Model<T>, data: &'a mut Data<T>, q: &[T]) -> &'a DMatrix<T> {
-    dispatch_coupled!(model, crba_pass::<T>(model, data, q)) & data.m
+    dispatch_coupled!(model, crba_pass::<T>(model, data, q));
+    &data.m
 }
 
 #[inline(always)]

@@ -12,7 +12,8 @@ use crate::spatial::{Force, cross, mat_tr_vec};
 /// `f_i = I_i a_i = (h_i x a_i, m_i a_i)`, and `G_i = S_i' f_i`, `f_p += pXi f_i`.
 /// Result in `data.g`.
 pub fn gravity<'a, T: Scalar>(model: &Model<T>, data: &'a mut Data<T>, q: &[T]) -> &'a [T] {
-    dispatch_coupled!(model, gravity_pass::<T>(model, data, q)) & data.g
+    dispatch_coupled!(model, gravity_pass::<T>(model, data, q));
+    &data.g
 }
 
 #[inline(always)]

@@ -18,7 +18,8 @@ pub fn mass_matrix_derivative<'a, T: Scalar>(
     q: &[T],
     qd: &[T],
 ) -> &'a DMatrix<T> {
-    dispatch_coupled!(model, pass::<T>(model, data, q, qd)) & data.mdot
+    dispatch_coupled!(model, pass::<T>(model, data, q, qd));
+    &data.mdot
 }
 
 #[inline(always)]
