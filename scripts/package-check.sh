@@ -13,7 +13,8 @@ for d in "$cargo_home"/registry/src/*/optctl-*; do
   case "$d" in */index.crates.io-*) continue ;; esac
   [ -e "$d" ] && rm -rf "$d"
 done
-cargo package --workspace --exclude xtask --allow-dirty
+# optctl-py is a Python wheel (publish = false), built and tested by the Python stage.
+cargo package --workspace --exclude xtask --exclude optctl-py --allow-dirty
 work=$root/target/consumer
 rm -rf "$work"
 mkdir -p "$work/crates"
