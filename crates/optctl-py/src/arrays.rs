@@ -9,10 +9,14 @@
 //! crate never writes into a caller's array), or with the GIL released under a numpy
 //! read-only borrow held for the whole call (batches, see [`crate::batch`]).
 
+use numpy::PyArrayDescrMethods;
+use numpy::npyffi::NPY_TYPES;
 use numpy::{
-    AllowTypeChange, PyArray1, PyArrayDyn, PyArrayLikeDyn, PyArrayMethods, PyUntypedArrayMethods,
+    AllowTypeChange, PyArray1, PyArray2, PyArray3, PyArrayDyn, PyArrayLikeDyn, PyArrayMethods,
+    PyUntypedArray, PyUntypedArrayMethods,
 };
 use pyo3::prelude::*;
+use std::os::raw::c_int;
 
 /// A float64 array argument.
 pub struct Arg<'py> {
@@ -25,13 +29,20 @@ impl<'py> Arg<'py> {
     /// Reads `obj`: a float64 ndarray as it is, anything else converted by numpy. The error
     /// is the reason, for the caller's exception.
     pub fn extract(obj: &Bound<'py, PyAny>, name: &'static str) -> Result<Self, String> {
-        if let Ok(a) = obj.cast::<PyArrayDyn<f64>>() {
-            if a.is_aligned() {
-                return Ok(Arg {
-                    name,
-                    arr: a.clone(),
-                });
+        // The common case first: an aligned float64 array in native byte order (checked on
+        // the descriptor's type number, cheaper than numpy's dtype equivalence).
+        if let Ok(u) = obj.cast::<PyUntypedArray>() {
+            let d = u.dtype();
+            if d.num() == NPY_TYPES::NPY_DOUBLE as c_int
+                && d.is_native_byteorder() != Some(false)
+                && u.is_aligned()
+            {
+                // SAFETY: an ndarray of float64 elements is a `PyArrayDyn<f64>`.
+                let arr = unsafe { u.cast_unchecked::<PyArrayDyn<f64>>() }.clone();
+                return Ok(Arg { name, arr });
             }
+        }
+        if let Ok(a) = obj.cast::<PyArrayDyn<f64>>() {
             // An unaligned buffer: numpy copies it into an aligned array.
             let copy = a
                 .cast_array::<f64>(false)
@@ -206,21 +217,39 @@ pub fn vector_out<'py>(py: Python<'py>, v: &[f64]) -> Bound<'py, PyArray1<f64>> 
     PyArray1::from_slice(py, v)
 }
 
-/// A new C-ordered array of shape `dims`, and its data to fill.
-pub fn array_out<'py>(py: Python<'py>, dims: &[usize]) -> Bound<'py, PyArrayDyn<f64>> {
-    // SAFETY: the array is filled completely by the callers before it is returned to
-    // Python (every kernel writes its whole output block).
-    unsafe { PyArrayDyn::<f64>::new(py, dims, false) }
+/// A new C-ordered float64 array of shape `dims` (1 to 3 dimensions), uninitialized:
+/// the caller fills it completely (with [`data_mut`]) before Python sees it.
+pub fn array_out<'py>(py: Python<'py>, dims: &[usize]) -> Bound<'py, PyUntypedArray> {
+    // SAFETY: the callers write every element before the array is returned to Python
+    // (every kernel writes its whole output block; on an error the array is dropped).
+    unsafe {
+        match *dims {
+            [a] => PyArray1::<f64>::new(py, [a], false).as_untyped().clone(),
+            [a, b] => PyArray2::<f64>::new(py, [a, b], false).as_untyped().clone(),
+            [a, b, c] => PyArray3::<f64>::new(py, [a, b, c], false)
+                .as_untyped()
+                .clone(),
+            _ => PyArrayDyn::<f64>::new(py, dims, false).as_untyped().clone(),
+        }
+    }
 }
 
 /// The data of an array made by [`array_out`].
 ///
 /// # Safety
-/// `arr` must be a fresh C-contiguous array that no one else references yet.
+/// `arr` must come from [`array_out`] and no one else may reference it yet.
 // A new array is written through a shared `Bound` (numpy's own API does the same); the
 // caller guarantees nothing else can see it.
 #[allow(clippy::mut_from_ref)]
-pub unsafe fn data_mut<'a>(arr: &'a Bound<'_, PyArrayDyn<f64>>) -> &'a mut [f64] {
-    // SAFETY: by the caller's contract the array is contiguous and unaliased.
-    unsafe { arr.as_slice_mut().expect("a new array is contiguous") }
+pub unsafe fn data_mut<'a>(arr: &'a Bound<'_, PyUntypedArray>) -> &'a mut [f64] {
+    let len: usize = arr.shape().iter().product();
+    // SAFETY: by the caller's contract the array is a new, contiguous float64 array of
+    // `len` elements that nothing else references.
+    unsafe {
+        let data = (*arr.as_array_ptr()).fields.data as *mut f64;
+        if len == 0 {
+            return &mut [];
+        }
+        std::slice::from_raw_parts_mut(data, len)
+    }
 }

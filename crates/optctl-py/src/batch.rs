@@ -100,12 +100,12 @@ pub fn evaluate<'py>(
     debug_assert_eq!(names.len(), objs.len());
     let n = model.dof();
     let shape = kernel.out_shape(n, model.num_params());
-    let mut args: [Option<Arg<'py>>; 4] = [None, None, None, None];
+    let mut slots: [Option<Arg<'py>>; 4] = [None, None, None, None];
     for (k, (obj, name)) in objs.iter().zip(names).enumerate() {
-        args[k] = Some(Arg::extract(obj, name).map_err(model_err)?);
+        slots[k] = Some(Arg::extract(obj, name).map_err(model_err)?);
     }
-    let args: Vec<&Arg<'py>> = args.iter().flatten().collect();
-    let lead = batch_size(&args, n).map_err(model_err)?;
+    let args = &slots[..objs.len()];
+    let lead = batch_size(args, n).map_err(model_err)?;
     let Some(count) = lead else {
         // One state, GIL held, in the model's workspace (a fresh one if it is in use,
         // which only a re-entrant call could cause).
@@ -115,11 +115,16 @@ pub fn evaluate<'py>(
             Ok(ws) => ws,
             Err(_) => fresh.insert(Workspace::new(model)),
         };
-        let out = array_out(py, &shape.dims(None));
+        let (dims, nd) = shape.dims(None);
+        let out = array_out(py, &dims[..nd]);
         {
             let Workspace { data, y, scratch } = ws;
             let mut xs: [&[f64]; 4] = [&[]; 4];
-            for ((x, arg), s) in xs.iter_mut().zip(&args).zip(scratch.iter_mut()) {
+            for ((x, arg), s) in xs
+                .iter_mut()
+                .zip(args.iter().flatten())
+                .zip(scratch.iter_mut())
+            {
                 *x = arg.vector(n, s).map_err(model_err)?;
             }
             // SAFETY: `out` is new and referenced nowhere else.
@@ -133,14 +138,16 @@ pub fn evaluate<'py>(
     // A batch: borrow the inputs read-only for the whole run, release the GIL.
     let guards: Vec<PyReadonlyArrayDyn<'py, f64>> = args
         .iter()
+        .flatten()
         .map(|a| {
             a.array()
                 .try_readonly()
                 .map_err(|e| model_err(format!("{}: {e}", a.name)))
         })
         .collect::<PyResult<_>>()?;
-    let raws: Vec<Raw> = args.iter().map(|a| a.raw()).collect();
-    let out = array_out(py, &shape.dims(Some(count)));
+    let raws: Vec<Raw> = args.iter().flatten().map(|a| a.raw()).collect();
+    let (dims, nd) = shape.dims(Some(count));
+    let out = array_out(py, &dims[..nd]);
     // SAFETY: `out` is new and referenced nowhere else.
     let o = unsafe { data_mut(&out) };
     let pool = pool()?;
@@ -152,8 +159,11 @@ pub fn evaluate<'py>(
 }
 
 /// `None` for one state (all inputs `(n,)`), `Some(N)` for a batch (all `(N, n)`).
-pub fn batch_size(args: &[&Arg<'_>], n: usize) -> Result<Option<usize>, String> {
-    let first = args[0];
+pub fn batch_size(args: &[Option<Arg<'_>>], n: usize) -> Result<Option<usize>, String> {
+    let mut all = args.iter().flatten();
+    let Some(first) = all.next() else {
+        return Ok(None);
+    };
     match first.shape() {
         [m] if *m == n => {}
         [_, m] if *m == n => {}
@@ -166,17 +176,16 @@ pub fn batch_size(args: &[&Arg<'_>], n: usize) -> Result<Option<usize>, String> 
             ));
         }
     }
-    let want = match first.shape() {
-        [_] => format!("({n},) like {}", first.name),
-        s => format!("({}, {n}) like {}", s[0], first.name),
-    };
-    for a in &args[1..] {
+    for a in all {
         if a.shape() != first.shape() {
+            let want = match first.shape() {
+                [_] => format!("({n},) like {}", first.name),
+                s => format!("({}, {n}) like {}", s[0], first.name),
+            };
             return Err(format!(
-                "{} has shape {}: expected {}",
+                "{} has shape {}: expected {want}",
                 a.name,
                 shape_text(a.shape()),
-                want
             ));
         }
     }

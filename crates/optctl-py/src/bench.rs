@@ -54,9 +54,10 @@ fn states(inputs: &[Bound<'_, PyAny>], n: usize) -> PyResult<(usize, Vec<Vec<f64
     Ok((count.unwrap_or(0), out))
 }
 
-/// Best wall time in seconds over `repeat` runs of a Rust loop evaluating `method` (a `Model`
-/// method name) at every state of the `(N, n)` arrays `inputs`, one thread, each result
-/// copied into a preallocated output as a batch does.
+/// Best wall time in seconds over `repeat` runs of a Rust loop evaluating `method` (a
+/// `Model` method name) at every state of the `(N, n)` arrays `inputs`, one thread, each
+/// result copied into a preallocated output (resident in memory: one untimed pass runs
+/// first) as a batch writes its new array.
 #[pyfunction]
 #[pyo3(name = "_rust_loop_seconds", signature = (model, method, inputs, t11 = 1.0, repeat = 5))]
 pub fn rust_loop_seconds(
@@ -81,18 +82,28 @@ pub fn rust_loop_seconds(
     Ok(py.detach(|| {
         let mut ws = Workspace::new(m);
         let mut out = vec![0.0; count * block];
-        let mut best = f64::INFINITY;
-        for _ in 0..repeat.max(1) {
-            let t0 = Instant::now();
+        let pass = |ws: &mut Workspace, out: &mut [f64]| {
             for s in 0..count {
                 let mut args: [&[f64]; 4] = [&[]; 4];
                 for (j, v) in x.iter().enumerate() {
                     args[j] = &v[s * n..(s + 1) * n];
                 }
-                let o = &mut out[s * block..(s + 1) * block];
-                let Workspace { data, y, .. } = &mut ws;
-                let _ = k.eval(m, data, y, &args[..x.len()], o);
+                let Workspace { data, y, .. } = ws;
+                let _ = k.eval(
+                    m,
+                    data,
+                    y,
+                    &args[..x.len()],
+                    &mut out[s * block..(s + 1) * block],
+                );
             }
+        };
+        // An untimed pass first: the output's pages are resident when the clock runs.
+        pass(&mut ws, &mut out);
+        let mut best = f64::INFINITY;
+        for _ in 0..repeat.max(1) {
+            let t0 = Instant::now();
+            pass(&mut ws, &mut out);
             best = best.min(t0.elapsed().as_secs_f64());
         }
         std::hint::black_box(&out);

@@ -15,17 +15,11 @@ use crate::weights::Weight;
 /// A matrix as a new 2-D array.
 pub fn matrix_out<'py>(py: Python<'py>, m: &DMatrix<f64>) -> Bound<'py, PyArray2<f64>> {
     let (r, c) = m.shape();
-    let arr = crate::arrays::array_out(py, &[r, c]);
-    // SAFETY: `arr` is new and referenced nowhere else.
-    let out = unsafe { crate::arrays::data_mut(&arr) };
-    for i in 0..r {
-        for j in 0..c {
-            // -0.0 written as 0.0, as the CLI prints it.
-            out[i * c + j] = m[(i, j)] + 0.0;
-        }
-    }
-    arr.cast_into::<PyArray2<f64>>()
-        .expect("a 2-D array is a PyArray2")
+    // -0.0 written as 0.0, as the CLI prints it.
+    PyArray2::from_owned_array(
+        py,
+        numpy::ndarray::Array2::from_shape_fn((r, c), |(i, j)| m[(i, j)] + 0.0),
+    )
 }
 
 /// The weights of a design for `n` joints (`n` from the model; `None`: from `R`, else

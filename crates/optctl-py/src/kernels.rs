@@ -144,14 +144,25 @@ impl OutShape {
     pub fn is_empty(self) -> bool {
         self.len() == 0
     }
-    /// The dimensions, after `lead` (the batch size, if any).
-    pub fn dims(self, lead: Option<usize>) -> Vec<usize> {
-        let mut d: Vec<usize> = lead.into_iter().collect();
-        match self {
-            OutShape::Vector(n) => d.push(n),
-            OutShape::Matrix(r, c) => d.extend([r, c]),
+    /// The dimensions after `lead` (the batch size, if any), and their number.
+    pub fn dims(self, lead: Option<usize>) -> ([usize; 3], usize) {
+        let mut d = [0; 3];
+        let mut k = 0;
+        if let Some(l) = lead {
+            d[0] = l;
+            k = 1;
         }
-        d
+        match self {
+            OutShape::Vector(n) => {
+                d[k] = n;
+                (d, k + 1)
+            }
+            OutShape::Matrix(r, c) => {
+                d[k] = r;
+                d[k + 1] = c;
+                (d, k + 2)
+            }
+        }
     }
 }
 

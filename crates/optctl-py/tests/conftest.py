@@ -26,6 +26,12 @@ def rel_err(a, b) -> float:
     return float(err / scale) if scale > 0 else float(err)
 
 
+@pytest.fixture(autouse=True)
+def at_root(monkeypatch):
+    """Tests name fixtures relative to the repository root, as the command line does."""
+    monkeypatch.chdir(ROOT)
+
+
 @pytest.fixture(scope="session")
 def panda() -> optctl.Model:
     return optctl.Model.from_urdf(PANDA)
