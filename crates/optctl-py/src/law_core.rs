@@ -6,6 +6,7 @@
 use nalgebra::DMatrix;
 use optctl_core::Design;
 use optctl_ctrl::{AdaptiveLaw, CtrlError, OptimalLaw, RefSample};
+use optctl_ctrl::{ControlInput, ControlOutput};
 use optctl_dyn::algorithms::crba;
 use optctl_dyn::{Data, Model, UrdfDynamics};
 
@@ -134,7 +135,8 @@ impl OptimalCore {
     /// tau* of (36)/(37) at `x` (slices of length n).
     pub fn torque(&mut self, x: &Sample<'_>) -> Result<&[f64], CtrlError> {
         self.c.reference(x);
-        self.law.torque(x.q, x.qd, &self.c.r, &mut self.c.tau)?;
+        self.law
+            .torque(&ControlInput::new(x.q, x.qd, &self.c.r), &mut self.c.tau)?;
         self.c.record(x);
         Ok(&self.c.tau)
     }
@@ -235,13 +237,15 @@ impl AdaptiveCore {
     /// [`AdaptiveCore::thetahat_dot`].
     pub fn eval(&mut self, x: &Sample<'_>) -> Result<(), CtrlError> {
         self.c.reference(x);
+        let input = ControlInput {
+            q: x.q,
+            qd: x.qd,
+            r: &self.c.r,
+            thetahat: &self.thetahat,
+        };
         self.law.step(
-            x.q,
-            x.qd,
-            &self.c.r,
-            &self.thetahat,
-            &mut self.c.tau,
-            &mut self.dthetahat,
+            &input,
+            ControlOutput::new(&mut self.c.tau, &mut self.dthetahat),
         )?;
         self.last_thetahat.copy_from_slice(&self.thetahat);
         self.c.record(x);

@@ -17,20 +17,14 @@ use crate::kernels::{Kernel, Workspace};
 use crate::partition::PyPartition;
 
 /// The URDF reading options. `strict` refuses what a lenient load accepts with a warning
-/// (inertias violating the triangle inequality); the loader of this version refuses those
-/// in every mode, so both modes load the same models for now.
+/// (inertias violating the triangle inequality).
 pub fn urdf_options(mimic: MimicMode, strict: bool) -> UrdfOptions {
-    let options = UrdfOptions::default().mimic(mimic);
-    // With `UrdfOptions::strict`: `options.strict = strict;` (and `let mut options`).
-    let _ = strict;
-    options
+    UrdfOptions::default().mimic(mimic).strict(strict)
 }
 
-/// The warnings of a load, as text (none in this version of the loader).
+/// The warnings of a load (`Model::warnings`), one line each.
 pub fn model_warnings(model: &Model<f64>) -> Vec<String> {
-    // With `Model::warnings`: `model.warnings().iter().map(|w| w.to_string()).collect()`.
-    let _ = model;
-    Vec::new()
+    model.warnings().iter().map(|w| w.to_string()).collect()
 }
 
 /// A rigid-body model loaded from a URDF (fixed base; revolute, continuous, prismatic and

@@ -195,3 +195,7 @@ def test_strict_mode_is_accepted():
     assert m.warnings == []
     with pytest.raises(optctl.ModelError, match="triangle inequality"):
         optctl.Model.from_urdf(FIXTURES / "bad" / "inertia_triangle.urdf", strict=True)
+    # Without strict mode it loads as written, the warning returned as data.
+    lenient = optctl.Model.from_urdf(FIXTURES / "bad" / "inertia_triangle.urdf")
+    assert len(lenient.warnings) == 1
+    assert "link 'tip'" in lenient.warnings[0] and "triangle inequality" in lenient.warnings[0]

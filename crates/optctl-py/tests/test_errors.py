@@ -30,8 +30,9 @@ def test_hierarchy():
     assert not issubclass(optctl.SimulationError, ValueError)
 
 
-# URDFs in fixtures/bad/ that are valid (used by bad scenarios).
-VALID = {"torque_limited_two_link.urdf"}
+# URDFs in fixtures/bad/ that load by default: valid (used by bad scenarios), or loaded
+# with a warning that only strict mode refuses (tested in test_dynamics.py).
+VALID = {"torque_limited_two_link.urdf", "inertia_triangle.urdf"}
 
 
 @pytest.mark.parametrize("urdf", sorted(p.name for p in BAD.glob("*.urdf") if p.name not in VALID))
