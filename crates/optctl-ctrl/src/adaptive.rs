@@ -8,7 +8,7 @@
 //!
 //! Needs T11 = t11 I (DESIGN.md point 6).
 
-use nalgebra::{DMatrix, DVector};
+use nalgebra::DMatrix;
 use optctl_core::Design;
 use optctl_dyn::LinearInParameters;
 
@@ -17,6 +17,7 @@ use crate::error::{CtrlError, check_len};
 use crate::optimal::{LawScratch, check_dof};
 use crate::params::select_parameters;
 use crate::reference::RefSample;
+use crate::sparse::Sparse;
 
 /// The adaptive law (48)-(49) on a controller model `D`.
 ///
@@ -27,17 +28,16 @@ use crate::reference::RefSample;
 pub struct AdaptiveLaw<D: LinearInParameters> {
     model: D,
     t11: f64,
-    /// T1' and gain' (see [`LawScratch::errors`]).
-    t1_tr: DMatrix<f64>,
-    t12: DMatrix<f64>,
-    gain_tr: DMatrix<f64>,
+    /// T1, T12, the optimal gain and K_theta^-1 by their nonzeros (see [`Sparse`]).
+    t1: Sparse,
+    t12: Sparse,
+    gain: Sparse,
     unknown: Vec<usize>,
-    ktheta_inv: DMatrix<f64>,
+    ktheta_inv: Sparse,
     ktheta: DMatrix<f64>,
     s: LawScratch,
-    a: Vec<f64>,
-    z: Vec<f64>,
-    g: DVector<f64>,
+    /// `t11^2 (Y' z)` for the unknown columns: `psi' z1` of (49).
+    g: Vec<f64>,
     /// Torque and adjoint product of the model's operator
     /// ([`LinearInParameters::inverse_dynamics_mdot_adjoint`]).
     tau_model: Vec<f64>,
@@ -92,16 +92,14 @@ impl<D: LinearInParameters> AdaptiveLaw<D> {
             })?;
         Ok(Self {
             t11,
-            t1_tr: design.t1().transpose(),
-            t12: design.t12.clone(),
-            gain_tr: design.gain.transpose(),
+            t1: Sparse::new(&design.t1()),
+            t12: Sparse::new(&design.t12),
+            gain: Sparse::new(&design.gain),
             unknown: idx,
-            ktheta_inv,
+            ktheta_inv: Sparse::new(&ktheta_inv),
             ktheta,
             s: LawScratch::new(n),
-            a: vec![0.0; n],
-            z: vec![0.0; n],
-            g: DVector::zeros(p),
+            g: vec![0.0; p],
             tau_model: vec![0.0; n],
             grad: vec![0.0; p],
             model,
@@ -131,16 +129,16 @@ impl<D: LinearInParameters> AdaptiveLaw<D> {
         &self.model
     }
 
-    /// `a = t11 qdd_r - T12 qd~` and `z = z1` (after [`LawScratch::errors`]).
+    /// The operator's inputs `a / t11` and `z / t11` with `a = t11 qdd_r - T12 qd~` and
+    /// `z = z1` (after [`LawScratch::errors`]).
     fn inputs(&mut self, r: &RefSample) {
-        let n = self.a.len();
-        for i in 0..n {
-            let mut acc = self.t11 * r.qdd[i];
-            for j in 0..n {
-                acc -= self.t12[(i, j)] * self.s.x_tilde[j];
-            }
-            self.a[i] = acc;
-            self.z[i] = self.s.z1[i];
+        let s = &mut self.s;
+        let inv = 1.0 / self.t11;
+        let qd_tilde = &s.x_tilde.as_slice()[..s.a.len()];
+        for i in 0..s.a.len() {
+            let a = self.t12.row_sub(i, self.t11 * r.qdd[i], qd_tilde);
+            s.a[i] = a * inv;
+            s.z[i] = s.z1[i] * inv;
         }
     }
 
@@ -153,19 +151,15 @@ impl<D: LinearInParameters> AdaptiveLaw<D> {
     /// Fails when a slice has the wrong length (state, reference sample and `tau`: n;
     /// `thetahat` and `dthetahat`: p), checked once per call.
     pub fn step(&mut self, x: &ControlInput<'_>, out: ControlOutput<'_>) -> Result<(), CtrlError> {
-        let (n, p) = (self.a.len(), self.unknown.len());
+        let (n, p) = (self.s.a.len(), self.unknown.len());
         x.check(n)?;
         check_len("thetahat", x.thetahat, p)?;
         out.check(n, p)?;
         let (q, qd, thetahat) = (x.q, x.qd, x.thetahat);
         let ControlOutput { tau, dthetahat } = out;
-        self.s.errors(x, &self.t1_tr, &self.gain_tr);
+        self.s.errors(x, &self.t1, &self.gain);
         self.inputs(x.r);
         let (t11, inv) = (self.t11, 1.0 / self.t11);
-        for i in 0..n {
-            self.s.a[i] = self.a[i] * inv;
-            self.s.z[i] = self.z[i] * inv;
-        }
         self.model.set_param_values(&self.unknown, thetahat)?;
         self.model.inverse_dynamics_mdot_adjoint(
             q,
@@ -185,11 +179,7 @@ impl<D: LinearInParameters> AdaptiveLaw<D> {
         }
         // thetahat' = -K_theta^-1 g.
         for (k, d) in dthetahat.iter_mut().enumerate() {
-            let mut acc = 0.0;
-            for l in 0..self.g.len() {
-                acc -= self.ktheta_inv[(k, l)] * self.g[l];
-            }
-            *d = acc;
+            *d = self.ktheta_inv.row_sub(k, 0.0, &self.g);
         }
         Ok(())
     }

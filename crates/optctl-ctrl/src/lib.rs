@@ -21,6 +21,7 @@ pub mod optimal;
 pub mod params;
 pub mod reference;
 pub mod reference_model;
+mod sparse;
 pub mod trajectory;
 pub mod waypoints;
 
@@ -28,7 +29,7 @@ pub use adaptive::AdaptiveLaw;
 pub use baselines::{ComputedTorqueLqr, PdGravity, SlotineLi};
 pub use controller::{CloneController, ControlInput, ControlOutput, Controller};
 pub use error::CtrlError;
-pub use monitors::{Monitor, MonitorValues};
+pub use monitors::{CostRates, Monitor, MonitorValues};
 pub use optimal::OptimalLaw;
 pub use params::select_parameters;
 pub use reference::{CloneReference, RefSample, Reference};

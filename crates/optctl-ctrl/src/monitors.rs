@@ -7,12 +7,19 @@
 //! ascending) and multiplied in the order of a dense product, so a structured design
 //! (diagonal `Q`, `T1 = [t11 I, T12]`) costs its nonzeros only and gives the dense
 //! product's value.
+//!
+//! An evaluation comes in two parts: [`MonitorPass::cost_rates`] gives the integrands the
+//! closed loop integrates at every right-hand side (L of (16) for u and for u*, and the
+//! integrand of (52)); [`Monitor::finish`] adds V, V_X and their derivatives, which are
+//! only read where the run is logged. [`MonitorPass::evaluate`] does both.
 
 use nalgebra::{DMatrix, DVector};
 use optctl_core::Design;
 use optctl_dyn::algorithms::AllTerms;
 
+use crate::controller::ControlInput;
 use crate::reference::RefSample;
+use crate::sparse::Sparse;
 
 /// Scalars of one monitor evaluation.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -33,52 +40,15 @@ pub struct MonitorValues {
     pub dvx_dt: f64,
 }
 
-/// A matrix by its nonzero entries, row by row with ascending columns.
-#[derive(Debug, Clone)]
-struct Sparse {
-    /// Entries of row `i` are `start[i]..start[i + 1]`.
-    start: Vec<usize>,
-    col: Vec<usize>,
-    val: Vec<f64>,
-}
-
-impl Sparse {
-    fn new(a: &DMatrix<f64>) -> Self {
-        let mut sp = Sparse {
-            start: vec![0],
-            col: Vec::new(),
-            val: Vec::new(),
-        };
-        for i in 0..a.nrows() {
-            for j in 0..a.ncols() {
-                if a[(i, j)] != 0.0 {
-                    sp.col.push(j);
-                    sp.val.push(a[(i, j)]);
-                }
-            }
-            sp.start.push(sp.col.len());
-        }
-        sp
-    }
-
-    /// Row `i` of `A x`: `sum_j A_ij x_j` accumulated from `+0` over ascending `j` (the
-    /// dense sum skipping exact zeros, which add nothing).
-    #[inline(always)]
-    fn row_dot(&self, i: usize, x: &[f64]) -> f64 {
-        let mut acc = 0.0;
-        for k in self.start[i]..self.start[i + 1] {
-            acc += self.val[k] * x[self.col[k]];
-        }
-        acc
-    }
-
-    /// `y = alpha A x` (`alpha` is 1 or -1 at the call sites, so the scaling is exact).
-    #[inline(always)]
-    fn mul(&self, alpha: f64, x: &[f64], y: &mut [f64]) {
-        for (i, yi) in y.iter_mut().enumerate() {
-            *yi = alpha * self.row_dot(i, x);
-        }
-    }
+/// The integrands of the costs at one instant (the rates of J, J* and J_(52)).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct CostRates {
+    /// L(x~, u) of eq (16) (or (29)) for the actual u (11).
+    pub lagrangian: f64,
+    /// L(x~, u*).
+    pub lagrangian_star: f64,
+    /// Integrand of eq (52): x~'Q x~ + (tau - G)'R(tau - G).
+    pub integrand_eq52: f64,
 }
 
 /// Preallocated evaluator of the monitors for one design.
@@ -115,7 +85,6 @@ pub struct Monitor {
 #[derive(Debug)]
 pub struct MonitorPass<'a> {
     mon: &'a mut Monitor,
-    qd: &'a [f64],
     r: &'a RefSample,
 }
 
@@ -125,10 +94,17 @@ impl MonitorPass<'_> {
         self.mon.z1.as_slice()
     }
 
-    /// All monitors at the state of [`Monitor::errors`]. `plant` holds the plant's
-    /// acceleration, M, G and `Mdot z1` ([`optctl_dyn::Dynamics::all_terms`] with
-    /// `z = z1`), `tau` the applied torque, `theta_err` = thetahat - theta and `dthetahat`
-    /// its rate (both empty without adaptation). Allocation-free.
+    /// The cost rates at the state of [`Monitor::errors`] (and u of eq (11) and u* into
+    /// the monitor's fields). `plant` holds the plant's acceleration, M, G and `Mdot z1`
+    /// ([`optctl_dyn::Dynamics::all_terms`] with `z = z1`), `tau` the applied torque.
+    /// [`Monitor::finish`] then gives V and V_X at this state. Allocation-free.
+    pub fn cost_rates(self, plant: &AllTerms, tau: &[f64]) -> CostRates {
+        self.mon.rates(self.r, plant, tau)
+    }
+
+    /// All monitors at the state of [`Monitor::errors`]: [`MonitorPass::cost_rates`] then
+    /// [`Monitor::finish`]. `theta_err` = thetahat - theta and `dthetahat` its rate (both
+    /// empty without adaptation). Allocation-free.
     pub fn evaluate(
         self,
         plant: &AllTerms,
@@ -136,8 +112,9 @@ impl MonitorPass<'_> {
         theta_err: &[f64],
         dthetahat: &[f64],
     ) -> MonitorValues {
-        self.mon
-            .values(self.qd, self.r, plant, tau, theta_err, dthetahat)
+        let mon = self.mon;
+        let rates = mon.rates(self.r, plant, tau);
+        mon.finish(rates, &plant.m, theta_err, dthetahat)
     }
 }
 
@@ -176,9 +153,9 @@ impl Monitor {
 
     /// Starts an evaluation at `(q, qd)` and the reference sample `r`: sets x~ (5) and
     /// z1 = T1 x~ (12).
-    pub fn errors<'a>(&'a mut self, q: &[f64], qd: &'a [f64], r: &'a RefSample) -> MonitorPass<'a> {
+    pub fn errors<'a>(&'a mut self, q: &[f64], qd: &[f64], r: &'a RefSample) -> MonitorPass<'a> {
         self.set_errors(q, qd, r);
-        MonitorPass { mon: self, qd, r }
+        MonitorPass { mon: self, r }
     }
 
     /// All monitors at one instant: [`Monitor::errors`] then [`MonitorPass::evaluate`]
@@ -199,11 +176,7 @@ impl Monitor {
     }
 
     fn set_errors(&mut self, q: &[f64], qd: &[f64], r: &RefSample) {
-        let n = self.n;
-        for i in 0..n {
-            self.x_tilde[i] = qd[i] - r.qd[i];
-            self.x_tilde[n + i] = q[i] - r.q[i];
-        }
+        ControlInput::new(q, qd, r).error_state(self.x_tilde.as_mut_slice());
         self.t1
             .mul(1.0, self.x_tilde.as_slice(), self.z1.as_mut_slice());
     }
@@ -230,21 +203,15 @@ impl Monitor {
         l
     }
 
-    fn values(
-        &mut self,
-        qd: &[f64],
-        r: &RefSample,
-        plant: &AllTerms,
-        tau: &[f64],
-        theta_err: &[f64],
-        dthetahat: &[f64],
-    ) -> MonitorValues {
+    fn rates(&mut self, r: &RefSample, plant: &AllTerms, tau: &[f64]) -> CostRates {
         let n = self.n;
         let (qdd, m, g) = (&plant.qdd, &plant.m, &plant.g);
-        for i in 0..n {
-            self.xd_tilde[i] = qdd[i] - r.qdd[i];
-            self.xd_tilde[n + i] = qd[i] - r.qd[i];
+        // x~' = (qdd - qdd_r, qd~).
+        let (xd_acc, xd_vel) = self.xd_tilde.as_mut_slice().split_at_mut(n);
+        for ((x, a), b) in xd_acc.iter_mut().zip(qdd).zip(&r.qdd) {
+            *x = a - b;
         }
+        xd_vel.copy_from_slice(&self.x_tilde.as_slice()[..n]);
         self.t1
             .mul(1.0, self.xd_tilde.as_slice(), self.z1_dot.as_mut_slice());
         self.u.gemv(1.0, m, &self.z1_dot, 0.0);
@@ -264,12 +231,26 @@ impl Monitor {
         for i in 0..n {
             self.tau_g[i] = tau[i] - g[i];
         }
-        let mut ugr = 0.0;
-        for i in 0..n {
-            ugr += self.tau_g[i] * self.r.row_dot(i, &self.tau_g);
+        let integrand_eq52 = xqx + self.r.quadratic(&self.tau_g);
+        CostRates {
+            lagrangian,
+            lagrangian_star,
+            integrand_eq52,
         }
-        let integrand_eq52 = xqx + ugr;
+    }
 
+    /// All monitors at the state of the last [`MonitorPass::cost_rates`], which returned
+    /// `rates`: V of eq (28) on the plant's `m` (the M of that pass), dV/dt = z1'u + q~'K
+    /// qd~, and V_X of eq (50) and its rate from `theta_err` = thetahat - theta and
+    /// `dthetahat` (both empty without adaptation). Allocation-free.
+    pub fn finish(
+        &mut self,
+        rates: CostRates,
+        m: &DMatrix<f64>,
+        theta_err: &[f64],
+        dthetahat: &[f64],
+    ) -> MonitorValues {
+        let n = self.n;
         let v = self.v_of(m);
         let qt = self.x_tilde.rows(n, n);
         self.k
@@ -285,9 +266,9 @@ impl Monitor {
             }
         }
         MonitorValues {
-            lagrangian,
-            lagrangian_star,
-            integrand_eq52,
+            lagrangian: rates.lagrangian,
+            lagrangian_star: rates.lagrangian_star,
+            integrand_eq52: rates.integrand_eq52,
             v,
             dv_dt,
             v_x,

@@ -16,6 +16,7 @@ use optctl_dyn::Dynamics;
 
 use crate::controller::{ControlInput, ControlOutput, Controller};
 use crate::error::{CtrlError, check_len};
+use crate::sparse::Sparse;
 
 /// Preallocated vectors and matrices of one law evaluation.
 #[derive(Debug, Clone)]
@@ -49,24 +50,13 @@ impl LawScratch {
         }
     }
 
-    /// x~ = (qd - qd_r, q - q_r), z1 = T1 x~, u* = -gain x~, given the transposes `t1_tr`
-    /// = T1' and `gain_tr` = gain' (2n x n: their columns are the rows, contiguous).
-    pub fn errors(&mut self, x: &ControlInput<'_>, t1_tr: &DMatrix<f64>, gain_tr: &DMatrix<f64>) {
-        let n = x.q.len();
+    /// x~ = (qd - qd_r, q - q_r), z1 = T1 x~, u* = -gain x~ (the dense products' values,
+    /// see [`Sparse`]).
+    pub fn errors(&mut self, x: &ControlInput<'_>, t1: &Sparse, gain: &Sparse) {
         x.error_state(self.x_tilde.as_mut_slice());
-        // Each entry summed over the columns in order, as `gemv` does (the same bits).
-        let x = self.x_tilde.as_slice();
-        for i in 0..n {
-            let (a, g) = (t1_tr.column(i), gain_tr.column(i));
-            let (a, g) = (a.as_slice(), g.as_slice());
-            let (mut zi, mut ui) = (a[0] * x[0], -g[0] * x[0]);
-            for j in 1..x.len().min(a.len()).min(g.len()) {
-                zi += a[j] * x[j];
-                ui += -g[j] * x[j];
-            }
-            self.z1[i] = zi;
-            self.u_star[i] = ui;
-        }
+        let xt = self.x_tilde.as_slice();
+        t1.mul(1.0, xt, self.z1.as_mut_slice());
+        gain.mul(-1.0, xt, self.u_star.as_mut_slice());
     }
 }
 
@@ -99,8 +89,9 @@ pub(crate) fn check_dof(design: &Design, dof: usize) -> Result<(), CtrlError> {
 #[derive(Clone, Debug)]
 pub struct OptimalLaw<D: Dynamics> {
     model: D,
-    /// T1' and gain' (their columns are the rows of T1 and gain).
-    t1_tr: DMatrix<f64>,
+    /// T1 and the optimal gain (u* = -gain x~) by their nonzeros (general law (36)).
+    t1: Sparse,
+    gain: Sparse,
     t12: DMatrix<f64>,
     /// T12'.
     t12_tr: DMatrix<f64>,
@@ -124,7 +115,8 @@ impl<D: Dynamics> OptimalLaw<D> {
         let t11_inv = t11_inverse(design)?;
         Ok(Self {
             model,
-            t1_tr: design.t1().transpose(),
+            t1: Sparse::new(&design.t1()),
+            gain: Sparse::new(&design.gain),
             t12: design.t12.clone(),
             t12_tr: design.t12.transpose(),
             r_inv_tr: design.s.is_none().then(|| design.r_inv.transpose()),
@@ -213,7 +205,7 @@ impl<D: Dynamics> OptimalLaw<D> {
         let (q, qd, r) = (x.q, x.qd, x.r);
         let n = q.len();
         let s = &mut self.s;
-        s.errors(x, &self.t1_tr, &self.gain_tr);
+        s.errors(x, &self.t1, &self.gain);
         self.model.mass_matrix(q, &mut s.m);
         self.model.mass_matrix_derivative(q, qd, &mut s.mdot);
         self.model.bias(q, qd, &mut s.bias);
@@ -277,7 +269,7 @@ mod tests {
                     qdd: vec![0.0; n],
                 };
                 let x = ControlInput::new(&q, &qd, &r);
-                s.errors(&x, &t1.transpose(), &gain.transpose());
+                s.errors(&x, &Sparse::new(&t1), &Sparse::new(&gain));
                 let mut z1 = DVector::zeros(n);
                 let mut u = DVector::zeros(n);
                 z1.gemv(1.0, &t1, &s.x_tilde, 0.0);

@@ -5,7 +5,8 @@
 //! of the bound (46).
 
 use optctl_ctrl::{
-    ControlInput, ControlOutput, Controller, Monitor, MonitorValues, RefSample, Reference,
+    ControlInput, ControlOutput, Controller, CostRates, Monitor, MonitorValues, RefSample,
+    Reference,
 };
 use optctl_dyn::Dynamics;
 use optctl_dyn::algorithms::AllTerms;
@@ -60,7 +61,10 @@ pub struct ClosedLoop {
     /// The plant's qdd, M, G and Mdot z1 at the last evaluation.
     terms: AllTerms,
     theta_err: Vec<f64>,
-    last: MonitorValues,
+    /// The cost rates of the last evaluation.
+    rates: CostRates,
+    /// All monitors of the last evaluation, completed on request ([`ClosedLoop::outputs`]).
+    last: Option<MonitorValues>,
     /// A torque was clipped since the last accepted step (or control sample).
     clipped: bool,
     limit_hits: usize,
@@ -132,7 +136,8 @@ impl ClosedLoop {
             held_dth: vec![0.0; p],
             terms: AllTerms::new(n),
             theta_err: vec![0.0; p],
-            last: MonitorValues::default(),
+            rates: CostRates::default(),
+            last: None,
             clipped: false,
             limit_hits: 0,
             max_limit_excess: 0.0,
@@ -258,13 +263,25 @@ impl ClosedLoop {
         Ok(())
     }
 
-    /// The last evaluation's outputs (after `deriv` at the state of interest).
-    pub fn outputs(&self) -> Outputs<'_> {
+    /// The last evaluation's outputs (after `deriv` at the state of interest). The
+    /// right-hand side evaluates only the cost rates of the monitors; V, V_X and their
+    /// rates are completed here, once per evaluation, from the same plant terms.
+    pub fn outputs(&mut self) -> Outputs<'_> {
+        let values = match self.last {
+            Some(v) => v,
+            None => {
+                let v = self
+                    .monitor
+                    .finish(self.rates, &self.terms.m, &self.theta_err, &self.dth);
+                self.last = Some(v);
+                v
+            }
+        };
         Outputs {
             tau: &self.tau,
             u: self.monitor.u.as_slice(),
             r: &self.r,
-            values: self.last,
+            values,
         }
     }
 
@@ -344,16 +361,17 @@ impl OdeSystem for ClosedLoop {
         for k in 0..self.p {
             self.theta_err[k] = x[o + k] - self.theta_true[k];
         }
-        self.last = pass.evaluate(&self.terms, &self.tau, &self.theta_err, &self.dth);
+        self.rates = pass.cost_rates(&self.terms, &self.tau);
+        self.last = None;
         dx[..n].copy_from_slice(qd);
         dx[n..2 * n].copy_from_slice(&self.terms.qdd);
         let rs = &x[2 * n..o];
         self.reference.state_derivative(t, rs, &mut dx[2 * n..o]);
         dx[o..o + self.p].copy_from_slice(&self.dth);
         let c = self.cost_offset();
-        dx[c] = self.last.lagrangian;
-        dx[c + 1] = self.last.integrand_eq52;
-        dx[c + 2] = self.last.lagrangian_star;
+        dx[c] = self.rates.lagrangian;
+        dx[c + 1] = self.rates.integrand_eq52;
+        dx[c + 2] = self.rates.lagrangian_star;
         if let Some(i) = dx.iter().position(|v| !v.is_finite()) {
             return Err(SimError::NonFinite {
                 t,

@@ -182,9 +182,8 @@ impl Logger {
         let n = cl.dof();
         cl.deriv(t, &self.buf, &mut self.dbuf)?;
         let x = &self.buf;
+        let (o, c, p) = (cl.theta_offset(), cl.cost_offset(), cl.num_adapted());
         let out = cl.outputs();
-        let o = cl.theta_offset();
-        let c = cl.cost_offset();
         self.rows.push(LogRow {
             t,
             q: x[..n].to_vec(),
@@ -201,7 +200,7 @@ impl Logger {
             l_star: out.values.lagrangian_star,
             dv_dt: out.values.dv_dt,
             dvx_dt: out.values.dvx_dt,
-            thetahat: x[o..o + cl.num_adapted()].to_vec(),
+            thetahat: x[o..o + p].to_vec(),
         });
         Ok(())
     }

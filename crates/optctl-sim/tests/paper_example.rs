@@ -217,3 +217,42 @@ fn integrators_converge_at_their_order() {
     let steps = r.summary.steps_accepted;
     assert!(steps > 10 && steps < 20000, "adaptive steps {steps}");
 }
+
+/// The loop evaluates only the cost rates at every right-hand side; `outputs` completes V,
+/// V_X and their rates from the same evaluation: equal, to the bit, to an independent
+/// full monitor evaluation at that state.
+#[test]
+fn outputs_complete_the_monitors_of_the_last_evaluation() {
+    use optctl_ctrl::{Reference, Trajectory};
+    use optctl_dyn::Dynamics;
+    use optctl_dyn::algorithms::AllTerms;
+    let (mut cl, x0) = fig3_loop();
+    let d = design();
+    let mut x = x0.clone();
+    let mut dx = vec![0.0; cl.dim()];
+    for k in 0..5 {
+        x[0] = FRAC_PI_2 - 0.1 * k as f64;
+        x[3] = 0.3 * k as f64;
+        cl.deriv(0.1 * k as f64, &x, &mut dx).unwrap();
+        let got = cl.outputs();
+        let (tau, values) = (got.tau.to_vec(), got.values);
+        // The same state through a fresh plant, reference and monitor.
+        let mut plant = TwoLinkArm::paper(CoriolisVariant::Exact);
+        let mut r = optctl_ctrl::RefSample::zeros(2);
+        Trajectory::Hold { q: vec![0.0, 0.0] }.sample(0.0, &[], &mut r);
+        let mut mon = Monitor::new(&d, None);
+        let pass = mon.errors(&x[..2], &x[2..4], &r);
+        let mut terms = AllTerms::new(2);
+        plant
+            .all_terms(&x[..2], &x[2..4], &tau, pass.z1(), &mut terms)
+            .unwrap();
+        let want = pass.evaluate(&terms, &tau, &[], &[]);
+        assert_eq!(format!("{values:?}"), format!("{want:?}"), "state {k}");
+        // The integrated rates are the ones the right-hand side returned.
+        let c = cl.cost_offset();
+        assert_eq!(dx[c].to_bits(), want.lagrangian.to_bits());
+        assert_eq!(dx[c + 1].to_bits(), want.integrand_eq52.to_bits());
+        assert_eq!(dx[c + 2].to_bits(), want.lagrangian_star.to_bits());
+        assert!(values.v > 0.0 && values.dv_dt.is_finite());
+    }
+}
