@@ -20,7 +20,7 @@ pub mod factor;
 pub mod literal;
 pub mod lyapunov;
 pub mod residual;
-/// Seeded generators for reproducible test and benchmark inputs (not part of the math API).
+// Seeded generators for reproducible test and benchmark inputs (not part of the math API).
 #[doc(hidden)]
 pub mod rng;
 pub mod synthesis;
