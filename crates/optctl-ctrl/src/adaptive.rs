@@ -10,7 +10,7 @@
 
 use nalgebra::DMatrix;
 use optctl_core::Design;
-use optctl_dyn::LinearInParameters;
+use optctl_dyn::{LinearInParameters, RneaMdotInput};
 
 use crate::controller::{ControlInput, ControlOutput, Controller};
 use crate::error::{CtrlError, check_len};
@@ -155,17 +155,20 @@ impl<D: LinearInParameters> AdaptiveLaw<D> {
         x.check(n)?;
         check_len("thetahat", x.thetahat, p)?;
         out.check(n, p)?;
-        let (q, qd, thetahat) = (x.q, x.qd, x.thetahat);
+        let thetahat = x.thetahat;
         let ControlOutput { tau, dthetahat } = out;
         self.s.errors(x, &self.t1, &self.gain);
         self.inputs(x.r);
         let (t11, inv) = (self.t11, 1.0 / self.t11);
         self.model.set_param_values(&self.unknown, thetahat)?;
+        let op = RneaMdotInput {
+            q: x.q,
+            qd: x.qd,
+            a: &self.s.a,
+            z: &self.s.z,
+        };
         self.model.inverse_dynamics_mdot_adjoint(
-            q,
-            qd,
-            &self.s.a,
-            &self.s.z,
+            &op,
             &self.unknown,
             &mut self.tau_model,
             &mut self.grad,

@@ -12,7 +12,7 @@
 
 use nalgebra::{Cholesky, DMatrix, DVector};
 use optctl_core::Design;
-use optctl_dyn::Dynamics;
+use optctl_dyn::{Dynamics, RneaMdotInput};
 
 use crate::controller::{ControlInput, ControlOutput, Controller};
 use crate::error::{CtrlError, check_len};
@@ -192,7 +192,13 @@ impl<D: Dynamics> OptimalLaw<D> {
             }
             s.u_star[i] = u;
         }
-        self.model.inverse_dynamics_mdot(x.q, x.qd, &s.a, &s.z, tau);
+        let op = RneaMdotInput {
+            q: x.q,
+            qd: x.qd,
+            a: &s.a,
+            z: &s.z,
+        };
+        self.model.inverse_dynamics_mdot(&op, tau);
         for i in 0..n {
             tau[i] += s.u_star[i] * inv;
         }

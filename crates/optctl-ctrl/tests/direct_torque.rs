@@ -7,7 +7,9 @@ use nalgebra::{DMatrix, DVector};
 use optctl_core::rng::{Lcg64, Rng64};
 use optctl_core::{Design, synthesize};
 use optctl_ctrl::{AdaptiveLaw, ControlInput, ControlOutput, Controller, OptimalLaw, RefSample};
-use optctl_dyn::{DynError, Dynamics, LinearInParameters, RneaMdotPass, UrdfDynamics};
+use optctl_dyn::{
+    DynError, Dynamics, LinearInParameters, RneaMdotInput, RneaMdotPass, UrdfDynamics,
+};
 
 /// A model whose operator and adjoint come from the matrices `M`, `Mdot`, the bias and the
 /// full paper regressor (the reference formulas).
@@ -49,20 +51,16 @@ impl Dynamics for MatrixPath {
         self.0.forward_dynamics(q, qd, tau, qdd)
     }
     /// `M a + (C qd + G) - 1/2 Mdot z` from the matrices.
-    fn inverse_dynamics_mdot(
-        &mut self,
-        q: &[f64],
-        qd: &[f64],
-        a: &[f64],
-        z: &[f64],
-        tau: &mut [f64],
-    ) {
+    fn inverse_dynamics_mdot(&mut self, x: &RneaMdotInput<'_>, tau: &mut [f64]) {
         let n = self.dof();
         let (mut m, mut mdot, mut b) = (DMatrix::zeros(n, n), DMatrix::zeros(n, n), vec![0.0; n]);
-        self.0.mass_matrix(q, &mut m);
-        self.0.mass_matrix_derivative(q, qd, &mut mdot);
-        self.0.bias(q, qd, &mut b);
-        let (a, z) = (DVector::from_column_slice(a), DVector::from_column_slice(z));
+        self.0.mass_matrix(x.q, &mut m);
+        self.0.mass_matrix_derivative(x.q, x.qd, &mut mdot);
+        self.0.bias(x.q, x.qd, &mut b);
+        let (a, z) = (
+            DVector::from_column_slice(x.a),
+            DVector::from_column_slice(x.z),
+        );
         let t = m * a - mdot * z * 0.5 + DVector::from_column_slice(&b);
         tau.copy_from_slice(t.as_slice());
     }
@@ -94,16 +92,8 @@ impl LinearInParameters for MatrixPath {
     ) {
         self.0.regressor_slotine_li(q, qd, v, a, y)
     }
-    fn regressor_paper(
-        &mut self,
-        q: &[f64],
-        qd: &[f64],
-        a: &[f64],
-        z: &[f64],
-        t11: f64,
-        y: &mut DMatrix<f64>,
-    ) {
-        self.0.regressor_paper(q, qd, a, z, t11, y)
+    fn regressor_paper(&mut self, x: &RneaMdotInput<'_>, t11: f64, y: &mut DMatrix<f64>) {
+        self.0.regressor_paper(x, t11, y)
     }
     fn set_param_values(&mut self, indices: &[usize], values: &[f64]) -> Result<(), DynError> {
         self.0.set_param_values(indices, values)
@@ -111,18 +101,15 @@ impl LinearInParameters for MatrixPath {
     /// The torque from the matrices, `Y' z` from the full paper regressor with `t11 = 1`.
     fn inverse_dynamics_mdot_adjoint(
         &mut self,
-        q: &[f64],
-        qd: &[f64],
-        a: &[f64],
-        z: &[f64],
+        x: &RneaMdotInput<'_>,
         cols: &[usize],
         tau: &mut [f64],
         grad: &mut [f64],
     ) -> Result<(), DynError> {
-        self.inverse_dynamics_mdot(q, qd, a, z, tau);
+        self.inverse_dynamics_mdot(x, tau);
         let mut y = DMatrix::zeros(self.dof(), self.num_params());
-        self.0.regressor_paper(q, qd, a, z, 1.0, &mut y);
-        let g = y.transpose() * DVector::from_column_slice(z);
+        self.0.regressor_paper(x, 1.0, &mut y);
+        let g = y.transpose() * DVector::from_column_slice(x.z);
         for (out, &c) in grad.iter_mut().zip(cols) {
             *out = g[c];
         }
@@ -310,13 +297,28 @@ fn direct_regressor_and_adjoint_are_the_paper_regressor() {
                     rng.vector(n, -2.0, 2.0),
                 );
                 let mut y = DMatrix::zeros(n, np);
-                model.regressor_paper(&q, &qd, &a, &z, t11, &mut y);
+                model.regressor_paper(
+                    &RneaMdotInput {
+                        q: &q,
+                        qd: &qd,
+                        a: &a,
+                        z: &z,
+                    },
+                    t11,
+                    &mut y,
+                );
                 let (a1, z1): (Vec<f64>, Vec<f64>) =
                     a.iter().zip(&z).map(|(a, z)| (a / t11, z / t11)).unzip();
                 let mut yd = DMatrix::zeros(n, np);
+                let op = RneaMdotInput {
+                    q: &q,
+                    qd: &qd,
+                    a: &a1,
+                    z: &z1,
+                };
                 let tau = {
                     let (m, data) = model.parts_mut();
-                    let pass = RneaMdotPass::new(m, data, &q, &qd, &a1, &z1);
+                    let pass = RneaMdotPass::new(m, data, &op);
                     for k in 0..n {
                         pass.body_regressor(k, |i, row| {
                             for (c, v) in row.iter().enumerate() {
@@ -342,7 +344,7 @@ fn direct_regressor_and_adjoint_are_the_paper_regressor() {
                 // Adjoint: Yd[:, cols]' z1, and the same torque.
                 let (mut tau2, mut grad) = (vec![0.0; n], vec![0.0; cols.len()]);
                 model
-                    .inverse_dynamics_mdot_adjoint(&q, &qd, &a1, &z1, &cols, &mut tau2, &mut grad)
+                    .inverse_dynamics_mdot_adjoint(&op, &cols, &mut tau2, &mut grad)
                     .unwrap();
                 close(&tau2, &tau, &format!("{robot} adjoint torque"));
                 let want: Vec<f64> = cols
@@ -353,20 +355,12 @@ fn direct_regressor_and_adjoint_are_the_paper_regressor() {
                 // Bad column sets are errors, not panics.
                 assert!(
                     model
-                        .inverse_dynamics_mdot_adjoint(
-                            &q,
-                            &qd,
-                            &a1,
-                            &z1,
-                            &[np],
-                            &mut tau2,
-                            &mut grad[..1]
-                        )
+                        .inverse_dynamics_mdot_adjoint(&op, &[np], &mut tau2, &mut grad[..1])
                         .is_err()
                 );
                 assert!(
                     model
-                        .inverse_dynamics_mdot_adjoint(&q, &qd, &a1, &z1, &cols, &mut tau2, &mut [])
+                        .inverse_dynamics_mdot_adjoint(&op, &cols, &mut tau2, &mut [])
                         .is_err()
                 );
             }

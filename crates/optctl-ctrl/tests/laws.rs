@@ -44,11 +44,13 @@ fn closed_loop_monitor(
 ) -> optctl_ctrl::MonitorValues {
     let mut terms = optctl_dyn::algorithms::AllTerms::new(2);
     let pass = mon.errors(&p.q, &p.qd, &p.r);
-    assert!(
-        plant
-            .all_terms(&p.q, &p.qd, tau, pass.z1(), &mut terms)
-            .is_ok()
-    );
+    let x = optctl_dyn::algorithms::AllTermsInput {
+        q: &p.q,
+        qd: &p.qd,
+        tau,
+        z: pass.z1(),
+    };
+    assert!(plant.all_terms(&x, &mut terms).is_ok());
     pass.evaluate(&terms, tau, theta_err, dth)
 }
 

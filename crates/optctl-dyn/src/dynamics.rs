@@ -8,7 +8,7 @@
 //! `dof() x dof()` (or `dof() x num_params()` for regressors) and are overwritten, and no
 //! method allocates: implementors keep their own preallocated workspace, hence `&mut self`.
 
-use crate::algorithms::AllTerms;
+use crate::algorithms::{AllTerms, AllTermsInput, RneaMdotInput};
 use crate::error::DynError;
 use nalgebra::DMatrix;
 
@@ -44,33 +44,21 @@ pub trait Dynamics {
         qdd: &mut [f64],
     ) -> Result<(), DynError>;
     /// The operator of the laws (37) and (48) of Johansson (1990):
-    /// `tau = M(q) a + C(q, qd) qd + G(q) - 1/2 Mdot(q, qd) z` (with `a = t11 qdd_r - T12
-    /// qd~` and `z = z1` scaled by `1/t11`, the torque (37) is this plus `u* / t11`). URDF
-    /// models evaluate it by a direct O(n) algorithm without forming `M` or `Mdot`
-    /// ([`crate::algorithms::rnea_mdot()`]); analytic models from their matrices.
-    fn inverse_dynamics_mdot(
-        &mut self,
-        q: &[f64],
-        qd: &[f64],
-        a: &[f64],
-        z: &[f64],
-        tau: &mut [f64],
-    );
-    /// Every plant term of one closed-loop right-hand side at `(q, qd)` under the torque
-    /// `tau`, into `out` (built with `AllTerms::new(dof())`): the forward dynamics
-    /// `out.qdd = M^-1 (tau - C qd - G)`, `out.m = M(q)`, `out.g = G(q)` and
-    /// `out.mdot_z = Mdot(q, qd) z`. Fails like [`Dynamics::forward_dynamics`] (leaving
-    /// `out.qdd` unspecified). The default is [`compose_all_terms`]; URDF models share one
-    /// kinematics pass ([`crate::algorithms::all_terms()`]).
-    fn all_terms(
-        &mut self,
-        q: &[f64],
-        qd: &[f64],
-        tau: &[f64],
-        z: &[f64],
-        out: &mut AllTerms,
-    ) -> Result<(), DynError> {
-        compose_all_terms(self, q, qd, tau, z, out)
+    /// `tau = M(q) a + C(q, qd) qd + G(q) - 1/2 Mdot(q, qd) z` at `x = (q, qd, a, z)` (with
+    /// `a = t11 qdd_r - T12 qd~` and `z = z1` scaled by `1/t11`, the torque (37) is this
+    /// plus `u* / t11`). URDF models evaluate it by a direct O(n) algorithm without forming
+    /// `M` or `Mdot` ([`crate::algorithms::rnea_mdot()`]); analytic models from their
+    /// matrices.
+    fn inverse_dynamics_mdot(&mut self, x: &RneaMdotInput<'_>, tau: &mut [f64]);
+    /// Every plant term of one closed-loop right-hand side at `x = (q, qd, tau, z)`: the
+    /// state `(q, qd)` under the torque `tau`, into `out` (built with
+    /// `AllTerms::new(dof())`): the forward dynamics `out.qdd = M^-1 (tau - C qd - G)`,
+    /// `out.m = M(q)`, `out.g = G(q)` and `out.mdot_z = Mdot(q, qd) z`. Fails like
+    /// [`Dynamics::forward_dynamics`] (leaving `out.qdd` unspecified). The default is
+    /// [`compose_all_terms`]; URDF models share one kinematics pass
+    /// ([`crate::algorithms::all_terms()`]).
+    fn all_terms(&mut self, x: &AllTermsInput<'_>, out: &mut AllTerms) -> Result<(), DynError> {
+        compose_all_terms(self, x, out)
     }
 }
 
@@ -80,13 +68,11 @@ pub trait Dynamics {
 /// against).
 pub fn compose_all_terms<D: Dynamics + ?Sized>(
     model: &mut D,
-    q: &[f64],
-    qd: &[f64],
-    tau: &[f64],
-    z: &[f64],
+    x: &AllTermsInput<'_>,
     out: &mut AllTerms,
 ) -> Result<(), DynError> {
-    model.forward_dynamics(q, qd, tau, &mut out.qdd)?;
+    let (q, qd, z) = (x.q, x.qd, x.z);
+    model.forward_dynamics(q, qd, x.tau, &mut out.qdd)?;
     model.mass_matrix(q, &mut out.m);
     model.gravity(q, &mut out.g);
     let (mdot, mdot_z) = out.scratch_and_mdot_z();
@@ -127,34 +113,23 @@ pub trait LinearInParameters: Dynamics {
         a: &[f64],
         y: &mut DMatrix<f64>,
     );
-    /// The paper's regressor, eq (47): `M a - 1/2 Mdot z + t11 (C qd + G) = Y theta`, with
-    /// `a = t11 qdd_r - T12 qd~` and `z = B' T0 x~`.
-    fn regressor_paper(
-        &mut self,
-        q: &[f64],
-        qd: &[f64],
-        a: &[f64],
-        z: &[f64],
-        t11: f64,
-        y: &mut DMatrix<f64>,
-    );
+    /// The paper's regressor, eq (47): `M a - 1/2 Mdot z + t11 (C qd + G) = Y theta` at
+    /// `x = (q, qd, a, z)`, with `a = t11 qdd_r - T12 qd~` and `z = B' T0 x~`.
+    fn regressor_paper(&mut self, x: &RneaMdotInput<'_>, t11: f64, y: &mut DMatrix<f64>);
     /// A parameter override: the entries `indices` of theta become `values` for every
     /// later evaluation (and [`LinearInParameters::params`]), without physical checks
     /// (e.g. the estimates `thetahat` of the adaptive law (48)). Fails if the lengths
     /// differ or an index is not below `num_params()`.
     fn set_param_values(&mut self, indices: &[usize], values: &[f64]) -> Result<(), DynError>;
-    /// The operator [`Dynamics::inverse_dynamics_mdot`] into `tau`, and its adjoint
-    /// product `grad[j] = (Y' z)[cols[j]]` for its regressor `Y(q, qd, a, z)`
-    /// (`tau = Y theta`, so `t11 Y(q, qd, a / t11, z / t11)` is the paper regressor of eq
-    /// (47)): the gradient `psi' z1` of the adaptive law (49) without forming `psi`. Fails
-    /// if `grad` and `cols` differ in length or an index is not below `num_params()`.
-    #[allow(clippy::too_many_arguments)]
+    /// The operator [`Dynamics::inverse_dynamics_mdot`] at `x = (q, qd, a, z)` into `tau`,
+    /// and its adjoint product `grad[j] = (Y' z)[cols[j]]` for its regressor
+    /// `Y(q, qd, a, z)` (`tau = Y theta`, so `t11 Y(q, qd, a / t11, z / t11)` is the paper
+    /// regressor of eq (47)): the gradient `psi' z1` of the adaptive law (49) without
+    /// forming `psi`. Fails if `grad` and `cols` differ in length or an index is not below
+    /// `num_params()`.
     fn inverse_dynamics_mdot_adjoint(
         &mut self,
-        q: &[f64],
-        qd: &[f64],
-        a: &[f64],
-        z: &[f64],
+        x: &RneaMdotInput<'_>,
         cols: &[usize],
         tau: &mut [f64],
         grad: &mut [f64],
@@ -200,25 +175,15 @@ macro_rules! forward_dynamics_impls {
             ) -> Result<(), DynError> {
                 (**self).forward_dynamics(q, qd, tau, qdd)
             }
-            fn inverse_dynamics_mdot(
-                &mut self,
-                q: &[f64],
-                qd: &[f64],
-                a: &[f64],
-                z: &[f64],
-                tau: &mut [f64],
-            ) {
-                (**self).inverse_dynamics_mdot(q, qd, a, z, tau)
+            fn inverse_dynamics_mdot(&mut self, x: &RneaMdotInput<'_>, tau: &mut [f64]) {
+                (**self).inverse_dynamics_mdot(x, tau)
             }
             fn all_terms(
                 &mut self,
-                q: &[f64],
-                qd: &[f64],
-                tau: &[f64],
-                z: &[f64],
+                x: &AllTermsInput<'_>,
                 out: &mut AllTerms,
             ) -> Result<(), DynError> {
-                (**self).all_terms(q, qd, tau, z, out)
+                (**self).all_terms(x, out)
             }
         }
 
@@ -254,16 +219,8 @@ macro_rules! forward_dynamics_impls {
             ) {
                 (**self).regressor_slotine_li(q, qd, v, a, y)
             }
-            fn regressor_paper(
-                &mut self,
-                q: &[f64],
-                qd: &[f64],
-                a: &[f64],
-                z: &[f64],
-                t11: f64,
-                y: &mut DMatrix<f64>,
-            ) {
-                (**self).regressor_paper(q, qd, a, z, t11, y)
+            fn regressor_paper(&mut self, x: &RneaMdotInput<'_>, t11: f64, y: &mut DMatrix<f64>) {
+                (**self).regressor_paper(x, t11, y)
             }
             fn set_param_values(
                 &mut self,
@@ -274,15 +231,12 @@ macro_rules! forward_dynamics_impls {
             }
             fn inverse_dynamics_mdot_adjoint(
                 &mut self,
-                q: &[f64],
-                qd: &[f64],
-                a: &[f64],
-                z: &[f64],
+                x: &RneaMdotInput<'_>,
                 cols: &[usize],
                 tau: &mut [f64],
                 grad: &mut [f64],
             ) -> Result<(), DynError> {
-                (**self).inverse_dynamics_mdot_adjoint(q, qd, a, z, cols, tau, grad)
+                (**self).inverse_dynamics_mdot_adjoint(x, cols, tau, grad)
             }
         }
     };

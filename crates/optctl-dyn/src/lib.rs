@@ -39,7 +39,7 @@ pub mod urdf_dynamics;
 mod urdf_regressor;
 mod urdf_xml;
 
-pub use algorithms::{NotPositiveDefinite, RneaMdotAdjoint, RneaMdotPass};
+pub use algorithms::{NotPositiveDefinite, RneaMdotAdjoint, RneaMdotInput, RneaMdotPass};
 pub use base_params::{BaseParamOptions, BaseParameters};
 pub use builder::{BodySpec, ModelBuilder};
 pub use coriolis_variant::CoriolisVariant;

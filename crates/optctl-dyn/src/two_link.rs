@@ -16,7 +16,7 @@
 //! evaluated with a unit mass on one link. With `theta = m2` unknown the paper regressor
 //! gives exactly eqs (57)-(58).
 
-use crate::algorithms::NotPositiveDefinite;
+use crate::algorithms::{NotPositiveDefinite, RneaMdotInput};
 pub use crate::coriolis_variant::CoriolisVariant;
 use crate::dynamics::{Dynamics, LinearInParameters};
 use crate::error::{DynError, ModelError};
@@ -221,16 +221,9 @@ impl Dynamics for TwoLinkArm {
         Ok(())
     }
     /// From the matrices: `M a + C qd + G - 1/2 Mdot z`.
-    fn inverse_dynamics_mdot(
-        &mut self,
-        q: &[f64],
-        qd: &[f64],
-        a: &[f64],
-        z: &[f64],
-        tau: &mut [f64],
-    ) {
-        let t = self.nominal(q, qd);
-        tau.copy_from_slice(&mdot_operator(&t, qd, a, z));
+    fn inverse_dynamics_mdot(&mut self, x: &RneaMdotInput<'_>, tau: &mut [f64]) {
+        let t = self.nominal(x.q, x.qd);
+        tau.copy_from_slice(&mdot_operator(&t, x.qd, x.a, x.z));
     }
 }
 
@@ -275,16 +268,9 @@ impl LinearInParameters for TwoLinkArm {
             [ma[0] + cv[0] + t.g[0], ma[1] + cv[1] + t.g[1]]
         });
     }
-    fn regressor_paper(
-        &mut self,
-        q: &[f64],
-        qd: &[f64],
-        a: &[f64],
-        z: &[f64],
-        t11: f64,
-        y: &mut DMatrix<f64>,
-    ) {
-        self.fill_columns(q, qd, y, |t| {
+    fn regressor_paper(&mut self, x: &RneaMdotInput<'_>, t11: f64, y: &mut DMatrix<f64>) {
+        let (qd, a, z) = (x.qd, x.a, x.z);
+        self.fill_columns(x.q, qd, y, |t| {
             let (ma, mdz, cq) = (mat_vec(&t.m, a), mat_vec(&t.mdot, z), mat_vec(&t.c, qd));
             [
                 ma[0] - 0.5 * mdz[0] + t11 * (cq[0] + t.g[0]),
@@ -314,10 +300,7 @@ impl LinearInParameters for TwoLinkArm {
     /// linear and homogeneous in the masses); `tau` uses the model's masses.
     fn inverse_dynamics_mdot_adjoint(
         &mut self,
-        q: &[f64],
-        qd: &[f64],
-        a: &[f64],
-        z: &[f64],
+        x: &RneaMdotInput<'_>,
         cols: &[usize],
         tau: &mut [f64],
         grad: &mut [f64],
@@ -326,10 +309,11 @@ impl LinearInParameters for TwoLinkArm {
         if let Some(&index) = cols.iter().find(|&&c| c >= 2) {
             return Err(ModelError::ParamIndex { index, count: 2 }.into());
         }
-        self.inverse_dynamics_mdot(q, qd, a, z, tau);
+        self.inverse_dynamics_mdot(x, tau);
+        let z = x.z;
         for (g, &c) in grad.iter_mut().zip(cols) {
             let (m1, m2) = if c == 0 { (1.0, 0.0) } else { (0.0, 1.0) };
-            let col = mdot_operator(&self.terms(m1, m2, q, qd), qd, a, z);
+            let col = mdot_operator(&self.terms(m1, m2, x.q, x.qd), x.qd, x.a, z);
             *g = col[0] * z[0] + col[1] * z[1];
         }
         Ok(())

@@ -1,6 +1,6 @@
 //! [`Dynamics`] for a URDF model: the model and its `f64` workspace together.
 
-use crate::algorithms::{self, RneaMdotAdjoint};
+use crate::algorithms::{self, AllTermsInput, RneaMdotAdjoint, RneaMdotInput};
 use crate::coriolis_variant::CoriolisVariant;
 use crate::data::Data;
 use crate::dynamics::Dynamics;
@@ -207,27 +207,23 @@ impl Dynamics for UrdfDynamics {
     }
     fn all_terms(
         &mut self,
-        q: &[f64],
-        qd: &[f64],
-        tau: &[f64],
-        z: &[f64],
+        x: &AllTermsInput<'_>,
         out: &mut algorithms::AllTerms,
     ) -> Result<(), DynError> {
         match self.coriolis {
-            CoriolisVariant::Exact => Ok(algorithms::all_terms(&self.model, out, q, qd, tau, z)?),
-            CoriolisVariant::PaperHalfMdot => {
-                crate::dynamics::compose_all_terms(self, q, qd, tau, z, out)
-            }
+            CoriolisVariant::Exact => Ok(algorithms::all_terms(
+                &self.model,
+                out,
+                x.q,
+                x.qd,
+                x.tau,
+                x.z,
+            )?),
+            CoriolisVariant::PaperHalfMdot => crate::dynamics::compose_all_terms(self, x, out),
         }
     }
-    fn inverse_dynamics_mdot(
-        &mut self,
-        q: &[f64],
-        qd: &[f64],
-        a: &[f64],
-        z: &[f64],
-        tau: &mut [f64],
-    ) {
+    fn inverse_dynamics_mdot(&mut self, x: &RneaMdotInput<'_>, tau: &mut [f64]) {
+        let (q, qd, a, z) = (x.q, x.qd, x.a, x.z);
         match self.coriolis {
             CoriolisVariant::Exact => tau.copy_from_slice(algorithms::rnea_mdot(
                 &self.model,
@@ -245,17 +241,14 @@ impl Dynamics for UrdfDynamics {
 impl UrdfDynamics {
     /// [`crate::LinearInParameters::inverse_dynamics_mdot_adjoint`] (Christoffel-consistent
     /// `C`: the direct pass; `C = 1/2 Mdot`: from the regressor columns).
-    #[allow(clippy::too_many_arguments)]
     pub(crate) fn adjoint(
         &mut self,
-        q: &[f64],
-        qd: &[f64],
-        a: &[f64],
-        z: &[f64],
+        x: &RneaMdotInput<'_>,
         cols: &[usize],
         tau: &mut [f64],
         grad: &mut [f64],
     ) -> Result<(), DynError> {
+        let (q, qd, a, z) = (x.q, x.qd, x.a, x.z);
         let np = self.model.num_params();
         crate::error::check_length("grad", grad, cols.len())?;
         if let Some(&index) = cols.iter().find(|&&c| c >= np) {
@@ -274,7 +267,7 @@ impl UrdfDynamics {
             }
             return Ok(());
         }
-        let pass = RneaMdotAdjoint::new(&self.model, &mut self.data, q, qd, a, z);
+        let pass = RneaMdotAdjoint::new(&self.model, &mut self.data, x);
         tau.copy_from_slice(pass.torque());
         pass.adjoint(cols, grad)
     }

@@ -1,6 +1,7 @@
 //! [`LinearInParameters`] for URDF models: the regressors of [`crate::regressor`] on the
 //! model's own workspace, without allocating.
 
+use crate::algorithms::RneaMdotInput;
 use crate::dynamics::LinearInParameters;
 use crate::error::DynError;
 use crate::regressor::{RegressorInput, regressor};
@@ -38,40 +39,26 @@ impl LinearInParameters for UrdfDynamics {
         let (model, data) = self.parts_mut();
         regressor(model, data, q, qd, RegressorInput::SlotineLi { v, a }, c, y);
     }
-    fn regressor_paper(
-        &mut self,
-        q: &[f64],
-        qd: &[f64],
-        a: &[f64],
-        z: &[f64],
-        t11: f64,
-        y: &mut DMatrix<f64>,
-    ) {
+    fn regressor_paper(&mut self, x: &RneaMdotInput<'_>, t11: f64, y: &mut DMatrix<f64>) {
         let c = self.coriolis();
         let (model, data) = self.parts_mut();
-        regressor(
-            model,
-            data,
-            q,
-            qd,
-            RegressorInput::Paper { a, z, t11 },
-            c,
-            y,
-        );
+        let input = RegressorInput::Paper {
+            a: x.a,
+            z: x.z,
+            t11,
+        };
+        regressor(model, data, x.q, x.qd, input, c, y);
     }
     fn set_param_values(&mut self, indices: &[usize], values: &[f64]) -> Result<(), DynError> {
         self.override_params(indices, values)
     }
     fn inverse_dynamics_mdot_adjoint(
         &mut self,
-        q: &[f64],
-        qd: &[f64],
-        a: &[f64],
-        z: &[f64],
+        x: &RneaMdotInput<'_>,
         cols: &[usize],
         tau: &mut [f64],
         grad: &mut [f64],
     ) -> Result<(), DynError> {
-        self.adjoint(q, qd, a, z, cols, tau, grad)
+        self.adjoint(x, cols, tau, grad)
     }
 }

@@ -5,7 +5,8 @@
 use nalgebra::DMatrix;
 use optctl_core::rng::{Lcg64, Rng64};
 use optctl_dyn::algorithms::{
-    AllTerms, all_terms, bias, crba, forward_dynamics, gravity, mass_matrix_derivative,
+    AllTerms, AllTermsInput, all_terms, bias, crba, forward_dynamics, gravity,
+    mass_matrix_derivative,
 };
 use optctl_dyn::{Data, Dynamics, Model, TwoLinkArm, UrdfDynamics};
 
@@ -79,7 +80,13 @@ fn the_trait_method_matches_the_default_composition() {
     let (q, qd) = (vec![0.3; n], vec![-0.7; n]);
     let (tau, z) = (vec![2.0; n], vec![0.4; n]);
     let mut out = AllTerms::new(n);
-    assert!(urdf.all_terms(&q, &qd, &tau, &z, &mut out).is_ok());
+    let x = AllTermsInput {
+        q: &q,
+        qd: &qd,
+        tau: &tau,
+        z: &z,
+    };
+    assert!(urdf.all_terms(&x, &mut out).is_ok());
     let mut qdd = vec![0.0; n];
     assert!(urdf.forward_dynamics(&q, &qd, &tau, &mut qdd).is_ok());
     assert_eq!(out.qdd, qdd);
@@ -87,7 +94,13 @@ fn the_trait_method_matches_the_default_composition() {
     let mut arm = TwoLinkArm::paper(optctl_dyn::CoriolisVariant::Exact);
     let mut out = AllTerms::new(2);
     let (q, qd, tau, z) = ([0.4, -0.2], [1.0, 0.5], [3.0, -1.0], [0.3, -0.6]);
-    assert!(arm.all_terms(&q, &qd, &tau, &z, &mut out).is_ok());
+    let x = AllTermsInput {
+        q: &q,
+        qd: &qd,
+        tau: &tau,
+        z: &z,
+    };
+    assert!(arm.all_terms(&x, &mut out).is_ok());
     let mut m = DMatrix::zeros(2, 2);
     let mut mdot = DMatrix::zeros(2, 2);
     let mut g = vec![0.0; 2];

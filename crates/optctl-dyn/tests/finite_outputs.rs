@@ -14,6 +14,7 @@
 
 use nalgebra::{DMatrix, DVector};
 use optctl_core::rng::{Rng64, SplitMix64};
+use optctl_dyn::RneaMdotInput;
 use optctl_dyn::algorithms::{
     bias, coriolis_matrix, crba, forward_dynamics, gravity, kinetic_energy, mass_matrix_derivative,
     potential_energy, rnea,
@@ -284,7 +285,7 @@ proptest! {
 
         // Eq (47): Y theta = M a - 1/2 Mdot z + t11 (C qd + G).
         let z = v.clone();
-        dynamics.regressor_paper(&q, &qd, &a, &z, t11, &mut y);
+        dynamics.regressor_paper(&RneaMdotInput { q: &q, qd: &qd, a: &a, z: &z }, t11, &mut y);
         all_finite("Y paper", y.as_slice())?;
         let want = &m * &av - &mdot * &vv * 0.5 + (&c * &qdv + DVector::from_column_slice(&g)) * t11;
         let yt = &y * &th;

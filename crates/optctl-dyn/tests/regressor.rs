@@ -11,6 +11,7 @@
 
 use nalgebra::{DMatrix, DVector};
 use optctl_core::rng::{Lcg64, Rng64};
+use optctl_dyn::RneaMdotInput;
 use optctl_dyn::algorithms::{coriolis_matrix, crba, gravity, mass_matrix_derivative, rnea};
 use optctl_dyn::regressor::{
     ParamPartition, RegressorInput, regressor, regressor_paper, regressor_slotine_li,
@@ -341,7 +342,13 @@ fn urdf_dynamics_implements_linear_in_parameters() {
     );
     let t11 = std::f64::consts::SQRT_2;
     let mut y = DMatrix::zeros(n, p);
-    d.regressor_paper(&q, &qd, &a, &z, t11, &mut y);
+    let x = RneaMdotInput {
+        q: &q,
+        qd: &qd,
+        a: &a,
+        z: &z,
+    };
+    d.regressor_paper(&x, t11, &mut y);
     let (mut m, mut c, mut md) = (
         DMatrix::zeros(n, n),
         DMatrix::zeros(n, n),
@@ -366,7 +373,7 @@ fn urdf_dynamics_implements_linear_in_parameters() {
     let unknown: Vec<usize> = (60..70).collect();
     let part = ParamPartition::new(&theta, &unknown).unwrap();
     let (mut psi, mut psi0) = (DMatrix::zeros(n, 10), vec![0.0; n]);
-    d.regressor_paper(&q, &qd, &a, &z, t11, &mut y);
+    d.regressor_paper(&x, t11, &mut y);
     part.split(&y, &mut psi, &mut psi0);
     let recon = &psi * dv(&theta[60..70]) + dv(&psi0);
     assert!(rel_err(&recon, &mul(&y, &theta)) < 1e-13);
@@ -390,7 +397,13 @@ fn partition_of_the_paper_arm_gives_eqs_57_58() {
             rng.vector(2, -2.0, 2.0),
         );
         let mut y = DMatrix::zeros(2, 2);
-        arm.regressor_paper(&q, &qd, &a, &z, t11, &mut y);
+        let x = RneaMdotInput {
+            q: &q,
+            qd: &qd,
+            a: &a,
+            z: &z,
+        };
+        arm.regressor_paper(&x, t11, &mut y);
         let (mut psi, mut psi0) = (DMatrix::zeros(2, 1), vec![0.0; 2]);
         part.split(&y, &mut psi, &mut psi0);
         let (s1, c1, s2, c2) = (q[0].sin(), q[0].cos(), q[1].sin(), q[1].cos());

@@ -3,6 +3,7 @@
 
 use nalgebra::DMatrix;
 use optctl_core::rng::{Lcg64, Rng64};
+use optctl_dyn::RneaMdotInput;
 use optctl_dyn::regressor::{
     RegressorInput, RegressorKind, paper_two_link_symbolic, paper_two_link_urdf, regressor,
     symbolic_regressor,
@@ -152,9 +153,16 @@ fn symbolic_paper_arm_equals_the_analytic_arm_for_every_kind_and_variant() {
                     RegressorKind::SlotineLi => {
                         arm.regressor_slotine_li(&x[0], &x[1], &x[2], &x[3], &mut want)
                     }
-                    RegressorKind::Paper => {
-                        arm.regressor_paper(&x[0], &x[1], &x[2], &x[3], x[4][0], &mut want)
-                    }
+                    RegressorKind::Paper => arm.regressor_paper(
+                        &RneaMdotInput {
+                            q: &x[0],
+                            qd: &x[1],
+                            a: &x[2],
+                            z: &x[3],
+                        },
+                        x[4][0],
+                        &mut want,
+                    ),
                 }
                 let err = (&got - &want).amax() / want.amax().max(1.0);
                 assert!(err < 1e-12, "{kind} {coriolis:?}: {err:e}\n{got}\n{want}");

@@ -2,6 +2,7 @@
 //! forms (57)-(58) and the mechanics identities.
 
 use nalgebra::{DMatrix, DVector};
+use optctl_dyn::RneaMdotInput;
 use optctl_dyn::{CoriolisVariant, Dynamics, LinearInParameters, TwoLinkArm};
 use std::f64::consts::FRAC_PI_2;
 
@@ -147,8 +148,14 @@ fn paper_regressor_is_eqs_57_58() {
         let (q, qd) = ([s[0], s[1]], [s[2], s[3]]);
         let a = [s[4], s[5]]; // v1 = t11 qdd_r - T12 qd~
         let z = [0.4 * s[2] - 0.3, -0.8 * s[3] + 0.2]; // z = B'T0 x~
+        let input = RneaMdotInput {
+            q: &q,
+            qd: &qd,
+            a: &a,
+            z: &z,
+        };
         let mut y = DMatrix::zeros(2, 2);
-        arm.regressor_paper(&q, &qd, &a, &z, t11, &mut y);
+        arm.regressor_paper(&input, t11, &mut y);
         let (s1, c1, s2, c2) = (q[0].sin(), q[0].cos(), q[1].sin(), q[1].cos());
         let v2 = [t11 * qd[0] - z[0], t11 * qd[1] - z[1]];
         let d = 0.5 * l1 * l2 * (c1 * s2 - s1 * c2) * (qd[0] - qd[1]);

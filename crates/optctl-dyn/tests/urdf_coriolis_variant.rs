@@ -2,7 +2,7 @@
 //! consistent with its regressors, and the default unchanged.
 
 use optctl_dyn::nalgebra::{DMatrix, DVector};
-use optctl_dyn::{CoriolisVariant, Dynamics, LinearInParameters, UrdfDynamics};
+use optctl_dyn::{CoriolisVariant, Dynamics, LinearInParameters, RneaMdotInput, UrdfDynamics};
 
 fn load(urdf: &str) -> UrdfDynamics {
     let path = format!("{}/../../fixtures/{urdf}", env!("CARGO_MANIFEST_DIR"));
@@ -69,7 +69,13 @@ fn half_mdot_variant_is_consistent() {
         close(&back, &qdd, &format!("{urdf} forward dynamics"));
         let want_op = &m * &dqdd + &c * &dqd + &gv - &mdot * &dz * 0.5;
         let mut op = vec![0.0; n];
-        half.inverse_dynamics_mdot(&q, &qd, &qdd, &z, &mut op);
+        let x = RneaMdotInput {
+            q: &q,
+            qd: &qd,
+            a: &qdd,
+            z: &z,
+        };
+        half.inverse_dynamics_mdot(&x, &mut op);
         close(&op, want_op.as_slice(), &format!("{urdf} operator"));
         // The regressors of the variant: Y theta is the torque, the adjoint is Y' z.
         let np = half.num_params();
@@ -81,10 +87,19 @@ fn half_mdot_variant_is_consistent() {
             want_tau.as_slice(),
             &format!("{urdf} Y theta"),
         );
-        half.regressor_paper(&q, &qd, &qdd, &z, 1.0, &mut y);
+        half.regressor_paper(
+            &RneaMdotInput {
+                q: &q,
+                qd: &qd,
+                a: &qdd,
+                z: &z,
+            },
+            1.0,
+            &mut y,
+        );
         let cols: Vec<usize> = (0..np).step_by(3).collect();
         let mut grad = vec![0.0; cols.len()];
-        half.inverse_dynamics_mdot_adjoint(&q, &qd, &qdd, &z, &cols, &mut op, &mut grad)
+        half.inverse_dynamics_mdot_adjoint(&x, &cols, &mut op, &mut grad)
             .expect("valid columns");
         close(&op, want_op.as_slice(), &format!("{urdf} adjoint torque"));
         let yz = y.transpose() * &dz;

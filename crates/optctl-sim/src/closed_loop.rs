@@ -9,7 +9,7 @@ use optctl_ctrl::{
     Reference,
 };
 use optctl_dyn::Dynamics;
-use optctl_dyn::algorithms::AllTerms;
+use optctl_dyn::algorithms::{AllTerms, AllTermsInput};
 
 use crate::error::SimError;
 use crate::ode::OdeSystem;
@@ -351,11 +351,13 @@ impl OdeSystem for ClosedLoop {
         let o = self.theta_offset();
         // One plant pass for the dynamics and the monitors: qdd, M, G and Mdot z1.
         let pass = self.monitor.errors(q, qd, &self.r);
-        if self
-            .plant
-            .all_terms(q, qd, &self.tau, pass.z1(), &mut self.terms)
-            .is_err()
-        {
+        let input = AllTermsInput {
+            q,
+            qd,
+            tau: &self.tau,
+            z: pass.z1(),
+        };
+        if self.plant.all_terms(&input, &mut self.terms).is_err() {
             return Err(SimError::SingularInertia { t });
         }
         for k in 0..self.p {

@@ -243,9 +243,13 @@ fn outputs_complete_the_monitors_of_the_last_evaluation() {
         let mut mon = Monitor::new(&d, None);
         let pass = mon.errors(&x[..2], &x[2..4], &r);
         let mut terms = AllTerms::new(2);
-        plant
-            .all_terms(&x[..2], &x[2..4], &tau, pass.z1(), &mut terms)
-            .unwrap();
+        let input = optctl_dyn::algorithms::AllTermsInput {
+            q: &x[..2],
+            qd: &x[2..4],
+            tau: &tau,
+            z: pass.z1(),
+        };
+        plant.all_terms(&input, &mut terms).unwrap();
         let want = pass.evaluate(&terms, &tau, &[], &[]);
         assert_eq!(format!("{values:?}"), format!("{want:?}"), "state {k}");
         // The integrated rates are the ones the right-hand side returned.

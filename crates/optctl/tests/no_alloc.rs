@@ -20,7 +20,7 @@ use optctl_dyn::algorithms::{
     mass_matrix_derivative, rnea, rnea_mdot,
 };
 use optctl_dyn::regressor::{regressor_paper, regressor_slotine_li, regressor_standard};
-use optctl_dyn::{Dynamics, LinearInParameters, UrdfDynamics};
+use optctl_dyn::{Dynamics, LinearInParameters, RneaMdotInput, UrdfDynamics};
 use optctl_sim::{
     ClosedLoop, Dopri5, OdeSystem, PAPER_FIG3, PAPER_FIG4, Rk4, Scenario, Tolerances,
 };
@@ -110,6 +110,17 @@ impl States {
     fn get(&self, k: usize) -> &[Vec<f64>; 5] {
         &self.0[k % self.0.len()]
     }
+
+    /// State `k` as the operator's input `(q, qd, a, z)`.
+    fn operator(&self, k: usize) -> RneaMdotInput<'_> {
+        let s = self.get(k);
+        RneaMdotInput {
+            q: &s[0],
+            qd: &s[1],
+            a: &s[2],
+            z: &s[3],
+        }
+    }
 }
 
 /// The weights `optctl bench` uses: `Q = diag(10 I, 1000 I)`, `R = 0.1 I` (T11 = I).
@@ -189,8 +200,7 @@ fn dynamics_algorithms_do_not_allocate() {
             .expect("valid override");
     });
     audit.check("algorithms::RneaMdotAdjoint::new + adjoint", |k| {
-        let s = st.get(k);
-        let pass = RneaMdotAdjoint::new(&adapted_model, data, &s[0], &s[1], &s[2], &s[3]);
+        let pass = RneaMdotAdjoint::new(&adapted_model, data, &st.operator(k));
         pass.adjoint(&adapted, &mut grad).expect("valid columns");
     });
     audit.check("algorithms::forward_dynamics", |k| {
@@ -224,8 +234,7 @@ fn dynamics_algorithms_do_not_allocate() {
         dynamics.bias(&s[0], &s[1], &mut v);
     });
     audit.check("Dynamics::inverse_dynamics_mdot", |k| {
-        let s = st.get(k);
-        dynamics.inverse_dynamics_mdot(&s[0], &s[1], &s[2], &s[3], &mut v);
+        dynamics.inverse_dynamics_mdot(&st.operator(k), &mut v);
     });
     let last: Vec<usize> = (10 * (n - 1)..10 * n).collect();
     let mut grad_last = vec![0.0; last.len()];
@@ -239,28 +248,16 @@ fn dynamics_algorithms_do_not_allocate() {
     audit.check(
         "LinearInParameters::inverse_dynamics_mdot_adjoint (last body)",
         |k| {
-            let s = st.get(k);
             dynamics
-                .inverse_dynamics_mdot_adjoint(
-                    &s[0],
-                    &s[1],
-                    &s[2],
-                    &s[3],
-                    &last,
-                    &mut v,
-                    &mut grad_last,
-                )
+                .inverse_dynamics_mdot_adjoint(&st.operator(k), &last, &mut v, &mut grad_last)
                 .expect("valid columns");
         },
     );
     audit.check(
         "LinearInParameters::inverse_dynamics_mdot_adjoint (scattered)",
         |k| {
-            let s = st.get(k);
             dynamics
-                .inverse_dynamics_mdot_adjoint(
-                    &s[0], &s[1], &s[2], &s[3], &adapted, &mut v, &mut grad,
-                )
+                .inverse_dynamics_mdot_adjoint(&st.operator(k), &adapted, &mut v, &mut grad)
                 .expect("valid columns");
         },
     );
@@ -308,7 +305,16 @@ fn regressors_do_not_allocate() {
     });
     audit.check("LinearInParameters::regressor_paper", |k| {
         let s = st.get(k);
-        dynamics.regressor_paper(&s[0], &s[1], &s[3], &s[4], 1.0, &mut y);
+        dynamics.regressor_paper(
+            &RneaMdotInput {
+                q: &s[0],
+                qd: &s[1],
+                a: &s[3],
+                z: &s[4],
+            },
+            1.0,
+            &mut y,
+        );
     });
     audit.finish();
 }

@@ -8,6 +8,21 @@ use crate::model::Model;
 use crate::spatial::{Force, Inertia, Motion, Transform, cross, mat_tr_vec};
 use nalgebra::{DMatrix, Vector3};
 
+/// The arguments of one closed-loop right-hand side for
+/// [`Dynamics::all_terms`](crate::Dynamics::all_terms): the state `(q, qd)`, the applied
+/// torque `tau` and the joint rates `z` of `Mdot z`, each of length n.
+#[derive(Debug, Clone, Copy)]
+pub struct AllTermsInput<'a> {
+    /// Joint positions q.
+    pub q: &'a [f64],
+    /// Joint velocities qd.
+    pub qd: &'a [f64],
+    /// Applied torque tau.
+    pub tau: &'a [f64],
+    /// Joint rates z (`Mdot z` is computed).
+    pub z: &'a [f64],
+}
+
 /// Results and workspace of [`all_terms`], built once per model so that the pass
 /// allocates nothing. All per-body quantities are in body coordinates.
 #[derive(Clone, Debug)]

@@ -50,7 +50,7 @@ pub mod mdot;
 pub mod rnea;
 pub mod rnea_mdot;
 
-pub use all_terms::{AllTerms, all_terms};
+pub use all_terms::{AllTerms, AllTermsInput, all_terms};
 pub use bias::bias;
 pub use coriolis::coriolis_matrix;
 pub use crba::crba;
@@ -60,7 +60,7 @@ pub use gravity::gravity;
 pub use kinematics::forward_kinematics;
 pub use mdot::mass_matrix_derivative;
 pub use rnea::rnea;
-pub use rnea_mdot::{RneaMdotAdjoint, RneaMdotPass, rnea_mdot};
+pub use rnea_mdot::{RneaMdotAdjoint, RneaMdotInput, RneaMdotPass, rnea_mdot};
 
 #[inline(always)]
 pub(crate) fn check_len<T>(name: &str, s: &[T], n: usize) {

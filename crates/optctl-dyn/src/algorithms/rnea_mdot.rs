@@ -44,6 +44,21 @@ pub fn rnea_mdot<'a, T: Scalar>(
     &data.tau
 }
 
+/// The arguments of the operator `M(q) a + C(q, qd) qd + G(q) - 1/2 Mdot(q, qd) z`
+/// ([`rnea_mdot`], the pass types, [`crate::Dynamics::inverse_dynamics_mdot`]): the state
+/// `(q, qd)`, the acceleration `a` and the joint rates `z`, each of length n.
+#[derive(Debug, Clone, Copy)]
+pub struct RneaMdotInput<'a, T = f64> {
+    /// Joint positions q.
+    pub q: &'a [T],
+    /// Joint velocities qd.
+    pub qd: &'a [T],
+    /// The acceleration a.
+    pub a: &'a [T],
+    /// The joint rates z.
+    pub z: &'a [T],
+}
+
 /// One evaluation of [`rnea_mdot`] whose results stay readable: the torque, the body
 /// regressors `Y_k` of that torque ([`RneaMdotAdjoint`] adds the adjoint product `Y' z`). The pass borrows the model and the workspace, so no other
 /// algorithm can overwrite the forward-pass results it reads.
@@ -55,15 +70,8 @@ pub struct RneaMdotPass<'a, T: Scalar> {
 
 impl<'a, T: Scalar> RneaMdotPass<'a, T> {
     /// Runs [`rnea_mdot`] (panics on a slice length other than `model.dof()`).
-    pub fn new(
-        model: &'a Model<T>,
-        data: &'a mut Data<T>,
-        q: &[T],
-        qd: &[T],
-        a: &[T],
-        z: &[T],
-    ) -> Self {
-        run::<T, false>(model, data, q, qd, a, z);
+    pub fn new(model: &'a Model<T>, data: &'a mut Data<T>, x: &RneaMdotInput<'_, T>) -> Self {
+        run::<T, false>(model, data, x.q, x.qd, x.a, x.z);
         RneaMdotPass { model, data }
     }
 
@@ -130,15 +138,8 @@ impl<'a, T: Scalar> std::ops::Deref for RneaMdotAdjoint<'a, T> {
 impl<'a, T: Scalar> RneaMdotAdjoint<'a, T> {
     /// Runs [`rnea_mdot`] and the recursion `dV_k = kXp dV_p + v_k x S_k z_k` (the
     /// derivative of the twist `V_k` of the joint rates `z`, into `data.rnea_mdot.dv`).
-    pub fn new(
-        model: &'a Model<T>,
-        data: &'a mut Data<T>,
-        q: &[T],
-        qd: &[T],
-        a: &[T],
-        z: &[T],
-    ) -> Self {
-        run::<T, true>(model, data, q, qd, a, z);
+    pub fn new(model: &'a Model<T>, data: &'a mut Data<T>, x: &RneaMdotInput<'_, T>) -> Self {
+        run::<T, true>(model, data, x.q, x.qd, x.a, x.z);
         RneaMdotAdjoint(RneaMdotPass { model, data })
     }
 
@@ -328,7 +329,7 @@ mod tests {
             let theta = model.params();
             let x = inputs(n, |i, r| ((3 * i + 7 * r) as f64 * 0.37).sin() * 1.5);
             let (q, qd, a, z) = (&x[0], &x[1], &x[2], &x[3]);
-            let pass = RneaMdotPass::new(&model, &mut data, q, qd, a, z);
+            let pass = RneaMdotPass::new(&model, &mut data, &RneaMdotInput { q, qd, a, z });
             let tau = pass.torque().to_vec();
             let mut y = vec![vec![0.0; 10 * n]; n];
             for k in 0..n {
@@ -382,7 +383,8 @@ mod tests {
                 let mut grad = vec![0.0; cols.len()];
                 let mut adapted = model.clone();
                 adapted.set_param_values(&cols, &theta).unwrap();
-                let pass = RneaMdotAdjoint::new(&adapted, &mut data, q, qd, a, z);
+                let input = RneaMdotInput { q, qd, a, z };
+                let pass = RneaMdotAdjoint::new(&adapted, &mut data, &input);
                 let tau = pass.torque().to_vec();
                 pass.adjoint(&cols, &mut grad).unwrap();
                 assert!(pass.adjoint(&cols, &mut grad[1..]).is_err());
@@ -399,7 +401,7 @@ mod tests {
                     assert!((tau[i] - want[i]).abs() <= 1e-12 * want[i].abs().max(1.0));
                 }
                 let mut y = vec![vec![0.0; 10 * n]; n];
-                let pass = RneaMdotPass::new(&m2, &mut d2, q, qd, a, z);
+                let pass = RneaMdotPass::new(&m2, &mut d2, &RneaMdotInput { q, qd, a, z });
                 for k in 0..n {
                     pass.body_regressor(k, |i, r| {
                         y[i][10 * k..10 * k + 10].copy_from_slice(r);

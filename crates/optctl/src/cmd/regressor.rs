@@ -10,6 +10,7 @@
 //! output also holds psi (the unknown columns) and psi0 (the known columns times their
 //! values) of eq (47).
 
+use optctl_dyn::RneaMdotInput;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
@@ -409,7 +410,16 @@ fn numeric(
         match kind {
             RegressorKind::Standard => nm.regressor_standard(&x[0], &x[1], &x[2], &mut y),
             RegressorKind::SlotineLi => nm.regressor_slotine_li(&x[0], &x[1], &x[2], &x[3], &mut y),
-            RegressorKind::Paper => nm.regressor_paper(&x[0], &x[1], &x[2], &x[3], t11, &mut y),
+            RegressorKind::Paper => nm.regressor_paper(
+                &RneaMdotInput {
+                    q: &x[0],
+                    qd: &x[1],
+                    a: &x[2],
+                    z: &x[3],
+                },
+                t11,
+                &mut y,
+            ),
         }
         if y.iter().any(|v| !v.is_finite()) {
             return Err(CliError::run(format!(
