@@ -22,7 +22,7 @@ use nalgebra::{DMatrix, DVector};
 use optctl_core::{Design, solve_care};
 use optctl_dyn::Dynamics;
 
-use crate::baselines::{check_matrix, check_positive};
+use crate::baselines::{check_matrix, check_positive, spd_inverse};
 use crate::controller::{ControlInput, ControlOutput, Controller};
 use crate::error::{CtrlError, check_len};
 
@@ -65,15 +65,7 @@ impl<D: Dynamics> ComputedTorqueLqr<D> {
             }
             None => zero,
         };
-        let r_inv =
-            r.clone()
-                .cholesky()
-                .map(|c| c.inverse())
-                .ok_or_else(|| CtrlError::Dimension {
-                    name: "R".into(),
-                    expected: "a symmetric positive definite matrix".into(),
-                    got: "one that is not positive definite".into(),
-                })?;
+        let r_inv = spd_inverse("R", r, "a symmetric positive definite matrix")?;
         let mut b = DMatrix::zeros(2 * n, n);
         b.view_mut((0, 0), (n, n)).fill_with_identity();
         let mut a = DMatrix::zeros(2 * n, 2 * n);

@@ -72,16 +72,25 @@ pub(crate) fn inverses(
     }
     check_finite("M0", m0)?;
     let t11_inv = crate::optimal::t11_inverse(design)?;
-    let m0_inv =
-        m0.clone()
-            .cholesky()
-            .map(|c| c.inverse())
-            .ok_or_else(|| CtrlError::Dimension {
-                name: "M0".into(),
-                expected: "a symmetric positive definite inertia matrix".into(),
-                got: "one that is not positive definite".into(),
-            })?;
+    let m0_inv = spd_inverse("M0", m0, "a symmetric positive definite inertia matrix")?;
     Ok((t11_inv, m0_inv))
+}
+
+/// The inverse of the symmetric positive definite `m` by its Cholesky factor, or an error
+/// naming the matrix (`name`) and what it must be (`expected`).
+pub(crate) fn spd_inverse(
+    name: &str,
+    m: &DMatrix<f64>,
+    expected: &str,
+) -> Result<DMatrix<f64>, CtrlError> {
+    m.clone()
+        .cholesky()
+        .map(|c| c.inverse())
+        .ok_or_else(|| CtrlError::Dimension {
+            name: name.into(),
+            expected: expected.into(),
+            got: "one that is not positive definite".into(),
+        })
 }
 
 /// Checks that `m` is `rows x cols` with finite entries.

@@ -29,7 +29,7 @@ use nalgebra::{DMatrix, DVector};
 use optctl_core::Design;
 use optctl_dyn::LinearInParameters;
 
-use crate::baselines::{check_matrix, check_positive, inverses};
+use crate::baselines::{check_matrix, check_positive, inverses, spd_inverse};
 use crate::controller::{ControlInput, ControlOutput, Controller};
 use crate::error::{CtrlError, check_len};
 use crate::params::select_parameters;
@@ -80,15 +80,7 @@ impl<D: LinearInParameters> SlotineLi<D> {
             DMatrix::zeros(0, 0)
         } else {
             check_positive("Gamma", &gamma, true)?;
-            gamma
-                .clone()
-                .cholesky()
-                .map(|c| c.inverse())
-                .ok_or_else(|| CtrlError::Dimension {
-                    name: "Gamma".into(),
-                    expected: "a symmetric positive definite matrix".into(),
-                    got: "one that is not positive definite".into(),
-                })?
+            spd_inverse("Gamma", &gamma, "a symmetric positive definite matrix")?
         };
         let np = model.num_params();
         let mut theta_known = DVector::from_column_slice(model.params());
