@@ -43,7 +43,7 @@ mod urdf_regressor;
 mod urdf_xml;
 pub mod warning;
 
-pub use algorithms::{NotPositiveDefinite, RneaMdotAdjoint, RneaMdotPass};
+pub use algorithms::{NotPositiveDefinite, RneaMdotAdjoint, RneaMdotInput, RneaMdotPass};
 pub use base_params::{BaseParamOptions, BaseParameters};
 pub use builder::{BodySpec, ModelBuilder};
 pub use coriolis_variant::CoriolisVariant;
