@@ -8,8 +8,8 @@
 use nalgebra::{DMatrix, DVector};
 use optctl_core::rng::{Lcg64, Rng64};
 use optctl_dyn::algorithms::{
-    AllTerms, RneaMdotAdjoint, RneaMdotPass, all_terms, coriolis_matrix, crba, forward_dynamics,
-    gravity, kinetic_energy, mass_matrix_derivative, rnea, rnea_mdot,
+    AllTerms, RneaMdotAdjoint, RneaMdotInput, RneaMdotPass, all_terms, coriolis_matrix, crba,
+    forward_dynamics, gravity, kinetic_energy, mass_matrix_derivative, rnea, rnea_mdot,
 };
 use optctl_dyn::regressor::{regressor_paper, regressor_slotine_li, regressor_standard};
 use optctl_dyn::{Data, MimicMode, Model, ModelError, UrdfOptions};
@@ -242,8 +242,14 @@ fn every_term_is_the_reduced_full_term() {
         let want = &m * col(&qdd) + &c * col(&qd) + &g - &mdot * col(&z) * 0.5;
         close(&t, &want, "rnea_mdot");
         let mut yb = DMatrix::<f64>::zeros(n, np);
+        let input = RneaMdotInput {
+            q: &q,
+            qd: &qd,
+            a: &qdd,
+            z: &z,
+        };
         {
-            let pass = RneaMdotPass::new(&model, &mut d, &q, &qd, &qdd, &z);
+            let pass = RneaMdotPass::new(&model, &mut d, &input);
             for k in 0..nb {
                 pass.body_regressor(k, |i, row| {
                     for c in 0..10 {
@@ -259,7 +265,7 @@ fn every_term_is_the_reduced_full_term() {
         );
         let cols: Vec<usize> = (0..np).collect();
         let mut grad = vec![0.0; np];
-        RneaMdotAdjoint::new(&model, &mut d, &q, &qd, &qdd, &z)
+        RneaMdotAdjoint::new(&model, &mut d, &input)
             .adjoint(&cols, &mut grad)
             .unwrap();
         close(&col(&grad), &(yb.transpose() * col(&z)), "adjoint Y' z");
