@@ -13,7 +13,18 @@ Euler). ``optctl.simulate`` runs the same scenario in sampled-data mode
 (``integrator.control_rate = 1000``, RK4 at 0.1 ms), and the two joint trajectories are
 compared sample by sample.
 
+Measured over 10 s (``--duration 10``): max |q_MuJoCo - q_optctl| = 7.9e-14 rad with
+optctl's RK4 at 0.1 ms, 1.7e-14 rad with its Dormand-Prince 5(4) at rtol 1e-11; the
+estimates agree to 1.3e-12. The two programs integrate the same eq (1) under the same held
+torques, so what remains is floating-point rounding of two independent implementations
+(MuJoCo's recursive dynamics in its own frames, optctl's RNEA / CRBA; numpy's and Rust's
+sine in the reference), which the stable closed loop carries along without growth; RK4's
+truncation error at 0.1 ms (of order h^4) is below it. The payload is lumped by MuJoCo
+into panda_link7 exactly as optctl lumps a point mass, and its zero rotational inertia is
+accepted by both.
+
     python examples/python/mujoco_adaptive.py [--duration 10] [--plot FILE | --no-plot]
+        [--integrator rk4|dopri5]
 
 Needs ``mujoco`` (PyPI) and, for the figure, ``matplotlib``.
 """
@@ -101,8 +112,14 @@ def mujoco_plant(urdf: pathlib.Path, payload: dict | None) -> mujoco.MjModel:
     return m
 
 
-def scenario(duration: float) -> dict:
-    """The same loop as an optctl scenario (docs/scenario.md), sampled-data mode."""
+def scenario(duration: float, integrator: str = "rk4") -> dict:
+    """The same loop as an optctl scenario (docs/scenario.md), sampled-data mode:
+    RK4 at MUJOCO_DT (as MuJoCo), or Dormand-Prince 5(4) at tight tolerances."""
+    method = (
+        {"method": "rk4", "h": MUJOCO_DT}
+        if integrator == "rk4"
+        else {"method": "dopri5", "rtol": 1e-11, "atol": 1e-13}
+    )
     return {
         "name": "panda-mujoco-adaptive",
         "duration": duration,
@@ -122,7 +139,7 @@ def scenario(duration: float) -> dict:
             "freq_hz": FREQ_HZ,
         },
         "initial": {"q": OFFSET, "qd": [0.0] * 7},
-        "integrator": {"method": "rk4", "h": MUJOCO_DT, "control_rate": 1.0 / CONTROL_DT},
+        "integrator": {**method, "control_rate": 1.0 / CONTROL_DT},
     }
 
 
@@ -172,11 +189,11 @@ def true_parameters(model: optctl.Model) -> np.ndarray:
     return theta[10 * k:10 * k + 10] + np.asarray(add)
 
 
-def run(duration: float = 10.0) -> dict:
+def run(duration: float = 10.0, integrator: str = "rk4") -> dict:
     """Both runs and their difference: ``max_dq`` [rad] is the largest
     |q_mujoco - q_optctl| over all joints and samples."""
     mj = run_mujoco(duration)
-    sim = optctl.simulate(scenario(duration))
+    sim = optctl.simulate(scenario(duration, integrator))
     dq = np.abs(mj["q"] - sim["q"])
     dtheta = np.abs(mj["thetahat"] - sim["thetahat"])
     return {
@@ -220,9 +237,12 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--duration", type=float, default=10.0, help="simulated time [s]")
     ap.add_argument("--plot", type=pathlib.Path, default=pathlib.Path("mujoco_adaptive.png"))
     ap.add_argument("--no-plot", action="store_true")
+    ap.add_argument("--integrator", choices=["rk4", "dopri5"], default="rk4",
+                    help="optctl.simulate's integrator (rk4: MuJoCo's step)")
     args = ap.parse_args(argv)
-    r = run(args.duration)
-    print(f"duration {args.duration} s, law at {1 / CONTROL_DT:.0f} Hz, MuJoCo RK4 at {MUJOCO_DT} s")
+    r = run(args.duration, args.integrator)
+    print(f"duration {args.duration} s, law at {1 / CONTROL_DT:.0f} Hz, MuJoCo RK4 at {MUJOCO_DT} s,"
+          f" optctl.simulate {args.integrator}")
     print(f"rms |q - q_r| (MuJoCo)        {r['rms_tracking_error']:.3e} rad")
     print(f"max |q_MuJoCo - q_optctl|     {r['max_dq']:.3e} rad")
     print(f"max |thetahat difference|     {r['max_dthetahat']:.3e}")

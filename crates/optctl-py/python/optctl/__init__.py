@@ -30,15 +30,19 @@ from ._optctl import (
     simulate_toml,
     synthesize,
 )
+from ._types import Limits, MimicJoint, SimResult
 
 __all__ = [
     "AdaptiveLaw",
     "Design",
+    "Limits",
+    "MimicJoint",
     "Model",
     "ModelError",
     "OptimalLaw",
     "Partition",
     "ScenarioError",
+    "SimResult",
     "SimulationError",
     "SynthError",
     "__version__",

@@ -6,21 +6,39 @@ Coordination and Control", IEEE Trans. Automatic Control 35(11), 1990.
 
 from __future__ import annotations
 
-import os
-from typing import Any, Dict, List, Optional, Sequence, Tuple, TypedDict, Union
+from typing import Any, Dict, List, Optional, Sequence, Tuple, Union, final
 
-import numpy as np
-import numpy.typing as npt
+from ._types import (
+    ArrayLike,
+    FloatArray,
+    IntArray,
+    Limits,
+    MimicJoint,
+    PathLike,
+    SimResult,
+    Weight,
+)
 
 __version__: str
-
-FloatArray = npt.NDArray[np.float64]
-IntArray = npt.NDArray[np.int64]
-#: Anything numpy turns into a float64 array (float64 arrays are read without a copy).
-ArrayLike = npt.ArrayLike
-#: A weight: a number (times I), a diagonal (1-D) or a matrix (2-D).
-Weight = Union[float, ArrayLike]
-PathLike = Union[str, "os.PathLike[str]"]
+__all__ = [
+    "__version__",
+    "ModelError",
+    "SynthError",
+    "ScenarioError",
+    "SimulationError",
+    "Model",
+    "Partition",
+    "Design",
+    "OptimalLaw",
+    "AdaptiveLaw",
+    "synthesize",
+    "simulate",
+    "simulate_toml",
+    "set_num_threads",
+    "get_num_threads",
+    "_rust_loop_seconds",
+    "_rust_law_step_seconds",
+]
 
 class ModelError(ValueError):
     """A URDF that is not a rigid-body model, or bad input to a model method or a law
@@ -38,18 +56,7 @@ class SimulationError(RuntimeError):
     """A closed-loop run that failed: divergence, step-size underflow, step budget
     (``optctl simulate`` exits 1)."""
 
-class MimicJoint(TypedDict):
-    joint: str
-    follows: str
-    multiplier: float
-    offset: float
-
-class Limits(TypedDict):
-    lower: FloatArray
-    upper: FloatArray
-    velocity: FloatArray
-    effort: FloatArray
-
+@final
 class Model:
     """A rigid-body model loaded from a URDF (fixed base; revolute, continuous, prismatic
     and fixed joints; mimic joints coupled or independent).
@@ -156,6 +163,7 @@ class Model:
         """The psi / psi0 split of eq (47) for the unknown parameters (parameter names, or
         body names for all ten of a body)."""
 
+@final
 class Partition:
     """Y theta = psi theta_u + psi0 (eq 47): psi the columns of the unknown parameters,
     psi0 the known columns times the model's values."""
@@ -170,11 +178,12 @@ class Partition:
     def known_values(self) -> FloatArray: ...
     @property
     def num_params(self) -> int: ...
-    def split(self, Y: ArrayLike) -> Tuple[FloatArray, FloatArray]:
-        """(psi, psi0) from Y ``(n, p)`` or a batch ``(N, n, p)``."""
+    def split(self, y: ArrayLike) -> Tuple[FloatArray, FloatArray]:
+        """(psi, psi0) from a regressor Y ``(n, p)`` or a batch ``(N, n, p)``."""
     def assemble(self, theta_u: ArrayLike) -> FloatArray:
         """The full theta with theta_u at the unknown indices."""
 
+@final
 class Design:
     """T0 = [[T11, T12], [0, I]] (eq 12) and K of V (28), solving eq (22) (eq (32) with S)."""
 
@@ -212,12 +221,13 @@ def synthesize(Q: Weight, R: Weight, S: Optional[ArrayLike] = None) -> Design:
     """Theorem 1 (eqs 22-26), or eqs (29)-(32) with the cross weight S: the same numbers
     as ``optctl synth``. Raises ``SynthError``."""
 
+@final
 class OptimalLaw:
     """The optimal torque law: eq (36), or (37) when T11 = t11 I, on ``model``."""
 
-    def __init__(
-        self, model: Model, Q: Weight, R: Weight, S: Optional[ArrayLike] = None
-    ) -> None: ...
+    def __new__(
+        cls, model: Model, Q: Weight, R: Weight, S: Optional[ArrayLike] = None
+    ) -> OptimalLaw: ...
     def torque(
         self, q: ArrayLike, qd: ArrayLike, q_r: ArrayLike, qd_r: ArrayLike, qdd_r: ArrayLike
     ) -> FloatArray:
@@ -235,14 +245,15 @@ class OptimalLaw:
     @property
     def dof(self) -> int: ...
 
+@final
 class AdaptiveLaw:
     """The self-optimizing adaptive law (48)-(49): tau = (psi thetahat + psi0 + u*) / t11
     and thetahat' = -K_theta^-1 psi' z1. Needs T11 = t11 I. ``step(dt, ...)`` returns the
     torque to hold for a sample and advances thetahat by explicit Euler, as the
     sampled-data mode of ``optctl simulate`` does."""
 
-    def __init__(
-        self,
+    def __new__(
+        cls,
         model: Model,
         Q: Weight,
         R: Weight,
@@ -250,7 +261,7 @@ class AdaptiveLaw:
         k_theta: Weight,
         thetahat0: Optional[ArrayLike] = None,
         S: Optional[ArrayLike] = None,
-    ) -> None: ...
+    ) -> AdaptiveLaw: ...
     def torque(
         self, q: ArrayLike, qd: ArrayLike, q_r: ArrayLike, qd_r: ArrayLike, qdd_r: ArrayLike
     ) -> FloatArray:
@@ -292,31 +303,6 @@ class AdaptiveLaw:
     def model(self) -> Model: ...
     @property
     def dof(self) -> int: ...
-
-class SimResult(TypedDict):
-    """One row per log sample."""
-
-    t: FloatArray
-    q: FloatArray
-    qd: FloatArray
-    q_r: FloatArray
-    tau: FloatArray
-    u: FloatArray
-    V: FloatArray
-    V_X: FloatArray
-    J: FloatArray
-    J_eq52: FloatArray
-    J_star: FloatArray
-    L: FloatArray
-    L_star: FloatArray
-    dVdt: FloatArray
-    dVXdt: FloatArray
-    thetahat: FloatArray
-    summary: Dict[str, Any]
-    name: str
-    joint_names: List[str]
-    theta_names: List[str]
-    design: Design
 
 def simulate(
     scenario: Union[PathLike, Dict[str, Any]], base_dir: Optional[PathLike] = None
