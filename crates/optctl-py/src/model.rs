@@ -20,15 +20,16 @@ use crate::partition::PyPartition;
 /// (inertias violating the triangle inequality); the loader of this version refuses those
 /// in every mode, so both modes load the same models for now.
 pub fn urdf_options(mimic: MimicMode, strict: bool) -> UrdfOptions {
-    let options = UrdfOptions::default().mimic(mimic);
-    // With `UrdfOptions::strict`: `options.strict = strict;` (and `let mut options`).
+    // Wiring, once `UrdfOptions::strict(bool)` exists: the next line becomes
+    // `UrdfOptions::default().mimic(mimic).strict(strict)` (and this `let _` goes).
     let _ = strict;
-    options
+    UrdfOptions::default().mimic(mimic)
 }
 
 /// The warnings of a load, as text (none in this version of the loader).
 pub fn model_warnings(model: &Model<f64>) -> Vec<String> {
-    // With `Model::warnings`: `model.warnings().iter().map(|w| w.to_string()).collect()`.
+    // Wiring, once `Model::warnings()` exists: the next line becomes
+    // `model.warnings().iter().map(ToString::to_string).collect()` (and this `let _` goes).
     let _ = model;
     Vec::new()
 }

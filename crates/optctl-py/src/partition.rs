@@ -99,9 +99,11 @@ impl PyPartition {
         // SAFETY: both arrays are new and referenced nowhere else.
         let (po, p0o) = unsafe { (data_mut(&psi), data_mut(&psi0)) };
         let (mut ym, mut pm, mut p0) = (DMatrix::zeros(n, p), DMatrix::zeros(n, u), vec![0.0; n]);
-        let arr = a.array();
-        let view = arr.readonly();
-        let view = view.as_array();
+        let guard = a
+            .array()
+            .try_readonly()
+            .map_err(|e| model_err(format!("Y: {e}")))?;
+        let view = guard.as_array();
         for k in 0..count {
             for i in 0..n {
                 for j in 0..p {
