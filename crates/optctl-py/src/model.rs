@@ -20,16 +20,15 @@ use crate::partition::PyPartition;
 /// (inertias violating the triangle inequality); the loader of this version refuses those
 /// in every mode, so both modes load the same models for now.
 pub fn urdf_options(mimic: MimicMode, strict: bool) -> UrdfOptions {
-    // Wiring, once `UrdfOptions::strict(bool)` exists: the next line becomes
-    // `UrdfOptions::default().mimic(mimic).strict(strict)` (and this `let _` goes).
+    let options = UrdfOptions::default().mimic(mimic);
+    // With `UrdfOptions::strict`: `options.strict = strict;` (and `let mut options`).
     let _ = strict;
-    UrdfOptions::default().mimic(mimic)
+    options
 }
 
 /// The warnings of a load, as text (none in this version of the loader).
 pub fn model_warnings(model: &Model<f64>) -> Vec<String> {
-    // Wiring, once `Model::warnings()` exists: the next line becomes
-    // `model.warnings().iter().map(ToString::to_string).collect()` (and this `let _` goes).
+    // With `Model::warnings`: `model.warnings().iter().map(|w| w.to_string()).collect()`.
     let _ = model;
     Vec::new()
 }

@@ -30,18 +30,18 @@ def test_hierarchy():
     assert not issubclass(optctl.SimulationError, ValueError)
 
 
-@pytest.mark.parametrize("urdf", sorted(p.name for p in BAD.glob("*.urdf")))
-def test_bad_urdf_raises_model_error_with_the_cli_message(cli, urdf):
-    path = f"fixtures/bad/{urdf}"
-    p = subprocess.run([str(cli), "regressor", path, "--symbolic"], cwd=ROOT, capture_output=True, text=True)
-    if p.returncode == 0:
-        # A file the loader accepts (with warnings): Python loads it too.
-        optctl.Model.from_urdf(path)
-        return
-    assert p.returncode == 2 and p.stderr.startswith("error: ")
-    msg = p.stderr[len("error: "):].rstrip("\n")
+# URDFs in fixtures/bad/ that are valid (used by bad scenarios).
+VALID = {"torque_limited_two_link.urdf"}
+
+
+@pytest.mark.parametrize("urdf", sorted(p.name for p in BAD.glob("*.urdf") if p.name not in VALID))
+def test_bad_urdf_raises_model_error_with_the_cli_message(cli, tmp_path, urdf):
+    states = tmp_path / "s.json"
+    states.write_text('{"samples": [{"q": [0.0]}]}')
+    code, msg = cli_error(cli, "dynamics", f"fixtures/bad/{urdf}", "--states", str(states))
+    assert code == 2
     with pytest.raises(optctl.ModelError) as e:
-        optctl.Model.from_urdf(path)
+        optctl.Model.from_urdf(f"fixtures/bad/{urdf}")
     assert str(e.value) == msg
 
 
