@@ -516,9 +516,7 @@ pub fn check_rigid_body(mass: f64, ic: &Matrix3<f64>, offset: f64) -> Result<[f6
     if mass < 0.0 {
         return Err(format!("negative mass {mass}"));
     }
-    let eig = SymmetricEigen::new(*ic).eigenvalues;
-    let mut l = [eig[0], eig[1], eig[2]];
-    l.sort_by(f64::total_cmp);
+    let l = principal_moments(ic);
     let tol = PSD_TOL * l[2].abs().max(l[0].abs()).max(mass * offset * offset);
     if l[0] < -tol {
         return Err(format!(
@@ -528,6 +526,15 @@ pub fn check_rigid_body(mass: f64, ic: &Matrix3<f64>, offset: f64) -> Result<[f6
     }
     // Moments within rounding of zero are zero (a point mass written with noise).
     Ok(l.map(|x| if x.abs() <= tol { 0.0 } else { x }))
+}
+
+/// The principal moments of a symmetric rotational inertia `ic`, ascending (its
+/// eigenvalues).
+pub fn principal_moments(ic: &Matrix3<f64>) -> [f64; 3] {
+    let eig = SymmetricEigen::new(*ic).eigenvalues;
+    let mut l = [eig[0], eig[1], eig[2]];
+    l.sort_by(f64::total_cmp);
+    l
 }
 
 /// Whether ascending principal moments violate the triangle inequality `I1 + I2 >= I3`

@@ -17,15 +17,16 @@
 //! - Joint axes are normalized (a zero axis is an error); joint and inertial origins take
 //!   `xyz` and `rpy`.
 //! - Inertial data are checked per link ([`crate::model::check_rigid_body`]: mass `>= 0`,
-//!   the tensor as written positive semidefinite, so point masses and rods load); principal
-//!   moments violating the triangle inequality load as written with a
-//!   [`ModelWarning::TriangleInequality`], or are refused with [`UrdfOptions::strict`]. A
-//!   joint that moves no mass (e.g. a leaf link without `<inertial>`) or turns no inertia
-//!   about its axis is an error since `M(q)` would be singular.
-//! - The rigid-body terms are evaluated once at a generic state: a joint whose motion
-//!   repeats that of joints nearer the root (`M(q)` singular everywhere, e.g. coaxial joints
-//!   with only massless links between them) and numbers so large that the terms overflow
-//!   are errors too.
+//!   the tensor as written positive semidefinite, so point masses and rods load). What
+//!   Pinocchio and urdfdom load as written loads as written with a warning, and
+//!   [`UrdfOptions::strict`] refuses it: principal moments violating the triangle
+//!   inequality ([`ModelWarning::TriangleInequality`]), a negative principal moment
+//!   ([`ModelWarning::NotPositiveSemidefinite`]), and a joint that makes `M(q)` singular
+//!   ([`ModelWarning::SingularMassMatrix`]: it moves no mass, e.g. a leaf link without
+//!   `<inertial>`, turns no inertia about its axis, or repeats the motion of joints nearer
+//!   the root, e.g. coaxial joints with only massless links between them, found by
+//!   evaluating the rigid-body terms at a generic state). A negative mass is an error.
+//! - Numbers so large that the rigid-body terms overflow at that state are errors.
 
 use crate::algorithms::{coriolis_matrix, crba, gravity, mass_matrix_derivative, rnea};
 use crate::data::Data;
@@ -33,8 +34,8 @@ use crate::error::ModelError;
 use crate::joint::{Axis, Joint, JointKind};
 use crate::mimic::{MimicMode, MimicSpec};
 use crate::model::{
-    BodySpec, JointFriction, JointLimits, Model, check_rigid_body, triangle_message,
-    violates_triangle_inequality,
+    BodySpec, JointFriction, JointLimits, Model, check_rigid_body, principal_moments,
+    triangle_message, violates_triangle_inequality,
 };
 use crate::spatial::{Inertia, Transform, rpy_to_matrix, skew};
 use crate::urdf_options::UrdfOptions;
@@ -268,8 +269,21 @@ fn build(robot: &Robot, file: &str, options: &UrdfOptions) -> Result<Model<f64>,
             // The tensor as written: its principal moments are those about the centre of
             // mass in any frame, without the rounding of a parallel-axis round trip.
             let offset = inertia.h.norm() / if m > 0.0 { m } else { 1.0 };
-            let moments = check_rigid_body(m, &i_written, offset).map_err(bad)?;
-            if violates_triangle_inequality(&moments) {
+            let moments = match check_rigid_body(m, &i_written, offset) {
+                Ok(moments) => Some(moments),
+                // Not positive semidefinite (the mass is not negative): Pinocchio and
+                // urdfdom load it as written.
+                Err(_) if !options.strict && m >= 0.0 => {
+                    warnings.push(ModelWarning::NotPositiveSemidefinite {
+                        file: f(),
+                        link: link.name.clone(),
+                        moments: principal_moments(&i_written),
+                    });
+                    None
+                }
+                Err(reason) => return Err(bad(reason)),
+            };
+            if let Some(moments) = moments.filter(violates_triangle_inequality) {
                 if options.strict {
                     return Err(bad(triangle_message(&moments)));
                 }
@@ -391,6 +405,37 @@ fn build(robot: &Robot, file: &str, options: &UrdfOptions) -> Result<Model<f64>,
         bodies,
     )?;
     model.warnings = warnings;
+    let singular = match massless_joint(&model, robot, file) {
+        Some(e) => {
+            check_test_configuration(&model, file)?;
+            Some(e)
+        }
+        None => check_test_configuration(&model, file)?,
+    };
+    if let Some(e) = singular {
+        let joint = match &e {
+            ModelError::SingularMass { joint, .. } | ModelError::DependentJoint { joint, .. } => {
+                joint.clone()
+            }
+            _ => String::new(),
+        };
+        if options.strict {
+            return Err(e);
+        }
+        model.warnings.push(ModelWarning::SingularMassMatrix {
+            file: f(),
+            joint,
+            cause: e.to_string(),
+        });
+    }
+    Ok(model)
+}
+
+/// The first joint that structurally makes `M(q)` singular (see
+/// `Model::first_massless_joint`), as the error strict loading returns, naming the links
+/// without `<inertial>` when that is the cause.
+fn massless_joint(model: &Model<f64>, robot: &Robot, file: &str) -> Option<ModelError> {
+    let f = || file.to_string();
     if let Some((i, why)) = model.first_massless_joint() {
         let links = model.merged_links(i);
         let with_inertial = |name: &String| {
@@ -412,7 +457,7 @@ fn build(robot: &Robot, file: &str, options: &UrdfOptions) -> Result<Model<f64>,
         } else {
             String::new()
         };
-        return Err(ModelError::SingularMass {
+        return Some(ModelError::SingularMass {
             file: f(),
             joint: model.all_joint_names()[i].clone(),
             reason: why.reason(),
@@ -420,8 +465,7 @@ fn build(robot: &Robot, file: &str, options: &UrdfOptions) -> Result<Model<f64>,
             detail,
         });
     }
-    check_test_configuration(&model, file)?;
-    Ok(model)
+    None
 }
 
 /// Whether a body certainly has mass and a positive definite rotational inertia about its
@@ -447,7 +491,10 @@ const DEPENDENT_PIVOT: f64 = 1e-12;
 /// repeats that of joints nearer the root (e.g. two coaxial joints with only massless links
 /// between them makes `M` singular at every configuration), and numbers so large that the
 /// dynamics overflow.
-fn check_test_configuration(model: &Model<f64>, file: &str) -> Result<(), ModelError> {
+fn check_test_configuration(
+    model: &Model<f64>,
+    file: &str,
+) -> Result<Option<ModelError>, ModelError> {
     let n = model.dof();
     let names = model.joint_names();
     let q: Vec<f64> = (0..n).map(|i| 0.8 * (1.7 * i as f64 + 0.5).sin()).collect();
@@ -495,7 +542,7 @@ fn check_test_configuration(model: &Model<f64>, file: &str) -> Result<(), ModelE
     // tensors can make it singular.
     let theta = model.params();
     if (0..model.nbodies()).all(|b| certainly_positive_definite(model.inertia(b))) {
-        return Ok(());
+        return Ok(None);
     }
     // A joint whose subtree has no moment of inertia about its axis here (M_kk zero to
     // rounding of the composite inertia it is projected from).
@@ -522,20 +569,20 @@ fn check_test_configuration(model: &Model<f64>, file: &str) -> Result<(), ModelE
                     "; the bodies it moves lie on its axis at a test configuration",
                 )
             };
-            return Err(ModelError::SingularMass {
+            return Ok(Some(ModelError::SingularMass {
                 file: file.to_string(),
                 joint: names[k].clone(),
                 reason,
                 link: model.body_names()[model.coordinate_body(k)].clone(),
                 detail: detail.into(),
-            });
+            }));
         }
     }
     let independent = |k: usize, pivot: f64| pivot > DEPENDENT_PIVOT * m[(k, k)];
     if let Some(ch) = m.clone().cholesky() {
         let l = ch.l_dirty();
         if (0..n).all(|k| independent(k, l[(k, k)] * l[(k, k)])) {
-            return Ok(());
+            return Ok(None);
         }
     }
     // Find the first failing pivot: M = U'U column by column (U upper triangular, so the
@@ -560,11 +607,11 @@ fn check_test_configuration(model: &Model<f64>, file: &str) -> Result<(), ModelE
             } else {
                 format!(" (massless links in between: {})", massless.join(", "))
             };
-            return Err(ModelError::DependentJoint {
+            return Ok(Some(ModelError::DependentJoint {
                 file: file.to_string(),
                 joint: names[k].clone(),
                 detail,
-            });
+            }));
         }
         let d = d.sqrt();
         u[(k, k)] = d;
@@ -576,5 +623,5 @@ fn check_test_configuration(model: &Model<f64>, file: &str) -> Result<(), ModelE
             u[(k, i)] = s / d;
         }
     }
-    Ok(())
+    Ok(None)
 }

@@ -20,6 +20,30 @@ pub enum ModelWarning {
         /// The principal moments, ascending \[kg m^2\].
         moments: [f64; 3],
     },
+    /// A link's rotational inertia about its centre of mass has a negative principal moment
+    /// beyond rounding: no body has it, and `M(q)` may be indefinite. Loaded as written
+    /// (as urdfdom and Pinocchio do); [`crate::UrdfOptions::strict`] refuses it instead.
+    NotPositiveSemidefinite {
+        /// Source file.
+        file: String,
+        /// Link name.
+        link: String,
+        /// The principal moments, ascending \[kg m^2\].
+        moments: [f64; 3],
+    },
+    /// `M(q)` is singular: a moving joint moves no mass, turns no inertia about its axis, or
+    /// repeats the motion of joints nearer the root (e.g. a hand of massless finger links).
+    /// Loaded as written, as Pinocchio does: inverse dynamics, `M(q)`, the regressors and the
+    /// control laws are defined; forward dynamics and simulating the model as a plant are
+    /// not (they fail with an error). [`crate::UrdfOptions::strict`] refuses the file.
+    SingularMassMatrix {
+        /// Source file.
+        file: String,
+        /// The joint that makes `M(q)` singular.
+        joint: String,
+        /// Why, as the strict loader's error states it.
+        cause: String,
+    },
     /// An element that may appear once in its parent appears again (a second `<origin>`,
     /// `<axis>`, `<limit>`, `<inertial>`, ...): the first one is used and the later one is
     /// not read, as urdfdom does.
@@ -56,6 +80,23 @@ impl fmt::Display for ModelWarning {
                 f,
                 "{file}: link '{link}': {}; loaded as written (strict mode refuses it)",
                 crate::model::triangle_message(moments)
+            ),
+            ModelWarning::NotPositiveSemidefinite {
+                file,
+                link,
+                moments,
+            } => write!(
+                f,
+                "{file}: link '{link}': inertia tensor is not positive semidefinite (principal \
+                 moments {:.4e}, {:.4e}, {:.4e}): no body has it and M(q) may be indefinite; \
+                 loaded as written (strict mode refuses it)",
+                moments[0], moments[1], moments[2]
+            ),
+            ModelWarning::SingularMassMatrix { cause, .. } => write!(
+                f,
+                "{cause}; loaded as written: inverse dynamics, M(q), the regressors and the \
+                 control laws work, forward dynamics and simulation do not (strict mode \
+                 refuses it)"
             ),
             ModelWarning::RepeatedElement {
                 file,

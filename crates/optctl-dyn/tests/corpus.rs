@@ -4,9 +4,8 @@
 //! joints and bodies matched by name. Each fixture stands for one class of real-robot content
 //! (mimic joints, a `<mimic>` on a fixed joint, semidefinite and CAD inertias, textures).
 //!
-//! A robot the loader refuses today is listed with its reason ([`Expect::Refused`]) and the
-//! test asserts that it is still refused for that reason; once it loads, its test fails and
-//! asks for the entry to become [`Expect::Loads`], which compares it with Pinocchio.
+//! Every fixture loads (romeo with a warning: its massless hands make M(q) singular) and is
+//! compared with Pinocchio.
 //!
 //! The model's coordinates decide the reference: all joints (no mimic coupling) compare with
 //! Pinocchio's mimic=False values directly; the independent joints only (mimic joints
@@ -27,12 +26,6 @@ const TOL_MIMIC_TRUE: f64 = 1e-12;
 /// C and Mdot are compared against at least `FLOOR * max|M| * max|qd|`: where they vanish in
 /// exact arithmetic (a rotor about its symmetry axis) the libraries' rounding noise differs.
 const FLOOR: f64 = 1e-3;
-
-enum Expect {
-    Loads,
-    /// Refused by `Model::from_urdf_file`; the error contains this text.
-    Refused(&'static str),
-}
 
 fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
@@ -269,70 +262,72 @@ fn coupling_of_names(names: &[String], coords: &[String]) -> DMatrix<f64> {
     })
 }
 
-fn check(robot: &str, expect: Expect) {
+fn check(robot: &str) {
     let doc = fixture(robot);
     let urdf = root().join(doc["urdf"].as_str().unwrap());
-    match (Model::from_urdf_file(&urdf), expect) {
-        (Ok(model), Expect::Loads) => {
+    match Model::from_urdf_file(&urdf) {
+        Ok(model) => {
             compare(robot, &model, &doc);
         }
-        (Err(e), Expect::Loads) => panic!("{robot}: refused: {e}"),
-        (Err(e), Expect::Refused(reason)) => {
-            let msg = e.to_string();
-            assert!(
-                msg.contains(reason),
-                "{robot}: refused for another reason than \"{reason}\": {msg}"
-            );
-        }
-        (Ok(_), Expect::Refused(reason)) => panic!(
-            "{robot} loads now (it was refused: \"{reason}\"): make its entry Expect::Loads \
-             so that it is compared with Pinocchio"
-        ),
+        Err(e) => panic!("{robot}: refused: {e}"),
     }
 }
 
 #[test]
 fn kinova_continuous_joints() {
-    check("kinova", Expect::Loads);
+    check("kinova");
 }
 
 #[test]
 fn panda_with_gripper_mimic() {
-    check("panda", Expect::Loads);
+    check("panda");
 }
 
 #[test]
 fn talos_left_arm_mimic_on_fixed_joints() {
-    check("talos_left_arm", Expect::Loads);
+    check("talos_left_arm");
 }
 
 #[test]
 fn tiago_no_hand_semidefinite_inertia() {
-    check("tiago_no_hand", Expect::Loads);
+    check("tiago_no_hand");
 }
 
 #[test]
 fn so101_nano_gram_link() {
-    check("so101", Expect::Loads);
+    check("so101");
 }
 
 #[test]
 fn allegro_hand_triangle_violations() {
-    check("allegro_right_hand", Expect::Loads);
+    check("allegro_right_hand");
 }
 
 #[test]
 fn icub_reduced_texture_without_filename() {
-    check("icub_reduced", Expect::Loads);
+    check("icub_reduced");
 }
 
 #[test]
 fn romeo_mimic_fingers() {
-    check(
-        "romeo",
-        Expect::Refused(
-            "joint 'LHand' moves no mass (body 'LFinger11Link'; every body it moves is massless)",
+    // Its hands are massless finger links: M(q) is singular, and the model loads with a
+    // warning (as Pinocchio loads it), equal to Pinocchio in both modes.
+    check("romeo");
+    let urdf = root().join(fixture("romeo")["urdf"].as_str().unwrap());
+    let model = Model::from_urdf_file(&urdf).unwrap();
+    let singular: Vec<String> = model
+        .warnings()
+        .iter()
+        .filter(|w| matches!(w, optctl_dyn::ModelWarning::SingularMassMatrix { .. }))
+        .map(ToString::to_string)
+        .collect();
+    assert_eq!(singular.len(), 1, "{singular:?}");
+    assert!(
+        singular[0].contains(
+            "joint 'LHand' moves no mass (body 'LFinger11Link'; every body it moves is massless)"
         ),
+        "{}",
+        singular[0]
     );
 }
 

@@ -1,7 +1,7 @@
 //! Every class of bad URDF gets its own error whose message names the source, the element
 //! and the reason; nothing panics. One tiny inline fixture per class.
 
-use optctl_dyn::{Model, ModelError};
+use optctl_dyn::{Model, ModelError, ModelWarning, UrdfOptions};
 
 const INERTIAL: &str = r#"<inertial><origin xyz="0 0 0.1"/><mass value="1"/>
   <inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial>"#;
@@ -26,6 +26,36 @@ fn load(xml: &str) -> ModelError {
         Ok(m) => panic!("expected an error, got a model with {} joints", m.dof()),
         Err(e) => e,
     }
+}
+
+/// The error strict loading gives; default loading gives the model with one warning whose
+/// text holds the error's reason, of the kind `is_kind` accepts.
+fn load_tolerated(xml: &str, is_kind: fn(&ModelWarning) -> bool) -> ModelError {
+    let e = match Model::from_urdf_str_with(xml, "test.urdf", &UrdfOptions::default().strict(true))
+    {
+        Ok(m) => panic!(
+            "strict: expected an error, got a model with {} joints",
+            m.dof()
+        ),
+        Err(e) => e,
+    };
+    let m = Model::from_urdf_str_named(xml, "test.urdf").expect("loads with a warning");
+    let w = m.warnings();
+    assert_eq!(w.len(), 1, "{w:?}");
+    assert!(is_kind(&w[0]), "{w:?}");
+    let reason = e.to_string();
+    let reason = reason.split(": M(q) would be singular").next().unwrap();
+    assert!(
+        w[0].to_string()
+            .contains(reason.split("test.urdf: ").nth(1).unwrap()),
+        "{} / {reason}",
+        w[0]
+    );
+    e
+}
+
+fn singular(w: &ModelWarning) -> bool {
+    matches!(w, ModelWarning::SingularMassMatrix { .. })
 }
 
 fn assert_msg(e: &ModelError, parts: &[&str]) {
@@ -233,9 +263,12 @@ fn leaf(inertial: &str) -> String {
 
 #[test]
 fn zero_mass_on_a_moving_leaf() {
-    let e = load(&leaf(
-        r#"<inertial><mass value="0"/><inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/></inertial>"#,
-    ));
+    let e = load_tolerated(
+        &leaf(
+            r#"<inertial><mass value="0"/><inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/></inertial>"#,
+        ),
+        singular,
+    );
     assert!(matches!(e, ModelError::SingularMass { .. }), "{e:?}");
     assert_msg(&e, &["joint 'j'", "body 'b'", "singular"]);
 }
@@ -251,9 +284,10 @@ fn negative_mass() {
 
 #[test]
 fn missing_inertial_on_a_leaf_is_singular() {
-    let e = load(&robot(
-        &(link("a") + r#"<link name="b"/>"# + &joint("j", "revolute", "a", "b", "")),
-    ));
+    let e = load_tolerated(
+        &robot(&(link("a") + r#"<link name="b"/>"# + &joint("j", "revolute", "a", "b", ""))),
+        singular,
+    );
     assert!(matches!(e, ModelError::SingularMass { .. }), "{e:?}");
     assert_msg(&e, &["joint 'j'", "link 'b' has no <inertial>", "mass 0"]);
 }
@@ -274,9 +308,12 @@ fn missing_inertial_on_an_inner_link_is_fine() {
 #[test]
 fn inertia_not_positive_semidefinite() {
     // Principal moments -1, 1, 3: a negative moment far beyond rounding.
-    let e = load(&leaf(
-        r#"<inertial><mass value="1"/><inertia ixx="1" ixy="2" ixz="0" iyy="1" iyz="0" izz="1"/></inertial>"#,
-    ));
+    let e = load_tolerated(
+        &leaf(
+            r#"<inertial><mass value="1"/><inertia ixx="1" ixy="2" ixz="0" iyy="1" iyz="0" izz="1"/></inertial>"#,
+        ),
+        |w| matches!(w, ModelWarning::NotPositiveSemidefinite { .. }),
+    );
     assert!(matches!(e, ModelError::BadInertia { .. }), "{e:?}");
     assert_msg(
         &e,

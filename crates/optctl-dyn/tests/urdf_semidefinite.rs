@@ -5,7 +5,7 @@
 //! strict mode refusing it.
 
 use optctl_dyn::algorithms::{crba, gravity};
-use optctl_dyn::{Data, Model, ModelError, UrdfOptions};
+use optctl_dyn::{Data, Model, ModelError, ModelWarning, UrdfOptions};
 
 fn root() -> std::path::PathBuf {
     std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
@@ -89,9 +89,20 @@ fn point_masses_rods_and_zero_tensors_load_with_their_closed_form() {
     assert_eq!(again.params(), model.params());
 }
 
-fn load_err(xml: &str) -> ModelError {
-    match Model::from_urdf_str_named(xml, "test.urdf") {
-        Ok(m) => panic!("expected an error, got a model with {} joints", m.dof()),
+/// The error strict loading gives, after checking that default loading gives the model with
+/// one warning, a singular M(q) (as Pinocchio loads it).
+fn singular_err(xml: &str) -> ModelError {
+    let m = Model::from_urdf_str_named(xml, "test.urdf").expect("loads with a warning");
+    assert!(
+        matches!(m.warnings(), [ModelWarning::SingularMassMatrix { .. }]),
+        "{:?}",
+        m.warnings()
+    );
+    match Model::from_urdf_str_with(xml, "test.urdf", &UrdfOptions::default().strict(true)) {
+        Ok(m) => panic!(
+            "strict: expected an error, got a model with {} joints",
+            m.dof()
+        ),
         Err(e) => e,
     }
 }
@@ -116,7 +127,7 @@ fn joint(name: &str, ty: &str, parent: &str, child: &str, axis: &str) -> String 
 
 #[test]
 fn a_point_mass_on_the_axis_of_its_leaf_joint_is_singular() {
-    let e = load_err(&robot(
+    let e = singular_err(&robot(
         &(joint("spin", "revolute", "base", "bob", "0 0 1") + &point_mass("bob", "0 0 0.4")),
     ));
     assert!(matches!(e, ModelError::SingularMass { .. }), "{e:?}");
@@ -138,7 +149,7 @@ fn a_point_mass_on_the_axis_of_its_leaf_joint_is_singular() {
 fn a_subtree_lying_on_the_axis_at_every_configuration_is_singular() {
     // The revolute joint turns a massless link carrying a slider along its own axis with a
     // point mass on it: M_11 = 0 whatever q, found at the test configuration.
-    let e = load_err(&robot(
+    let e = singular_err(&robot(
         &(joint("turn", "revolute", "base", "carrier", "0 0 1")
             + r#"<link name="carrier"/>"#
             + &joint("lift", "prismatic", "carrier", "bob", "0 0 1")
@@ -155,7 +166,7 @@ fn a_subtree_lying_on_the_axis_at_every_configuration_is_singular() {
 
 #[test]
 fn a_slider_whose_subtree_has_no_mass_is_singular() {
-    let e = load_err(&robot(
+    let e = singular_err(&robot(
         &(joint("slide", "prismatic", "base", "disc", "1 0 0")
             + r#"<link name="disc"><inertial><mass value="0"/>
                  <inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial></link>"#),
@@ -165,13 +176,25 @@ fn a_slider_whose_subtree_has_no_mass_is_singular() {
 }
 
 #[test]
-fn negative_moments_beyond_rounding_stay_errors() {
-    // -1e-20 with no offset of the centre of mass is no rounding of anything: refused.
-    let e = load_err(&robot(
-        &(joint("spin", "revolute", "base", "b", "0 0 1")
+fn negative_moments_beyond_rounding_are_refused_in_strict_mode() {
+    // -1e-6 with no offset of the centre of mass is no rounding of anything: refused in
+    // strict mode, loaded as written with a warning otherwise (the joint turns the body
+    // about x, where its moment is 1, so M(q) stays positive definite).
+    let xml = robot(
+        &(joint("spin", "revolute", "base", "b", "1 0 0")
             + r#"<link name="b"><inertial><mass value="1"/>
                  <inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="-1e-6"/></inertial></link>"#),
-    ));
+    );
+    let m = Model::from_urdf_str_named(&xml, "test.urdf").unwrap();
+    match m.warnings() {
+        [ModelWarning::NotPositiveSemidefinite { link, moments, .. }] => {
+            assert_eq!(link, "b");
+            assert_eq!(*moments, [-1e-6, 1.0, 1.0]);
+        }
+        w => panic!("{w:?}"),
+    }
+    let e = Model::from_urdf_str_with(&xml, "test.urdf", &UrdfOptions::default().strict(true))
+        .unwrap_err();
     assert!(matches!(e, ModelError::BadInertia { .. }), "{e:?}");
     assert!(e.to_string().contains("not positive semidefinite"), "{e}");
     // with_params refuses the same body.

@@ -35,15 +35,28 @@ def test_hierarchy():
 VALID = {"torque_limited_two_link.urdf", "inertia_triangle.urdf"}
 
 
+# URDFs in fixtures/bad/ that load with a warning, as Pinocchio loads them, and that strict
+# loading refuses: M(q) singular, a negative principal moment.
+STRICT_ONLY = {"zero_mass_leaf.urdf", "missing_inertial.urdf", "dependent_joints.urdf", "inertia_not_pd.urdf"}
+
+
 @pytest.mark.parametrize("urdf", sorted(p.name for p in BAD.glob("*.urdf") if p.name not in VALID))
 def test_bad_urdf_raises_model_error_with_the_cli_message(cli, tmp_path, urdf):
     states = tmp_path / "s.json"
     states.write_text('{"samples": [{"q": [0.0]}]}')
-    code, msg = cli_error(cli, "dynamics", f"fixtures/bad/{urdf}", "--states", str(states))
+    strict = urdf in STRICT_ONLY
+    extra = ("--strict",) if strict else ()
+    code, msg = cli_error(cli, "dynamics", f"fixtures/bad/{urdf}", "--states", str(states), *extra)
     assert code == 2
     with pytest.raises(optctl.ModelError) as e:
-        optctl.Model.from_urdf(f"fixtures/bad/{urdf}")
+        optctl.Model.from_urdf(f"fixtures/bad/{urdf}", strict=strict)
     assert str(e.value) == msg
+    if strict:
+        # Without strict: loaded, with one warning holding the strict error's reason.
+        m = optctl.Model.from_urdf(f"fixtures/bad/{urdf}")
+        assert len(m.warnings) == 1
+        reason = msg.split(": M(q) would be singular")[0].split(".urdf: ", 1)[1]
+        assert reason in m.warnings[0] and "strict mode refuses it" in m.warnings[0]
 
 
 def test_missing_file_and_bad_options():

@@ -105,36 +105,6 @@ const URDFS: &[(&str, &[&str])] = &[
     ("zero_axis.urdf", &["joint 'slide'", "<axis> is zero"]),
     ("negative_mass.urdf", &["link 'tip'", "negative mass -1.5"]),
     (
-        "zero_mass_leaf.urdf",
-        &["joint 'wrist'", "body 'tip'", "moves no mass", "singular"],
-    ),
-    (
-        "missing_inertial.urdf",
-        &[
-            "joint 'wrist'",
-            "link 'tip' has no <inertial>",
-            "mass 0",
-            "singular",
-        ],
-    ),
-    (
-        "dependent_joints.urdf",
-        &[
-            "joint 'j2'",
-            "adds no motion",
-            "massless links in between: mid",
-            "singular",
-        ],
-    ),
-    (
-        "inertia_not_pd.urdf",
-        &[
-            "link 'tip'",
-            "inertia tensor is not positive semidefinite",
-            "-4.0000e-2",
-        ],
-    ),
-    (
         "nan_mass.urdf",
         &["link 'tip' <mass>", "value=\"NaN\"", "not finite"],
     ),
@@ -242,6 +212,84 @@ fn strict_refuses_a_triangle_violation_on_every_urdf_command() {
             format!("warning: {urdf}: {reason}; loaded as written (strict mode refuses it)\n"),
             "{what}"
         );
+    }
+}
+
+/// What Pinocchio loads as written but no body has, or makes M(q) singular: refused by
+/// `--strict` (exit 2, the file, element and reason), loaded with one warning line naming
+/// the same reason otherwise; and a singular M(q) cannot be the plant of a simulation.
+const STRICT_URDFS: &[(&str, &[&str])] = &[
+    (
+        "zero_mass_leaf.urdf",
+        &["joint 'wrist'", "body 'tip'", "moves no mass", "singular"],
+    ),
+    (
+        "missing_inertial.urdf",
+        &[
+            "joint 'wrist'",
+            "link 'tip' has no <inertial>",
+            "mass 0",
+            "singular",
+        ],
+    ),
+    (
+        "dependent_joints.urdf",
+        &[
+            "joint 'j2'",
+            "adds no motion",
+            "massless links in between: mid",
+            "singular",
+        ],
+    ),
+    (
+        "inertia_not_pd.urdf",
+        &[
+            "link 'tip'",
+            "inertia tensor is not positive semidefinite",
+            "-4.0000e-2",
+        ],
+    ),
+];
+
+#[test]
+fn strict_refuses_what_loads_with_a_warning() {
+    let _ = std::fs::create_dir_all(out_dir(""));
+    for (name, parts) in STRICT_URDFS {
+        let urdf = bad(name);
+        let text = std::fs::read_to_string(repo(&urdf)).unwrap();
+        let n = text.matches("<joint ").count();
+        let states = out_dir(&format!("{name}.states.json"));
+        let q = vec!["0.3"; n].join(",");
+        std::fs::write(&states, format!(r#"{{"samples":[{{"q":[{q}]}}]}}"#)).unwrap();
+        let args = [
+            "dynamics",
+            urdf.as_str(),
+            "--states",
+            states.as_str(),
+            "--json",
+        ];
+        let mut strict = args.to_vec();
+        strict.push("--strict");
+        let o = optctl(&strict);
+        let mut all = vec![urdf.as_str()];
+        all.extend_from_slice(parts);
+        check(&format!("{name} --strict"), &o, 2, &all);
+        assert!(o.stdout.is_empty(), "{name} --strict: output on stdout");
+        // Without --strict: one warning line with the same reason, and the terms.
+        let o = optctl(&args);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(0), "{name}: stderr:\n{err}");
+        assert_eq!(err.lines().count(), 1, "{name}: stderr:\n{err}");
+        assert!(err.starts_with("warning: "), "{name}: stderr:\n{err}");
+        for p in all
+            .iter()
+            .chain(&["loaded as written", "strict mode refuses it"])
+        {
+            assert!(err.contains(p), "{name}: '{p}' missing from:\n{err}");
+        }
+        let out: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+        let m = &out["samples"][0]["M"];
+        assert_eq!(m.as_array().map(Vec::len), Some(n), "{name}: M = {m}");
     }
 }
 
@@ -419,6 +467,15 @@ fn bad_scenarios_through_simulate() {
             &["plant", "model = \"three-link\""],
         ),
         ("scenario_negative_mass.toml", &["plant", "m2 = -10"]),
+        (
+            "scenario_singular_plant.toml",
+            &[
+                "plant.urdf",
+                "cannot be simulated",
+                "joint 'wrist' moves no mass",
+                "forward dynamics and simulation do not",
+            ],
+        ),
         (
             "scenario_strict_triangle.toml",
             &[

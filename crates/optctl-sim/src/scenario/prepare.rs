@@ -90,6 +90,18 @@ impl Scenario {
     /// shares the plant's model when `[controller.model]` is absent).
     pub fn build_models(&self, base: &Path) -> Result<Models, SpecError> {
         let plant = self.plant.build(base).map_err(|e| e.under("plant"))?;
+        // A plant is integrated through M(q)^-1: a model that loads with a singular M(q)
+        // (Pinocchio's tolerance) cannot be one; as the controller's model it can.
+        if let Some(w) = plant
+            .warnings()
+            .iter()
+            .find(|w| matches!(w, ModelWarning::SingularMassMatrix { .. }))
+        {
+            return Err(SpecError::new(
+                "plant.urdf",
+                format!("cannot be simulated: {w}"),
+            ));
+        }
         let controller = match self.controller.model() {
             None => plant.clone(),
             Some(spec) => {
