@@ -87,6 +87,8 @@ pub struct Dopri5 {
     k: [Vec<f64>; 7],
     y_new: Vec<f64>,
     tmp: Vec<f64>,
+    /// Argument of the sixth stage (for the stiffness estimate).
+    ysti: Vec<f64>,
     cont: [Vec<f64>; 5],
     /// Start and length of the last accepted step (for dense output).
     t_old: f64,
@@ -106,6 +108,7 @@ impl Dopri5 {
             k: [z(), z(), z(), z(), z(), z(), z()],
             y_new: z(),
             tmp: z(),
+            ysti: z(),
             cont: [z(), z(), z(), z(), z()],
             t_old: 0.0,
             h_old: 0.0,
@@ -195,6 +198,7 @@ impl Dopri5 {
         stage!(3, C4, A41 => 0, A42 => 1, A43 => 2);
         stage!(4, C5, A51 => 0, A52 => 1, A53 => 2, A54 => 3);
         stage!(5, 1.0, A61 => 0, A62 => 1, A63 => 2, A64 => 3, A65 => 4);
+        self.ysti.copy_from_slice(&self.tmp);
         for i in 0..n {
             self.y_new[i] = y[i]
                 + h * (A71 * self.k[0][i]
@@ -236,6 +240,28 @@ impl Dopri5 {
         }
         self.t_old = t;
         self.h_old = h;
+    }
+
+    /// Hairer's stiffness estimate of the last accepted step, h |k7 - k6| / |y1 - y6|
+    /// (DOPRI5, "Solving ODEs II" sec. IV.2): both stages are at t + h, so the ratio
+    /// estimates h times the dominant eigenvalue's modulus; the stability boundary of
+    /// the method is near 3.3. 0 when the stages coincide.
+    pub fn stiffness_estimate(&self) -> f64 {
+        let (mut num, mut den) = (0.0, 0.0);
+        for i in 0..self.y_new.len() {
+            num += (self.k[6][i] - self.k[5][i]).powi(2);
+            den += (self.y_new[i] - self.ysti[i]).powi(2);
+        }
+        if den > 0.0 {
+            self.h_old * (num / den).sqrt()
+        } else {
+            0.0
+        }
+    }
+
+    /// The step size the next adaptive step will try \[s\].
+    pub fn next_step(&self) -> f64 {
+        self.h
     }
 
     /// Dense output at `t` within the last accepted step, into `out`.
@@ -288,14 +314,7 @@ impl Dopri5 {
         }
         let mut reject = false;
         loop {
-            let mut h = self.h.min(self.tol.h_max);
-            let last = *t + h >= t_end - 1e-12 * t_end.abs().max(1.0);
-            if last {
-                h = t_end - *t;
-            }
-            if h < self.tol.h_min && !last {
-                return Err(SimError::StepUnderflow { t: *t, h });
-            }
+            let (h, last) = crate::stepper::step_to(self.h, &self.tol, *t, t_end)?;
             self.attempt(sys, *t, y, h)?;
             let err = self.err_norm(y);
             if !err.is_finite() {

@@ -6,10 +6,11 @@
 use serde::{Deserialize, Deserializer, Serialize};
 
 use crate::closed_loop::ClosedLoop;
-use crate::dopri5::{Dopri5, StepStats, Tolerances};
+use crate::dopri5::{StepStats, Tolerances};
 use crate::error::SimError;
 use crate::ode::OdeSystem;
 use crate::rk4::Rk4;
+use crate::stepper::{Adaptive, IntegratorReport};
 
 /// The integration method.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -21,6 +22,30 @@ pub enum Integrator {
     },
     /// Dormand-Prince 5(4) with error control.
     Dopri5(Tolerances),
+    /// Radau IIA of order 5 (implicit, for stiff loops) with error control.
+    Radau5(Tolerances),
+    /// Dormand-Prince 5(4), switching to Radau IIA when the loop turns out stiff.
+    Auto(Tolerances),
+}
+
+impl Integrator {
+    /// The method key of the scenario's `[integrator] method`.
+    pub fn key(&self) -> &'static str {
+        match self {
+            Self::Rk4 { .. } => "rk4",
+            Self::Dopri5(_) => "dopri5",
+            Self::Radau5(_) => "radau5",
+            Self::Auto(_) => "auto",
+        }
+    }
+
+    /// The tolerances of an adaptive method (None for RK4).
+    pub fn tolerances(&self) -> Option<Tolerances> {
+        match *self {
+            Self::Rk4 { .. } => None,
+            Self::Dopri5(t) | Self::Radau5(t) | Self::Auto(t) => Some(t),
+        }
+    }
 }
 
 /// Settings of one run.
@@ -147,6 +172,9 @@ pub struct Summary {
     pub rhs_evaluations: usize,
     /// Accepted steps (control samples in sampled-data mode) with a clipped torque.
     pub torque_limit_hits: usize,
+    /// The method that ran, the time of an `"auto"` switch and the steps per method.
+    #[serde(default)]
+    pub integrator: IntegratorReport,
 }
 
 /// An f64 that JSON may hold as null (serde_json writes NaN and infinities as null).
@@ -284,7 +312,9 @@ pub fn validate(opts: &SimOptions) -> Result<(), SimError> {
     }
     match opts.integrator {
         Integrator::Rk4 { h } if !(h > 0.0 && h.is_finite()) => bad("RK4 step must be positive"),
-        Integrator::Dopri5(t) if !(t.rtol > 0.0 && t.atol > 0.0 && t.h_max > 0.0) => {
+        Integrator::Dopri5(t) | Integrator::Radau5(t) | Integrator::Auto(t)
+            if !(t.rtol > 0.0 && t.atol > 0.0 && t.h_max > 0.0) =>
+        {
             bad("rtol, atol and h_max must be positive")
         }
         _ => Ok(()),
@@ -321,10 +351,10 @@ pub fn simulate(
     let mut stats = StepStats::default();
     // Segment boundaries: the controller samples (sampled-data mode) or the whole run.
     let seg = opts.control_period.unwrap_or(opts.t_end);
-    let mut dopri = match opts.integrator {
-        Integrator::Dopri5(tol) => Some(Dopri5::new(dim, tol)),
-        Integrator::Rk4 { .. } => None,
-    };
+    let mut adaptive = opts
+        .integrator
+        .tolerances()
+        .and_then(|tol| Adaptive::new(opts.integrator.key(), dim, tol));
     let mut rk4 = Rk4::new(dim);
     let mut k_seg = 0usize;
     while t < opts.t_end - 1e-12 * opts.t_end {
@@ -332,7 +362,7 @@ pub fn simulate(
         k_seg += 1;
         if opts.control_period.is_some() {
             cl.sample_controller(t, &x)?;
-            if let Some(d) = dopri.as_mut() {
+            if let Some(d) = adaptive.as_mut() {
                 d.reset();
             }
         }
@@ -343,8 +373,9 @@ pub fn simulate(
             logger.record(cl, tl)?;
             logger.next += 1;
         }
-        match (&opts.integrator, dopri.as_mut()) {
-            (Integrator::Dopri5(tol), Some(d)) => {
+        match (&opts.integrator, adaptive.as_mut()) {
+            (_, Some(d)) => {
+                let max_steps = opts.integrator.tolerances().map_or(0, |t| t.max_steps);
                 while t < t_seg_end {
                     let t_prev = t;
                     d.adaptive_step(cl, &mut t, &mut x, t_seg_end)?;
@@ -358,10 +389,11 @@ pub fn simulate(
                         logger.next += 1;
                     }
                     cl.step_accepted();
-                    if d.stats.accepted + d.stats.rejected > tol.max_steps {
+                    let st = d.stats();
+                    if st.accepted + st.rejected > max_steps {
                         return Err(SimError::TooManySteps {
                             t,
-                            steps: d.stats.accepted + d.stats.rejected,
+                            steps: st.accepted + st.rejected,
                         });
                     }
                     if let Some(p) = progress.as_mut() {
@@ -370,21 +402,28 @@ pub fn simulate(
                 }
             }
             (Integrator::Rk4 { h }, _) => {
-                let steps = ((t_seg_end - t) / h).ceil().max(1.0) as usize;
-                let hh = (t_seg_end - t) / steps as f64;
-                for _ in 0..steps {
-                    let t_prev = t;
+                let t0 = t;
+                let steps = ((t_seg_end - t0) / h).ceil().max(1.0) as usize;
+                let hh = (t_seg_end - t0) / steps as f64;
+                for i in 1..=steps {
                     // RK4 has no dense output: log at the first step end at or after each
-                    // log time (exact when the log period is a multiple of h).
+                    // log time (exact when the log period is a multiple of h). Step ends
+                    // are t0 + i hh, not a running sum, so they do not drift.
                     rk4.step(cl, t, hh, &mut x)?;
-                    t += hh;
+                    t = if i == steps {
+                        t_seg_end
+                    } else {
+                        t0 + i as f64 * hh
+                    };
                     stats.accepted += 1;
                     stats.evaluations += 4;
                     check_blowup(cl, t, &x, opts.blowup)?;
                     while logger.next <= n_logs && logger.time(logger.next) <= t + 1e-9 * hh {
-                        let _ = t_prev;
+                        // A step end within rounding of the log time is logged at it.
+                        let tl = logger.time(logger.next);
+                        let tl = if (t - tl).abs() <= 1e-9 * hh { tl } else { t };
                         logger.buf.copy_from_slice(&x);
-                        logger.record(cl, t)?;
+                        logger.record(cl, tl)?;
                         logger.next += 1;
                     }
                     cl.step_accepted();
@@ -393,14 +432,22 @@ pub fn simulate(
                     }
                 }
             }
-            _ => unreachable!("integrator state matches the method"),
+            (_, None) => unreachable!("integrator state matches the method"),
         }
     }
     cl.release_hold();
-    if let Some(d) = &dopri {
-        stats = d.stats;
-    }
-    let summary = summarize(cl, &logger.rows, &x, opts.t_end, stats);
+    let report = match &adaptive {
+        Some(d) => {
+            stats = d.stats();
+            d.report()
+        }
+        None => IntegratorReport {
+            method: opts.integrator.key().into(),
+            ..IntegratorReport::default()
+        },
+    };
+    let mut summary = summarize(cl, &logger.rows, &x, opts.t_end, stats);
+    summary.integrator = report;
     Ok(SimResult {
         log: logger.rows,
         summary,
@@ -438,5 +485,6 @@ fn summarize(cl: &ClosedLoop, rows: &[LogRow], x: &[f64], t_end: f64, stats: Ste
         steps_rejected: stats.rejected,
         rhs_evaluations: stats.evaluations,
         torque_limit_hits: cl.torque_limit_report().0,
+        integrator: IntegratorReport::default(),
     }
 }

@@ -1,4 +1,5 @@
-//! The `[integrator]` section: method (Dormand-Prince 5(4) or fixed-step RK4), tolerances,
+//! The `[integrator]` section: method (automatic, Dormand-Prince 5(4), Radau IIA or
+//! fixed-step RK4), tolerances,
 //! the sampled-data controller rate, torque limits and the step budget; and the run
 //! settings built from it, refused when they would exhaust the step budget.
 
@@ -12,9 +13,13 @@ use crate::simulate::{Integrator, SimOptions, num, validate};
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Method {
-    /// Adaptive Dormand-Prince 5(4) with dense output.
+    /// Dormand-Prince 5(4), switching to Radau IIA once the loop is detected stiff.
     #[default]
+    Auto,
+    /// Adaptive Dormand-Prince 5(4) with dense output.
     Dopri5,
+    /// Implicit Radau IIA of order 5 with dense output (stiff loops).
+    Radau5,
     /// Classical RK4 with a fixed step `h`.
     Rk4,
 }
@@ -23,17 +28,17 @@ pub enum Method {
 #[derive(Debug, Clone, Deserialize, Default, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct IntegratorSpec {
-    /// "dopri5" (default) or "rk4".
+    /// "auto" (default), "dopri5", "radau5" or "rk4".
     #[serde(default)]
     pub method: Method,
-    /// dopri5 tolerances and largest step (defaults of [`Tolerances`]).
-    /// Relative tolerance of dopri5 (default 1e-9).
+    /// Tolerances and largest step of the adaptive methods (defaults of [`Tolerances`]).
+    /// Relative tolerance (default 1e-9).
     #[serde(default)]
     pub rtol: Option<f64>,
-    /// Absolute tolerance of dopri5 (default 1e-12).
+    /// Absolute tolerance (default 1e-12).
     #[serde(default)]
     pub atol: Option<f64>,
-    /// Largest dopri5 step \[s\] (default 0.1).
+    /// Largest step of the adaptive methods \[s\] (default 0.1).
     #[serde(default)]
     pub h_max: Option<f64>,
     /// rk4 step \[s\].
@@ -53,17 +58,18 @@ pub struct IntegratorSpec {
 impl IntegratorSpec {
     /// The method with its settings.
     pub fn integrator(&self) -> Result<Integrator, SpecError> {
+        let d = Tolerances::default();
+        let tol = Tolerances {
+            rtol: self.rtol.unwrap_or(d.rtol),
+            atol: self.atol.unwrap_or(d.atol),
+            h_max: self.h_max.unwrap_or(d.h_max),
+            h_min: d.h_min,
+            max_steps: self.max_steps.unwrap_or(d.max_steps),
+        };
         match self.method {
-            Method::Dopri5 => {
-                let d = Tolerances::default();
-                Ok(Integrator::Dopri5(Tolerances {
-                    rtol: self.rtol.unwrap_or(d.rtol),
-                    atol: self.atol.unwrap_or(d.atol),
-                    h_max: self.h_max.unwrap_or(d.h_max),
-                    h_min: d.h_min,
-                    max_steps: self.max_steps.unwrap_or(d.max_steps),
-                }))
-            }
+            Method::Auto => Ok(Integrator::Auto(tol)),
+            Method::Dopri5 => Ok(Integrator::Dopri5(tol)),
+            Method::Radau5 => Ok(Integrator::Radau5(tol)),
             Method::Rk4 => {
                 let h = self
                     .h
@@ -103,7 +109,9 @@ impl IntegratorSpec {
         let least_steps = [
             match options.integrator {
                 Integrator::Rk4 { h } => ("integrator.h", Some(h)),
-                Integrator::Dopri5(t) => ("integrator.h_max", Some(t.h_max)),
+                Integrator::Dopri5(t) | Integrator::Radau5(t) | Integrator::Auto(t) => {
+                    ("integrator.h_max", Some(t.h_max))
+                }
             },
             ("integrator.control_rate", control_period),
         ];

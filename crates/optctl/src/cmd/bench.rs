@@ -425,7 +425,7 @@ fn scenario_once(which: &Timed<'_>) -> Result<Run, CliError> {
             prep.options.t_end = 10.0;
             match &mut prep.options.integrator {
                 Integrator::Dopri5(tol) => tol.rtol = 1e-9,
-                Integrator::Rk4 { .. } => {
+                Integrator::Rk4 { .. } | Integrator::Radau5(_) | Integrator::Auto(_) => {
                     return Err(CliError::run(
                         "the embedded Fig. 3 scenario no longer uses Dormand-Prince",
                     ));
@@ -481,7 +481,9 @@ fn bench_scenario(which: &Timed<'_>, runs: usize) -> Result<Value, CliError> {
         Timed::File(path) => path.display().to_string(),
     };
     let rtol = match opts.integrator {
-        Integrator::Dopri5(tol) => json!(tol.rtol),
+        Integrator::Dopri5(tol) | Integrator::Radau5(tol) | Integrator::Auto(tol) => {
+            json!(tol.rtol)
+        }
         Integrator::Rk4 { .. } => Value::Null,
     };
     Ok(json!({
