@@ -21,8 +21,9 @@ use optctl_dyn::algorithms::{
 };
 use optctl_dyn::regressor::{regressor_paper, regressor_slotine_li, regressor_standard};
 use optctl_dyn::{Dynamics, LinearInParameters, RneaMdotInput, UrdfDynamics};
+use optctl_sim::auto::Auto;
 use optctl_sim::{
-    ClosedLoop, Dopri5, OdeSystem, PAPER_FIG3, PAPER_FIG4, Rk4, Scenario, Tolerances,
+    ClosedLoop, Dopri5, OdeSystem, PAPER_FIG3, PAPER_FIG4, Radau5, Rk4, Scenario, Tolerances,
 };
 
 struct Counting;
@@ -443,6 +444,47 @@ fn closed_loop_and_integrator_steps_do_not_allocate() {
         audit.check(&format!("{name}: Dopri5::interpolate"), |_| {
             dopri.interpolate(t, &mut out);
         });
+        // Radau IIA: Jacobian, factorizations, Newton iterations and restarts; and the
+        // automatic choice past its switch (the SO-100 case below is stiff).
+        let mut radau = Radau5::new(dim, Tolerances::default());
+        let mut x = x0.clone();
+        let mut t = 0.0;
+        audit.check(&format!("{name}: Radau5::adaptive_step"), |k| {
+            if k % 3 == 0 {
+                radau.reset();
+            }
+            radau
+                .adaptive_step(&mut cl, &mut t, &mut x, 1e3)
+                .expect("radau5 step");
+        });
+        audit.check(&format!("{name}: Radau5::interpolate"), |_| {
+            radau.interpolate(t, &mut out);
+        });
     }
+    let so100 = std::fs::read_to_string(fixtures.join("so100-hold.toml")).expect("fixture");
+    let (mut cl, x0) = closed_loop(&so100, "so100-hold.toml", &fixtures);
+    let dim = cl.dim();
+    let mut auto = Auto::new(dim, Tolerances::default());
+    let mut x = x0.clone();
+    let mut t = 0.0;
+    while auto.switched_at.is_none() && t < 1.0 {
+        auto.adaptive_step(&mut cl, &mut t, &mut x, 1e3)
+            .expect("auto step");
+    }
+    audit.check(
+        "so100 hold: Auto::adaptive_step (dopri5 and radau5)",
+        |_| {
+            auto.adaptive_step(&mut cl, &mut t, &mut x, 1e3)
+                .expect("auto step");
+        },
+    );
+    assert!(auto.switched_at.is_some(), "the SO-100 hold is stiff");
+    let mut a2 = Auto::new(dim, Tolerances::default());
+    let mut x = x0.clone();
+    let mut t = 0.0;
+    audit.check("so100 hold: Auto::adaptive_step (from the start)", |_| {
+        a2.adaptive_step(&mut cl, &mut t, &mut x, 1e3)
+            .expect("auto step");
+    });
     audit.finish();
 }
