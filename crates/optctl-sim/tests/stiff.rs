@@ -270,3 +270,15 @@ fn rk4_log_times_do_not_drift() {
         }
     }
 }
+
+#[test]
+fn auto_integrates_the_stiff_xarm7_hold_in_few_steps() {
+    // Dormand-Prince alone takes about 1.1e5 steps for these 5 s.
+    let s = Scenario::from_file(fixtures().join("xarm7-hold.toml")).unwrap();
+    let mut p = s.prepare(fixtures(), "xarm7-hold.toml").unwrap();
+    assert_eq!(p.options.integrator.key(), "auto");
+    let r = simulate(&mut p.closed_loop, &p.x0, &p.options, None).unwrap();
+    assert!(r.summary.integrator.switched_at.is_some());
+    assert!(r.summary.steps_accepted <= 5000, "{:?}", r.stats);
+    assert_eq!(r.log.len(), 501);
+}
