@@ -3,6 +3,7 @@
 //! matrix. They are simulated to 20 s so that J(20) stands for J(inf) (V(20) < 1e-15 V0).
 
 use optctl_core::Design;
+use optctl_sim::output::RunInfo;
 use optctl_sim::scenario::{Coriolis, ModelSpec};
 use optctl_sim::{PAPER_FIG3, PAPER_FIG4, Scenario, SimError, SimResult, simulate};
 
@@ -19,6 +20,8 @@ pub struct Run {
     pub result: SimResult,
     /// Whether the law adapts.
     pub adaptive: bool,
+    /// Joints and adapted parameters (with the plant's true values).
+    pub info: RunInfo,
 }
 
 /// The scenario behind `key`.
@@ -45,11 +48,13 @@ pub fn run(key: &'static str) -> Result<Run, SimError> {
     let s = scenario(key)?;
     let mut p = s.prepare(std::path::Path::new("."), key)?;
     let result = simulate(&mut p.closed_loop, &p.x0, &p.options, None)?;
+    let info = p.run_info();
     Ok(Run {
         key,
         design: p.design,
         result,
         adaptive: p.adaptive,
+        info,
     })
 }
 

@@ -29,13 +29,17 @@ COLUMNS = {"V": "V", "V_X": "V_X", "J": "J", "J_eq52": "J_eq52", "J_star": "J_st
 def test_equals_the_cli(cli, tmp_path, path):
     run_cli(cli, "simulate", path, "--out", str(tmp_path), "--quiet")
     r = optctl.simulate(ROOT / path)
-    assert r["summary"] == json.loads((tmp_path / "summary.json").read_text())
+    summary = json.loads((tmp_path / "summary.json").read_text())
+    # summary.json adds the run's joints, effort limits and named estimates.
+    assert {k: summary[k] for k in r["summary"]} == r["summary"]
+    assert summary["joints"] == r["joint_names"]
+    assert [p["name"] for p in summary["thetahat"]] == r["theta_names"]
     with open(tmp_path / "trajectory.csv") as f:
         rows = list(csv.reader(f))
     head, data = rows[0], np.array(rows[1:], dtype=float)
     col = {h: k for k, h in enumerate(head)}
     n, p = r["q"].shape[1], r["thetahat"].shape[1]
-    assert len(r["t"]) == len(data)
+    assert len(r["t"]) == len(data) and len(r["joint_names"]) == n
 
     def close(ours, theirs):
         ours, theirs = np.asarray(ours), np.asarray(theirs)
@@ -44,7 +48,7 @@ def test_equals_the_cli(cli, tmp_path, path):
 
     close(r["t"], data[:, col["t"]])
     for base in ("q", "qd", "q_r", "tau", "u"):
-        close(r[base], data[:, [col[f"{base}{i + 1}"] for i in range(n)]])
+        close(r[base], data[:, [col[f"{base}[{name}]"] for name in r["joint_names"]]])
     for key, h in COLUMNS.items():
         close(r[key], data[:, col[h]])
     assert r["thetahat"].shape == (len(data), p)

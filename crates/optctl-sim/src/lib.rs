@@ -14,6 +14,10 @@ pub mod output;
 #[cfg(feature = "plot")]
 pub mod plot;
 pub mod rk4;
+pub mod run_dir;
+pub mod run_info;
+#[cfg(feature = "plot")]
+pub mod run_plots;
 pub mod scenario;
 pub mod simulate;
 

@@ -38,6 +38,9 @@ enum Command {
     /// Write the regressor of a URDF robot or the paper's arm as a dependency-free Rust
     /// function of straight-line code.
     Codegen(cmd::codegen::CodegenArgs),
+    /// Redraw plots.svg and plots.png of a run folder from its trajectory.csv and
+    /// summary.json.
+    Plot(cmd::plot::PlotArgs),
 }
 
 fn run(cli: Cli) -> Result<(), CliError> {
@@ -48,6 +51,7 @@ fn run(cli: Cli) -> Result<(), CliError> {
         Command::Bench(args) => cmd::bench::run(&args),
         Command::Regressor(args) => cmd::regressor::run(&args),
         Command::Codegen(args) => cmd::codegen::run(&args),
+        Command::Plot(args) => cmd::plot::run(&args),
     }
 }
 

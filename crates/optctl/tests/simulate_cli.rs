@@ -34,7 +34,10 @@ fn default_run_is_the_papers_fig3_and_writes_every_output() {
     assert!(summary["max_dVdt"].as_f64().unwrap() < 0.0);
     let csv = std::fs::read_to_string(dir.join("trajectory.csv")).unwrap();
     let head = csv.lines().next().unwrap();
-    for col in ["t", "q1", "qd2", "q_r1", "tau2", "u1", "V", "V_X", "J"] {
+    // Columns are named by the model's joints (the paper's arm: q1, q2).
+    for col in [
+        "t", "q[q1]", "qd[q2]", "q_r[q1]", "tau[q2]", "u[q1]", "V", "V_X", "J",
+    ] {
         assert!(
             head.split(',').any(|c| c == col),
             "no column {col} in {head}"
@@ -65,6 +68,21 @@ fn adaptive_scenario_reports_thetahat() {
         serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
     let th = summary["thetahat_final"].as_array().unwrap();
     assert_eq!(th.len(), 1);
+    // Fig. 4: the load m2 = 10 kg is the plant's true value of the adapted parameter.
+    assert_eq!(summary["joints"], serde_json::json!(["q1", "q2"]));
+    assert_eq!(summary["effort_limits"], serde_json::json!([null, null]));
+    let p = &summary["thetahat"][0];
+    assert_eq!(p["name"], "link2.m");
+    assert_eq!(p["unit"], "kg");
+    assert_eq!(p["true"].as_f64(), Some(10.0));
+    assert_eq!(p["final"].as_f64(), th[0].as_f64());
+    let err = p["error"].as_f64().unwrap();
+    assert_eq!(err, th[0].as_f64().unwrap() - 10.0);
+    assert!(
+        err.abs() > 1e-3,
+        "thetahat(10) = {} should still be off 10 kg",
+        th[0]
+    );
     assert!(summary["max_dVXdt"].as_f64().unwrap() <= 0.0);
     let _ = std::fs::remove_dir_all(&dir);
 }

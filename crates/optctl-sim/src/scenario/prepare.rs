@@ -66,6 +66,27 @@ pub struct Prepared {
     /// What loading the plant's and the controller's URDF accepted with a remark
     /// ([`Models::warnings`]), for the caller to show.
     pub warnings: Vec<ModelWarning>,
+    /// Per joint: the plant's effort limit \[N m or N\] (infinite where it has none).
+    pub effort_limits: Vec<f64>,
+    /// The plant's values of the adapted parameters (payload included), as `theta_names`.
+    pub theta_true: Vec<f64>,
+}
+
+impl Prepared {
+    /// Joints and adapted parameters of this run, for `summary.json` and the plots.
+    pub fn run_info(&self) -> crate::run_info::RunInfo {
+        crate::run_info::RunInfo {
+            joint_names: self.joint_names.clone(),
+            prismatic: self.prismatic.clone(),
+            effort_limits: self
+                .effort_limits
+                .iter()
+                .map(|e| e.is_finite().then_some(*e))
+                .collect(),
+            theta_names: self.theta_names.clone(),
+            theta_true: self.theta_true.iter().map(|t| Some(*t)).collect(),
+        }
+    }
 }
 
 impl std::fmt::Debug for Prepared {
@@ -147,7 +168,14 @@ impl Scenario {
         };
         let monitor = Monitor::new(&design, ktheta);
         let plant: Plant = plant;
-        let cl = ClosedLoop::new(plant, controller, reference, monitor, theta_true, limits)?;
+        let cl = ClosedLoop::new(
+            plant,
+            controller,
+            reference,
+            monitor,
+            theta_true.clone(),
+            limits,
+        )?;
         let qd0 = self
             .initial
             .check(n)
@@ -169,6 +197,8 @@ impl Scenario {
             prismatic: models.plant.prismatic().to_vec(),
             adaptive: self.controller.is_adaptive(),
             warnings: models.warnings(),
+            effort_limits: models.plant.limits().to_vec(),
+            theta_true,
         })
     }
 

@@ -3,6 +3,7 @@ pub mod bench;
 pub mod codegen;
 pub mod dynamics;
 pub mod model_args;
+pub mod plot;
 pub mod regressor;
 pub mod simulate;
 pub mod synth;

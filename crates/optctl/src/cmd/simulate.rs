@@ -87,15 +87,8 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
         err.message = format!("{file}: {}", err.message);
         err
     })?;
-    write_run(
-        &args.out,
-        &prep.name,
-        &result,
-        &prep.joint_names,
-        &prep.theta_names,
-        &prep.prismatic,
-    )
-    .map_err(|e| CliError::run(e.to_string()))?;
+    write_run(&args.out, &prep.name, &result, &prep.run_info())
+        .map_err(|e| CliError::run(e.to_string()))?;
     let s = &result.summary;
     let mut out = String::new();
     let _ = writeln!(out, "scenario       {}", prep.name);
@@ -107,18 +100,14 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
     let _ = writeln!(out, "V0             {:.9e}", s.v0);
     let _ = writeln!(
         out,
-        "J(t_end)       {:.9e}  (eq 16 convention; J/V0 = {:.9})",
+        "J(t_end)       {:.9e}  (eq 16 convention; {})",
         s.j_final,
-        s.j_final / s.v0
+        j_over_v0(s.j_final, s.v0)
     );
     let _ = writeln!(out, "max dV/dt      {:.3e}", s.max_dv_dt);
     if let Some(th) = &s.thetahat_final {
         let _ = writeln!(out, "max dV_X/dt    {:.3e}", s.max_dvx_dt);
-        let _ = writeln!(
-            out,
-            "thetahat(end)  {th:?} ({})",
-            prep.theta_names.join(", ")
-        );
+        out.push_str(&thetahat_text(th, &prep.theta_names, &prep.theta_true));
     }
     let _ = writeln!(out, "max |tau|      {:.6}", s.max_abs_tau);
     let _ = writeln!(out, "rms |q - q_r|  {:.6e}", s.rms_tracking_error);
@@ -137,4 +126,52 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
         args.out.display()
     );
     write_stdout(&out)
+}
+
+/// `J/V0 = <ratio>`, or `J/V0 = n/a (V0 = 0)` when the run starts on its reference (the
+/// ratio of eq (46)'s bound is undefined there), `n/a` for any other non-finite ratio.
+pub fn j_over_v0(j: f64, v0: f64) -> String {
+    let r = j / v0;
+    if v0 == 0.0 {
+        "J/V0 = n/a (V0 = 0)".into()
+    } else if r.is_finite() {
+        format!("J/V0 = {r:.9}")
+    } else {
+        format!("J/V0 = n/a (J = {}, V0 = {})", finite(j), finite(v0))
+    }
+}
+
+/// One line per adapted parameter: `thetahat(end)  <name> = <final>  (true <value>)`
+/// (`true` omitted when the plant has no value).
+fn thetahat_text(th: &[f64], names: &[String], truth: &[f64]) -> String {
+    let width = names.iter().map(String::len).max().unwrap_or(1);
+    let mut out = String::new();
+    for (k, v) in th.iter().enumerate() {
+        let name = names.get(k).map_or("?", String::as_str);
+        let head = if k == 0 { "thetahat(end)" } else { "" };
+        let _ = write!(out, "{head:<15}{name:<width$} = {}", sci(*v));
+        if let Some(t) = truth.get(k) {
+            let _ = write!(out, "  (true {})", sci(*t));
+        }
+        out.push('\n');
+    }
+    out
+}
+
+/// `v` as `{:.9e}`, `n/a` when not finite.
+fn sci(v: f64) -> String {
+    if v.is_finite() {
+        format!("{v:.9e}")
+    } else {
+        "n/a".into()
+    }
+}
+
+/// `v` in Rust's shortest round-trip form, `n/a` when not finite.
+fn finite(v: f64) -> String {
+    if v.is_finite() {
+        format!("{v}")
+    } else {
+        "n/a".into()
+    }
 }
