@@ -22,9 +22,12 @@ fn series(name: &str, log: &[LogRow], f: impl Fn(&LogRow) -> f64) -> Series {
 }
 
 fn pair(paper: &Run, exact: &Run, f: impl Fn(&LogRow) -> f64 + Copy) -> Vec<Series> {
+    // The two variants nearly coincide: the exact one is dashed so that both show.
     vec![
-        series("paper model (C = 1/2 Mdot)", &paper.result.log, f),
-        series("exact C", &exact.result.log, f),
+        series("paper C = 1/2 Mdot", &paper.result.log, f).ink(Ink::Palette(0)),
+        series("exact C (dashed)", &exact.result.log, f)
+            .ink(Ink::Palette(1))
+            .dashed(),
     ]
 }
 
@@ -103,10 +106,14 @@ pub fn fig4(f4: &Run, f4e: &Run) -> Vec<Panel> {
         "Lyapunov functions V (28) and V_X (50)",
         "V [J]",
         vec![
-            series("V, paper model", &f4.result.log, |r| r.v),
-            series("V_X, paper model", &f4.result.log, |r| r.v_x),
-            series("V, exact C", &f4e.result.log, |r| r.v),
-            series("V_X, exact C", &f4e.result.log, |r| r.v_x),
+            series("V, paper C", &f4.result.log, |r| r.v).ink(Ink::Palette(0)),
+            series("V_X, paper C", &f4.result.log, |r| r.v_x).ink(Ink::Palette(1)),
+            series("V, exact C", &f4e.result.log, |r| r.v)
+                .ink(Ink::Palette(0))
+                .dashed(),
+            series("V_X, exact C", &f4e.result.log, |r| r.v_x)
+                .ink(Ink::Palette(1))
+                .dashed(),
         ],
     );
     v.noise_ref = f4.result.summary.v0;

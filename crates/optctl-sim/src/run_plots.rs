@@ -77,7 +77,7 @@ pub fn standard_panels(log: &[LogRow], info: &RunInfo, opts: PlotOptions) -> Vec
         let title = match limit {
             Some(e) => {
                 s.push(
-                    Series::new("+-effort", level(log, e))
+                    Series::new("± effort limit", level(log, e))
                         .ink(Ink::Black)
                         .dashed(),
                 );
