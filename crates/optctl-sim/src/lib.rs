@@ -17,6 +17,10 @@ pub mod output;
 pub mod plot;
 pub mod radau5;
 pub mod rk4;
+pub mod run_dir;
+pub mod run_info;
+#[cfg(feature = "plot")]
+pub mod run_plots;
 pub mod scenario;
 pub mod simulate;
 pub mod stepper;
