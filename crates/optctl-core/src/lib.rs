@@ -18,6 +18,7 @@ mod dense;
 pub mod error;
 pub mod factor;
 pub mod literal;
+pub mod rates;
 pub mod lyapunov;
 pub mod residual;
 // Seeded generators for reproducible test and benchmark inputs (not part of the math API).
@@ -26,10 +27,13 @@ pub mod rng;
 pub mod synthesis;
 pub mod validate;
 pub mod value;
+pub mod weight_design;
 
 pub use care::{CareSolution, CareStart, solve_care};
 pub use error::SynthError;
 pub use literal::synthesize_literal;
+pub use rates::{LoopRates, loop_rates};
 pub use residual::{residual_22, residual_matrix};
 pub use synthesis::{Design, Method, R1Choice, synthesize};
 pub use value::{lagrangian, lyapunov_v};
+pub use weight_design::{RateDesign, RateDesignError, design_from_rates, surface_rates};
