@@ -18,8 +18,8 @@ mod dense;
 pub mod error;
 pub mod factor;
 pub mod literal;
-pub mod rates;
 pub mod lyapunov;
+pub mod rates;
 pub mod residual;
 // Seeded generators for reproducible test and benchmark inputs (not part of the math API).
 #[doc(hidden)]

@@ -88,6 +88,9 @@ mod tests {
             .collect();
         r.sort_by(f64::total_cmp);
         e.sort_by(f64::total_cmp);
-        assert!((r[0] - e[0]).abs() < 1e-12 && (r[1] - e[1]).abs() < 1e-12, "{r:?} {e:?}");
+        assert!(
+            (r[0] - e[0]).abs() < 1e-12 && (r[1] - e[1]).abs() < 1e-12,
+            "{r:?} {e:?}"
+        );
     }
 }

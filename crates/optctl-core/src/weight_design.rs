@@ -190,7 +190,11 @@ mod tests {
             let m0 = spd(n);
             let d = design_from_rates(&m0, 3.0, Some(17.0), None).unwrap();
             let s = synthesize(&d.q, &d.r, None).unwrap();
-            assert!(max_rel(&s.k, &d.k) < 1e-12, "K n={n}: {}", max_rel(&s.k, &d.k));
+            assert!(
+                max_rel(&s.k, &d.k) < 1e-12,
+                "K n={n}: {}",
+                max_rel(&s.k, &d.k)
+            );
             assert!((&s.t11 - &d.t11).amax() < 1e-12, "T11 n={n}");
             assert!((&s.t12 - &d.t12).amax() < 1e-12 * 3.0, "T12 n={n}");
             assert_eq!(s.scalar_t11.map(|t| (t - 1.0).abs() < 1e-12), Some(true));
@@ -217,9 +221,17 @@ mod tests {
         let a = DMatrix::from_row_slice(
             2,
             2,
-            &[1.0 - kp * h * h / 2.0, h - kd * h * h / 2.0, -kp * h, 1.0 - kd * h],
+            &[
+                1.0 - kp * h * h / 2.0,
+                h - kd * h * h / 2.0,
+                -kp * h,
+                1.0 - kd * h,
+            ],
         );
-        a.complex_eigenvalues().iter().map(|z| z.norm()).fold(0.0, f64::max)
+        a.complex_eigenvalues()
+            .iter()
+            .map(|z| z.norm())
+            .fold(0.0, f64::max)
     }
 
     #[test]

@@ -294,7 +294,7 @@ impl ClosedLoop {
         (self.limit_hits, self.max_limit_excess)
     }
 
-    /// Names a state component for error messages.
+    /// Names a state component for error messages (joints by name: `qd[joint4]`).
     pub fn state_name(&self, i: usize, derivative: bool) -> String {
         let n = self.n;
         let o = self.theta_offset();
@@ -327,7 +327,10 @@ impl ClosedLoop {
                 "J_eq52".into()
             };
         };
-        format!("{base}[{k}]")
+        match self.plant.joint_names().get(k).filter(|_| i < 2 * n) {
+            Some(name) => format!("{base}[{name}]"),
+            None => format!("{base}[{k}]"),
+        }
     }
 }
 

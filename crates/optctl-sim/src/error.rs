@@ -18,7 +18,12 @@ pub enum SimError {
         value: f64,
     },
     /// A state grew beyond the blow-up bound.
-    #[error("simulation diverged at t = {t:.6} s: |{quantity}| = {value:e} exceeds {limit:e}")]
+    #[error(
+        "simulation diverged at t = {t:.6} s: |{quantity}| = {value:e} exceeds {limit:e}; \
+         the closed loop is unstable (most often a sampled-data control period above the \
+         largest stable one for these weights, or torque limits that the law saturates: \
+         see the stability warnings; raise R or control faster)"
+    )]
     BlowUp {
         /// Simulation time of the check \[s\].
         t: f64,

@@ -7,6 +7,7 @@
 #![warn(missing_docs)]
 
 pub mod closed_loop;
+pub mod diagnosis;
 pub mod dopri5;
 pub mod error;
 pub mod ode;
@@ -18,6 +19,7 @@ pub mod scenario;
 pub mod simulate;
 
 pub use closed_loop::{ClosedLoop, Plant, PlantModel};
+pub use diagnosis::Warning;
 pub use dopri5::{Dopri5, StepStats, Tolerances};
 pub use error::{SimError, SpecError};
 pub use ode::OdeSystem;

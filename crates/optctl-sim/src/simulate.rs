@@ -147,6 +147,10 @@ pub struct Summary {
     pub rhs_evaluations: usize,
     /// Accepted steps (control samples in sampled-data mode) with a clipped torque.
     pub torque_limit_hits: usize,
+    /// Findings of the stability diagnosis and the limit checks
+    /// ([`crate::diagnosis`]); empty unless the run was diagnosed.
+    #[serde(default)]
+    pub warnings: Vec<crate::diagnosis::Warning>,
 }
 
 /// An f64 that JSON may hold as null (serde_json writes NaN and infinities as null).
@@ -438,5 +442,6 @@ fn summarize(cl: &ClosedLoop, rows: &[LogRow], x: &[f64], t_end: f64, stats: Ste
         steps_rejected: stats.rejected,
         rhs_evaluations: stats.evaluations,
         torque_limit_hits: cl.torque_limit_report().0,
+        warnings: Vec::new(),
     }
 }

@@ -25,6 +25,9 @@ enum Command {
     /// Synthesize T0 and K (Theorem 1 generalized, eqs 22-26, or 29-32 with S) from the
     /// weights Q, R (and S) in a TOML or JSON file.
     Synth(cmd::synth::SynthArgs),
+    /// Weights Q, R from two rates (lambda_q of q~, lambda_z of the surface z1) for a URDF
+    /// robot, with T11, T12, K and the time constants per joint.
+    Design(cmd::design::DesignArgs),
     /// Simulate a closed-loop scenario (the paper's Fig. 3 when no file is given) and write
     /// trajectory.csv, summary.json and plots into --out.
     Simulate(cmd::simulate::SimulateArgs),
@@ -44,6 +47,7 @@ fn run(cli: Cli) -> Result<(), CliError> {
     match cli.command {
         Command::Dynamics(args) => cmd::dynamics::run(&args),
         Command::Synth(args) => cmd::synth::run(&args),
+        Command::Design(args) => cmd::design::run(&args),
         Command::Simulate(args) => cmd::simulate::run(&args),
         Command::Bench(args) => cmd::bench::run(&args),
         Command::Regressor(args) => cmd::regressor::run(&args),

@@ -129,7 +129,22 @@ impl Scenario {
     ) -> Result<Prepared, SimError> {
         let bad = |e: SpecError| e.in_file(file);
         let n = check_sizes(models).map_err(bad)?;
-        let design = self.weights.design(n).map_err(bad)?;
+        let qd0 = self
+            .initial
+            .check(n)
+            .map_err(|e| bad(mimic_hint(e, &models.plant)))?;
+        let m0 = || {
+            let mut m = nalgebra::DMatrix::zeros(n, n);
+            models
+                .controller
+                .dynamics()
+                .mass_matrix(&self.initial.q, &mut m);
+            m
+        };
+        let design = self
+            .weights
+            .design(n, m0, self.integrator.control_rate)
+            .map_err(bad)?;
         let plant = models.plant.dynamics();
         let (controller, adaptive) = self
             .controller
@@ -148,10 +163,6 @@ impl Scenario {
         let monitor = Monitor::new(&design, ktheta);
         let plant: Plant = plant;
         let cl = ClosedLoop::new(plant, controller, reference, monitor, theta_true, limits)?;
-        let qd0 = self
-            .initial
-            .check(n)
-            .map_err(|e| bad(mimic_hint(e, &models.plant)))?;
         self.check_derived(models, &qd0).map_err(bad)?;
         let x0 = cl.initial_state(&self.initial.q, &qd0, &th0)?;
         let options = self

@@ -1,6 +1,7 @@
 //! One module per `optctl` subcommand (the URDF options they share: [`model_args`]).
 pub mod bench;
 pub mod codegen;
+pub mod design;
 pub mod dynamics;
 pub mod model_args;
 pub mod regressor;

@@ -7,11 +7,12 @@ use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 
 use clap::Args;
+use optctl_sim::diagnosis::{RunContext, Stability, after_run, analyze};
 use optctl_sim::output::write_run;
 use optctl_sim::{PAPER_FIG3, Scenario, SimError, simulate};
 
 use crate::error::CliError;
-use crate::output::{write_stdout, write_warnings};
+use crate::output::{write_stderr, write_stdout, write_warnings};
 
 /// Arguments of `optctl simulate`.
 #[derive(Args, Debug)]
@@ -24,6 +25,10 @@ pub struct SimulateArgs {
     /// No progress bar.
     #[arg(long)]
     pub quiet: bool,
+    /// Exit 1 when the run gives any warning (stability diagnosis or limit checks; they
+    /// are printed on stderr and listed in summary.json `warnings`).
+    #[arg(long)]
+    pub deny_warnings: bool,
 }
 
 /// Maps a simulation error to the CLI's exit codes: bad input 2, failed run 1.
@@ -52,8 +57,19 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
             "<embedded paper-fig3.toml>".to_string(),
         ),
     };
-    let mut prep = scenario.prepare(&base, &file).map_err(classify)?;
+    let models = scenario
+        .build_models(&base)
+        .map_err(|e| classify(e.in_file(&file)))?;
+    let mut prep = scenario
+        .prepare_with(&models, &base, &file)
+        .map_err(classify)?;
     write_warnings(&prep.warnings);
+    let ctx = RunContext::new(&scenario, &models, &prep);
+    let stability = analyze(&prep.closed_loop, &prep.x0, prep.options.t_end, &ctx)
+        .map_err(|e| CliError::run(format!("{file}: stability diagnosis: {e}")))?;
+    for w in &stability.warnings {
+        write_stderr(&format!("warning: {w}\n"));
+    }
     let t_end = prep.options.t_end;
     let show = !args.quiet && std::io::stderr().is_terminal();
     let bar = if show {
@@ -82,11 +98,17 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
         b.finish_and_clear();
     }
     // Run failures (divergence, step size) name the scenario they come from.
-    let result = result.map_err(|e| {
+    let mut result = result.map_err(|e| {
         let mut err = classify(e);
         err.message = format!("{file}: {}", err.message);
         err
     })?;
+    let after = after_run(&ctx, &result.log);
+    for w in &after {
+        write_stderr(&format!("warning: {w}\n"));
+    }
+    result.summary.warnings = stability.warnings.clone();
+    result.summary.warnings.extend(after);
     write_run(
         &args.out,
         &prep.name,
@@ -131,10 +153,47 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
     if hits > 0 {
         let _ = writeln!(out, "torque limits  clipped {hits} times");
     }
+    let _ = writeln!(out, "{}", stability_line(&stability));
+    if !s.warnings.is_empty() {
+        let _ = writeln!(
+            out,
+            "warnings       {} (on stderr and in summary.json)",
+            s.warnings.len()
+        );
+    }
     let _ = writeln!(
         out,
         "wrote          {}/{{trajectory.csv, summary.json, plots.svg, plots.png}}",
         args.out.display()
     );
-    write_stdout(&out)
+    write_stdout(&out)?;
+    if args.deny_warnings && !s.warnings.is_empty() {
+        return Err(CliError::run(format!(
+            "{file}: {} warning(s) and --deny-warnings",
+            s.warnings.len()
+        )));
+    }
+    Ok(())
+}
+
+/// One line on the linearized loop: slowest and fastest time constant at q(0), and in
+/// sampled-data mode the spectral radius and the largest stable control period.
+fn stability_line(st: &Stability) -> String {
+    let tc = st.initial.time_constants();
+    let mut line = format!(
+        "stability      time constants at q(0) {:.3e} .. {:.3e} s",
+        tc.first().copied().unwrap_or(f64::NAN),
+        tc.last().copied().unwrap_or(f64::NAN)
+    );
+    if let Some(r) = st.worst.radius {
+        let h = [st.initial.max_period, st.worst.max_period]
+            .into_iter()
+            .flatten()
+            .fold(f64::INFINITY, f64::min);
+        let _ = write!(
+            line,
+            "; ZOH spectral radius {r:.6} (worst pose), largest stable period {h:.4e} s"
+        );
+    }
+    line
 }

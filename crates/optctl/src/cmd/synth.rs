@@ -4,9 +4,14 @@
 use std::path::{Path, PathBuf};
 
 use nalgebra::DMatrix;
-use optctl_core::{Design, Method, R1Choice, SynthError, synthesize, synthesize_literal};
+use optctl_core::{
+    Design, Method, R1Choice, SynthError, loop_rates, synthesize, synthesize_literal,
+};
+use optctl_sim::scenario::MatrixSpec;
 use serde::{Deserialize, Serialize};
 
+use super::design::{inertia, pose, time_constants_text};
+use super::model_args::ModelArgs;
 use crate::error::CliError;
 use crate::output::{json_text, write_stdout};
 
@@ -14,7 +19,8 @@ use crate::output::{json_text, write_stdout};
 #[derive(clap::Args, Debug)]
 pub struct SynthArgs {
     /// Weights file, TOML (.toml) or JSON (.json): keys `Q` (2n x 2n), `R` (n x n) and
-    /// optionally `S` (n x 2n), each an array of rows.
+    /// optionally `S` (n x 2n, rows). `Q` and `R` are written as in scenarios: a number
+    /// (times I), a list (the diagonal) or rows.
     pub file: PathBuf,
     /// Print T11, T12, K, residual, scalar_t11 and method as one JSON object.
     #[arg(long)]
@@ -24,6 +30,20 @@ pub struct SynthArgs {
     /// solves the problem (only in special cases such as diagonal Q). Not with `S`.
     #[arg(long)]
     pub literal: bool,
+    /// A URDF robot: also print the loop's time constants per joint at --q0 (slow: q~ on
+    /// z1 = 0, eig Q11^-1 K; fast: z1, eig M^-1 R^-1). Gives n for scalar Q and R.
+    #[arg(long)]
+    pub urdf: Option<PathBuf>,
+    /// The pose of the time constants, comma separated (zeros when absent; with --urdf).
+    #[arg(
+        long,
+        value_delimiter = ',',
+        allow_hyphen_values = true,
+        requires = "urdf"
+    )]
+    pub q0: Option<Vec<f64>>,
+    #[command(flatten)]
+    pub model: ModelArgs,
 }
 
 /// The weights file: Q, R of eq (16) and the optional cross weight S of eq (29).
@@ -31,9 +51,9 @@ pub struct SynthArgs {
 #[serde(deny_unknown_fields)]
 struct WeightsFile {
     #[serde(rename = "Q")]
-    q: Vec<Vec<f64>>,
+    q: MatrixSpec,
     #[serde(rename = "R")]
-    r: Vec<Vec<f64>>,
+    r: MatrixSpec,
     #[serde(rename = "S", default)]
     s: Option<Vec<Vec<f64>>>,
 }
@@ -50,14 +70,66 @@ struct JsonDesign {
     residual: f64,
     scalar_t11: Option<f64>,
     method: &'static str,
+    /// With --urdf: per joint the slow and fast time constants \[s\].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    time_constants: Option<Vec<JsonRates>>,
+}
+
+/// One joint's time constants in the `--json` output.
+#[derive(Serialize)]
+struct JsonRates {
+    joint: String,
+    slow: f64,
+    fast: f64,
+}
+
+/// The joint count a matrix written as a list or rows implies (`per` = 2 for Q).
+fn side(m: &MatrixSpec, per: usize) -> Option<usize> {
+    match m {
+        MatrixSpec::Scalar(_) => None,
+        MatrixSpec::Diagonal(d) => Some(d.len() / per),
+        MatrixSpec::Rows(r) => Some(r.len() / per),
+    }
+}
+
+/// A weight as scenarios write it: rows as given (checked for equal lengths), a number
+/// or a diagonal for `n` joints (`per` n rows).
+fn spec_matrix(
+    m: &MatrixSpec,
+    name: &str,
+    per: usize,
+    n: Option<usize>,
+    path: &Path,
+) -> Result<DMatrix<f64>, CliError> {
+    if let MatrixSpec::Rows(rows) = m {
+        return to_matrix(rows, name, path);
+    }
+    let Some(n) = n else {
+        return Err(CliError::input(format!(
+            "{}: Q and R are both numbers: the joint count is unknown; write one as a list \
+             or rows, or give --urdf",
+            path.display()
+        )));
+    };
+    m.to_matrix(per * n, name)
+        .map_err(|e| CliError::input(format!("{}: {e}", path.display())))
 }
 
 /// Run `optctl synth`.
 pub fn run(args: &SynthArgs) -> Result<(), CliError> {
     let path = &args.file;
     let weights = read_weights(path)?;
-    let q = to_matrix(&weights.q, "Q", path)?;
-    let r = to_matrix(&weights.r, "R", path)?;
+    let robot = match &args.urdf {
+        Some(u) => Some(args.model.load(u)?),
+        None => None,
+    };
+    let n = robot
+        .as_ref()
+        .map(|m| m.dof())
+        .or_else(|| side(&weights.r, 1))
+        .or_else(|| side(&weights.q, 2));
+    let q = spec_matrix(&weights.q, "Q", 2, n, path)?;
+    let r = spec_matrix(&weights.r, "R", 1, n, path)?;
     let s = match &weights.s {
         Some(rows) => Some(to_matrix(rows, "S", path)?),
         None => None,
@@ -74,6 +146,35 @@ pub fn run(args: &SynthArgs) -> Result<(), CliError> {
         synthesize(&q, &r, s.as_ref())
     }
     .map_err(|e| synth_error(path, &e))?;
+    let rates = match &robot {
+        None => None,
+        Some(model) => {
+            if design.s.is_some() {
+                return Err(CliError::input(format!(
+                    "{}: --urdf time constants are for S = 0 (the two rates of docs/math.md \
+                     section 8); remove S",
+                    path.display()
+                )));
+            }
+            let names = model.joint_names().to_vec();
+            let q0 = pose(args.q0.as_deref(), model.dof(), &names)?;
+            let m = inertia(model, &q0);
+            let rates = loop_rates(&design.q, &design.k, &design.r, &m).ok_or_else(|| {
+                CliError::input(format!(
+                    "{}: Q11, R or M(q0) is not positive definite",
+                    path.display()
+                ))
+            })?;
+            Some((names, rates))
+        }
+    };
+    if let Some((names, rates)) = &rates
+        && !args.json
+    {
+        let mut text = human(&design, path);
+        text.push_str(&time_constants_text(names, rates));
+        return write_stdout(&text);
+    }
     if args.json {
         let out = JsonDesign {
             t11: rows(&design.t11),
@@ -82,6 +183,17 @@ pub fn run(args: &SynthArgs) -> Result<(), CliError> {
             residual: design.residual,
             scalar_t11: design.scalar_t11,
             method: design.method.as_str(),
+            time_constants: rates.as_ref().map(|(names, r)| {
+                names
+                    .iter()
+                    .enumerate()
+                    .map(|(i, j)| JsonRates {
+                        joint: j.clone(),
+                        slow: 1.0 / r.slow[i],
+                        fast: 1.0 / r.fast[i],
+                    })
+                    .collect()
+            }),
         };
         write_stdout(&json_text(&out)?)
     } else {
