@@ -31,7 +31,8 @@ fn out_dir(name: &str) -> String {
     dir.display().to_string()
 }
 
-/// Exit code `code`; stderr holds every part, starts with `error: `, and shows no panic.
+/// Exit code `code`; stderr holds every part, starts with `error: ` (after warnings), and
+/// shows no panic.
 fn check(what: &str, o: &Output, code: i32, parts: &[&str]) {
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(
@@ -39,7 +40,13 @@ fn check(what: &str, o: &Output, code: i32, parts: &[&str]) {
         Some(code),
         "{what}: exit code; stderr:\n{err}"
     );
-    assert!(err.starts_with("error: "), "{what}: stderr:\n{err}");
+    // The stability diagnosis may warn before a failed run: only `warning: ` lines
+    // precede the error.
+    let first_error = err.find("error: ");
+    assert!(
+        first_error.is_some_and(|i| err[..i].lines().all(|l| l.starts_with("warning: "))),
+        "{what}: stderr:\n{err}"
+    );
     for bad in [
         "panicked",
         "stack backtrace",
@@ -483,7 +490,12 @@ fn failed_runs_exit_1() {
     let cases: &[(&str, &[&str])] = &[
         (
             "run_divergence_gain.toml",
-            &["diverged at t = ", "|q[0]| = ", "exceeds 1e8"],
+            &[
+                "diverged at t = ",
+                "|q[q1]| = ",
+                "the closed loop is unstable",
+                "exceeds 1e8",
+            ],
         ),
         (
             "run_divergence_nonfinite.toml",
