@@ -249,3 +249,30 @@ fn limit_checks_name_the_joint_with_count_first_time_and_worst_value() {
     );
     assert!(r.after.iter().all(|w| w.kind != "torque_clipping"));
 }
+
+#[test]
+fn weights_take_either_design_or_q_and_r() {
+    let base = designed("panda_arm.urdf", &PANDA_Q, 0.0, 0.0, 10.0, "");
+    let both = base.replace("[weights]\n", "[weights]\nR = 0.1\n");
+    let s = Scenario::parse(&both, "both.toml").unwrap();
+    let e = s.prepare(fixtures(), "both.toml").unwrap_err().to_string();
+    assert!(
+        e.contains("weights.design") && e.contains("either design or Q and R"),
+        "{e}"
+    );
+    let neither = base.replace(
+        "design = { lambda_q = 2.0, lambda_z = 10.0 }\n",
+        "R = 0.1\n",
+    );
+    let s = Scenario::parse(&neither, "neither.toml").unwrap();
+    let e = s
+        .prepare(fixtures(), "neither.toml")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("weights.Q") && e.contains("missing"), "{e}");
+    // The designed weights: T11 = I exactly, T12 = lambda_q I.
+    let s = Scenario::parse(&base, "d.toml").unwrap();
+    let p = s.prepare(fixtures(), "d.toml").unwrap();
+    assert_eq!(p.design.scalar_t11, Some(1.0));
+    assert!((p.design.t12[(3, 3)] - 2.0).abs() < 1e-12 && p.design.t12[(3, 2)].abs() < 1e-12);
+}
