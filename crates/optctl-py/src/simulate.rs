@@ -6,7 +6,8 @@
 use std::path::{Path, PathBuf};
 
 use numpy::PyArray1;
-use optctl_sim::{LogRow, Scenario, SimError, SimResult, simulate as run_loop};
+use optctl_sim::diagnosis::simulate_diagnosed;
+use optctl_sim::{LogRow, Scenario, SimError, SimResult};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
@@ -64,10 +65,14 @@ fn run(text: Option<&str>, file: &str, path: Option<&Path>, base: &Path) -> Resu
         (None, None) => Err(SimError::Config("no scenario".into())),
     }
     .map_err(|e| Failure::of(e, None))?;
+    let models = scenario
+        .build_models(base)
+        .map_err(|e| Failure::of(e.in_file(file), None))?;
     let mut prep = scenario
-        .prepare(base, file)
+        .prepare_with(&models, base, file)
         .map_err(|e| Failure::of(e, None))?;
-    let result = run_loop(&mut prep.closed_loop, &prep.x0, &prep.options, None)
+    // With the stability diagnosis and limit checks, as `optctl simulate` (summary warnings).
+    let (result, _) = simulate_diagnosed(&scenario, &models, &mut prep, None, |_| {})
         .map_err(|e| Failure::of(e, Some(file)))?;
     Ok(Run {
         result,

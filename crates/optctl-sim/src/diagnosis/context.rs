@@ -22,6 +22,8 @@ pub struct RunContext {
     /// The optimal law on the plant's own model (no `[controller.model]`, no adaptation):
     /// Theorem 2's dV/dt = -L(x~, u*) <= 0 holds exactly.
     pub exact_optimal: bool,
+    /// The adaptive law (48)-(49): the linearization freezes thetahat at thetahat(0).
+    pub adaptive: bool,
 }
 
 fn finite_pos(x: f64) -> f64 {
@@ -62,6 +64,7 @@ impl RunContext {
             effort,
             clipping: scenario.integrator.torque_limits,
             control_period: prep.options.control_period,
+            adaptive: scenario.controller.is_adaptive(),
             exact_optimal: !scenario.controller.is_adaptive()
                 && scenario.controller.model().is_none(),
         }

@@ -307,9 +307,15 @@ fn warnings(initial: &LinearPoint, worst: &LinearPoint, ctx: &RunContext) -> Vec
                     "the continuous closed loop linearized {} (thetahat frozen) has an \
                      eigenvalue with real part {:.4e} >= 0: the controller's model or the \
                      weights do not stabilize the plant there; check [controller.model] \
-                     against [plant], or raise R",
+                     against [plant], or raise R{}",
                     place(p),
-                    p.max_real()
+                    p.max_real(),
+                    if ctx.adaptive {
+                        " (with thetahat frozen at thetahat(0): the adaptation (49) may \
+                         still stabilize the run as thetahat converges)"
+                    } else {
+                        ""
+                    }
                 ),
             ));
             return out;

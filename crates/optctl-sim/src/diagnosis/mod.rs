@@ -13,6 +13,10 @@ pub mod linear;
 
 use serde::{Deserialize, Serialize};
 
+use crate::error::SimError;
+use crate::scenario::{Models, Prepared, Scenario};
+use crate::simulate::{SimResult, simulate};
+
 pub use after::after_run;
 pub use context::RunContext;
 pub use linear::{LinearPoint, Stability, analyze};
@@ -56,4 +60,24 @@ impl std::fmt::Display for Warning {
         }
         write!(f, ": {}", self.message)
     }
+}
+
+/// Runs `prep` (prepared from `scenario` and `models`) with the diagnosis: the linear
+/// analysis before ([`analyze`]), the run, the checks of its log after ([`after_run`]);
+/// all warnings, the analysis' first, land in `summary.warnings`. A failed analysis
+/// (a singular M at a sampled pose) is the run's error, as a failed step would be.
+pub fn simulate_diagnosed(
+    scenario: &Scenario,
+    models: &Models,
+    prep: &mut Prepared,
+    progress: Option<&mut dyn FnMut(f64)>,
+    mut before: impl FnMut(&Stability),
+) -> Result<(SimResult, Stability), SimError> {
+    let ctx = RunContext::new(scenario, models, prep);
+    let stability = analyze(&prep.closed_loop, &prep.x0, prep.options.t_end, &ctx)?;
+    before(&stability);
+    let mut result = simulate(&mut prep.closed_loop, &prep.x0, &prep.options, progress)?;
+    result.summary.warnings = stability.warnings.clone();
+    result.summary.warnings.extend(after_run(&ctx, &result.log));
+    Ok((result, stability))
 }

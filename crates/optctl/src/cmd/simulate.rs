@@ -7,9 +7,9 @@ use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 
 use clap::Args;
-use optctl_sim::diagnosis::{RunContext, Stability, after_run, analyze};
+use optctl_sim::diagnosis::{Stability, simulate_diagnosed};
 use optctl_sim::output::write_run;
-use optctl_sim::{PAPER_FIG3, Scenario, SimError, simulate};
+use optctl_sim::{PAPER_FIG3, Scenario, SimError};
 
 use crate::error::CliError;
 use crate::output::{write_stderr, write_stdout, write_warnings};
@@ -64,12 +64,6 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
         .prepare_with(&models, &base, &file)
         .map_err(classify)?;
     write_warnings(&prep.warnings);
-    let ctx = RunContext::new(&scenario, &models, &prep);
-    let stability = analyze(&prep.closed_loop, &prep.x0, prep.options.t_end, &ctx)
-        .map_err(|e| CliError::run(format!("{file}: stability diagnosis: {e}")))?;
-    for w in &stability.warnings {
-        write_stderr(&format!("warning: {w}\n"));
-    }
     let t_end = prep.options.t_end;
     let show = !args.quiet && std::io::stderr().is_terminal();
     let bar = if show {
@@ -88,27 +82,32 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
             b.set_position((1000.0 * t / t_end) as u64);
         }
     };
-    let result = simulate(
-        &mut prep.closed_loop,
-        &prep.x0,
-        &prep.options,
-        Some(&mut tick),
-    );
+    // The diagnosis before the run prints its warnings at once (they explain a
+    // divergence), those after the run follow it.
+    let print = |st: &Stability| {
+        let text: String = st
+            .warnings
+            .iter()
+            .map(|w| format!("warning: {w}\n"))
+            .collect();
+        match &bar {
+            Some(b) => b.suspend(|| write_stderr(&text)),
+            None => write_stderr(&text),
+        }
+    };
+    let result = simulate_diagnosed(&scenario, &models, &mut prep, Some(&mut tick), print);
     if let Some(b) = &bar {
         b.finish_and_clear();
     }
     // Run failures (divergence, step size) name the scenario they come from.
-    let mut result = result.map_err(|e| {
+    let (result, stability) = result.map_err(|e| {
         let mut err = classify(e);
         err.message = format!("{file}: {}", err.message);
         err
     })?;
-    let after = after_run(&ctx, &result.log);
-    for w in &after {
+    for w in &result.summary.warnings[stability.warnings.len()..] {
         write_stderr(&format!("warning: {w}\n"));
     }
-    result.summary.warnings = stability.warnings.clone();
-    result.summary.warnings.extend(after);
     write_run(
         &args.out,
         &prep.name,
