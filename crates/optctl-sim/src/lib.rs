@@ -8,6 +8,7 @@
 
 pub mod auto;
 pub mod closed_loop;
+pub mod diagnosis;
 pub mod dopri5;
 pub mod error;
 pub mod lu;
@@ -27,6 +28,7 @@ pub mod stepper;
 pub mod stiffness;
 
 pub use closed_loop::{ClosedLoop, Plant, PlantModel};
+pub use diagnosis::Warning;
 pub use dopri5::{Dopri5, StepStats, Tolerances};
 pub use error::{SimError, SpecError};
 pub use ode::OdeSystem;

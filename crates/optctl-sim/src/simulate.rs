@@ -175,6 +175,10 @@ pub struct Summary {
     /// The method that ran, the time of an `"auto"` switch and the steps per method.
     #[serde(default)]
     pub integrator: IntegratorReport,
+    /// Findings of the stability diagnosis and the limit checks
+    /// ([`crate::diagnosis`]); empty unless the run was diagnosed.
+    #[serde(default)]
+    pub warnings: Vec<crate::diagnosis::Warning>,
 }
 
 /// An f64 that JSON may hold as null (serde_json writes NaN and infinities as null).
@@ -486,5 +490,6 @@ fn summarize(cl: &ClosedLoop, rows: &[LogRow], x: &[f64], t_end: f64, stats: Ste
         rhs_evaluations: stats.evaluations,
         torque_limit_hits: cl.torque_limit_report().0,
         integrator: IntegratorReport::default(),
+        warnings: Vec::new(),
     }
 }

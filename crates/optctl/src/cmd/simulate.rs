@@ -7,11 +7,12 @@ use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 
 use clap::Args;
+use optctl_sim::diagnosis::{Stability, simulate_diagnosed};
 use optctl_sim::output::write_run;
-use optctl_sim::{PAPER_FIG3, Scenario, SimError, simulate};
+use optctl_sim::{PAPER_FIG3, Scenario, SimError};
 
 use crate::error::CliError;
-use crate::output::{write_stdout, write_warnings};
+use crate::output::{write_stderr, write_stdout, write_warnings};
 
 /// Arguments of `optctl simulate`.
 #[derive(Args, Debug)]
@@ -24,6 +25,10 @@ pub struct SimulateArgs {
     /// No progress bar.
     #[arg(long)]
     pub quiet: bool,
+    /// Exit 1 when the run gives any warning (stability diagnosis or limit checks; they
+    /// are printed on stderr and listed in summary.json `warnings`).
+    #[arg(long)]
+    pub deny_warnings: bool,
 }
 
 /// Maps a simulation error to the CLI's exit codes: bad input 2, failed run 1.
@@ -52,7 +57,12 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
             "<embedded paper-fig3.toml>".to_string(),
         ),
     };
-    let mut prep = scenario.prepare(&base, &file).map_err(classify)?;
+    let models = scenario
+        .build_models(&base)
+        .map_err(|e| classify(e.in_file(&file)))?;
+    let mut prep = scenario
+        .prepare_with(&models, &base, &file)
+        .map_err(classify)?;
     write_warnings(&prep.warnings);
     let t_end = prep.options.t_end;
     let show = !args.quiet && std::io::stderr().is_terminal();
@@ -72,21 +82,32 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
             b.set_position((1000.0 * t / t_end) as u64);
         }
     };
-    let result = simulate(
-        &mut prep.closed_loop,
-        &prep.x0,
-        &prep.options,
-        Some(&mut tick),
-    );
+    // The diagnosis before the run prints its warnings at once (they explain a
+    // divergence), those after the run follow it.
+    let print = |st: &Stability| {
+        let text: String = st
+            .warnings
+            .iter()
+            .map(|w| format!("warning: {w}\n"))
+            .collect();
+        match &bar {
+            Some(b) => b.suspend(|| write_stderr(&text)),
+            None => write_stderr(&text),
+        }
+    };
+    let result = simulate_diagnosed(&scenario, &models, &mut prep, Some(&mut tick), print);
     if let Some(b) = &bar {
         b.finish_and_clear();
     }
     // Run failures (divergence, step size) name the scenario they come from.
-    let result = result.map_err(|e| {
+    let (result, stability) = result.map_err(|e| {
         let mut err = classify(e);
         err.message = format!("{file}: {}", err.message);
         err
     })?;
+    for w in &result.summary.warnings[stability.warnings.len()..] {
+        write_stderr(&format!("warning: {w}\n"));
+    }
     write_run(&args.out, &prep.name, &result, &prep.run_info())
         .map_err(|e| CliError::run(e.to_string()))?;
     let s = &result.summary;
@@ -120,12 +141,49 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
     if hits > 0 {
         let _ = writeln!(out, "torque limits  clipped {hits} times");
     }
+    let _ = writeln!(out, "{}", stability_line(&stability));
+    if !s.warnings.is_empty() {
+        let _ = writeln!(
+            out,
+            "warnings       {} (on stderr and in summary.json)",
+            s.warnings.len()
+        );
+    }
     let _ = writeln!(
         out,
         "wrote          {}/{{trajectory.csv, summary.json, plots.svg, plots.png}}",
         args.out.display()
     );
-    write_stdout(&out)
+    write_stdout(&out)?;
+    if args.deny_warnings && !s.warnings.is_empty() {
+        return Err(CliError::run(format!(
+            "{file}: {} warning(s) and --deny-warnings",
+            s.warnings.len()
+        )));
+    }
+    Ok(())
+}
+
+/// One line on the linearized loop: slowest and fastest time constant at q(0), and in
+/// sampled-data mode the spectral radius and the largest stable control period.
+fn stability_line(st: &Stability) -> String {
+    let tc = st.initial.time_constants();
+    let mut line = format!(
+        "stability      time constants at q(0) {:.3e} .. {:.3e} s",
+        tc.first().copied().unwrap_or(f64::NAN),
+        tc.last().copied().unwrap_or(f64::NAN)
+    );
+    if let Some(r) = st.worst.radius {
+        let h = [st.initial.max_period, st.worst.max_period]
+            .into_iter()
+            .flatten()
+            .fold(f64::INFINITY, f64::min);
+        let _ = write!(
+            line,
+            "; ZOH spectral radius {r:.6} (worst pose), largest stable period {h:.4e} s"
+        );
+    }
+    line
 }
 
 /// `J/V0 = <ratio>`, or `J/V0 = n/a (V0 = 0)` when the run starts on its reference (the
