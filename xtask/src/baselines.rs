@@ -15,11 +15,11 @@ use nalgebra::DMatrix;
 use optctl_core::Design;
 use optctl_ctrl::baselines::{linearized_gains, slotine_li::gamma_matching};
 use optctl_ctrl::{
-    AdaptiveLaw, ComputedTorqueLqr, ControlInput, ControlOutput, Controller, CtrlError, Monitor,
-    OptimalLaw, PdGravity, RefSample, Reference, SlotineLi, Trajectory,
+    ComputedTorqueLqr, ControlInput, ControlOutput, Controller, CtrlError, Monitor, RefSample,
+    Reference, SlotineLi, Trajectory,
 };
 use optctl_dyn::Dynamics;
-use optctl_sim::scenario::{AdaptiveSetup, BoxModel, Coriolis, ModelSpec};
+use optctl_sim::scenario::{AdaptiveSetup, AdaptiveSpec, BoxModel, Coriolis, ModelSpec};
 use optctl_sim::{
     ClosedLoop, ControllerSpec, Models, PAPER_FIG3, PAPER_FIG4, Scenario, SimOptions, simulate,
 };
@@ -214,15 +214,15 @@ impl Setup {
                 )
             }
         };
-        let adaptive = match &scenario.controller {
-            ControllerSpec::Adaptive(a) => Some(
+        let adaptive = match scenario.controller.adaptive_spec() {
+            Some(a) => Some(
                 a.setup(
                     models.controller.dynamics().as_ref(),
                     models.plant.dynamics().as_ref(),
                 )
                 .map_err(|e| err(e.to_string()))?,
             ),
-            ControllerSpec::Optimal { .. } => None,
+            None => None,
         };
         Ok(Self {
             label: label.into(),
@@ -259,30 +259,36 @@ impl Setup {
         Ok(m0)
     }
 
+    /// The law as a scenario law (`controller.law`), on the scenario's controller model
+    /// and unknown parameters: built by `ControllerSpec::build`, the wiring every scenario
+    /// uses.
     fn controller(&self, law: Law) -> Result<Box<dyn Controller>, String> {
-        let model = self.controller_model()?;
-        let d = &self.design;
-        let e = |e: optctl_ctrl::CtrlError| format!("{}: {}: {e}", self.label, law.label());
-        Ok(match law {
-            Law::Optimal => Box::new(OptimalLaw::new(d, model).map_err(e)?),
-            Law::Adaptive => {
-                let a = self.adapted(law)?;
-                Box::new(AdaptiveLaw::new(d, model, &a.unknown, a.k_theta.clone()).map_err(e)?)
-            }
-            Law::PdPlus => Box::new(PdGravity::matched(d, model, &self.q_lin).map_err(e)?),
-            Law::CtLqr => Box::new(ComputedTorqueLqr::from_design(d, model).map_err(e)?),
-            Law::CtLqrTorqueWeight => {
-                let m0 = self.m0()?;
-                let rv = &m0 * &d.r * &m0;
-                let sv = d.s.as_ref().map(|s| &m0 * s);
-                Box::new(ComputedTorqueLqr::new(model, &d.q, &rv, sv.as_ref()).map_err(e)?)
-            }
-            Law::SlotineLi => {
-                let a = self.adapted(law)?;
-                let gamma = gamma_matching(d, &a.k_theta).map_err(e)?;
-                Box::new(SlotineLi::matched(d, model, &self.q_lin, &a.unknown, gamma).map_err(e)?)
-            }
-        })
+        let model = self.scenario.controller.model().cloned();
+        let adaptive = || -> Result<AdaptiveSpec, String> {
+            self.scenario
+                .controller
+                .adaptive_spec()
+                .cloned()
+                .ok_or_else(|| format!("{}: {} needs unknown parameters", self.label, law.label()))
+        };
+        let spec = match law {
+            Law::Optimal => ControllerSpec::Optimal { model },
+            Law::Adaptive => ControllerSpec::Adaptive(adaptive()?),
+            Law::PdPlus => ControllerSpec::PdPlus { model },
+            Law::CtLqr => ControllerSpec::ComputedTorqueLqr { model },
+            Law::CtLqrTorqueWeight => ControllerSpec::ComputedTorqueLqrScaled { model },
+            Law::SlotineLi => ControllerSpec::SlotineLi(adaptive()?),
+        };
+        let plant = self.models.plant.dynamics();
+        let (c, _) = spec
+            .build(
+                &self.design,
+                &self.models.controller,
+                plant.as_ref(),
+                &self.q_lin,
+            )
+            .map_err(|e| format!("{}: {}: {e}", self.label, law.label()))?;
+        Ok(c)
     }
 
     fn run(&self, law: Law) -> Result<Row, String> {

@@ -13,6 +13,7 @@ use optctl_dyn::algorithms::{AllTerms, AllTermsInput};
 
 use crate::error::SimError;
 use crate::ode::OdeSystem;
+use crate::perturb::Perturbation;
 
 /// A plant model the loop can own, copy and move to (or share with) other threads:
 /// implemented for every [`Dynamics`] that is `Clone + Send + Sync + 'static` (not to be
@@ -69,6 +70,12 @@ pub struct ClosedLoop {
     clipped: bool,
     limit_hits: usize,
     max_limit_excess: f64,
+    /// Sensor imperfections and disturbance torque of sampled-data mode.
+    perturbation: Option<Box<Perturbation>>,
+    /// The state with q and qd replaced by their measurement (perturbed samples).
+    measured: Vec<f64>,
+    /// The disturbance torque held with the controller's torque.
+    held_dist: Vec<f64>,
 }
 
 /// What the loop computed at its last evaluation.
@@ -141,7 +148,15 @@ impl ClosedLoop {
             clipped: false,
             limit_hits: 0,
             max_limit_excess: 0.0,
+            perturbation: None,
+            measured: Vec::new(),
+            held_dist: vec![0.0; n],
         })
+    }
+
+    /// The plant's true values of the adapted parameters (for V_X of eq 50).
+    pub fn theta_true(&self) -> &[f64] {
+        &self.theta_true
     }
 
     /// Number of joints n.
@@ -191,10 +206,24 @@ impl ClosedLoop {
     /// Zero-order hold: evaluates the controller at (t, x) and holds tau and thetahat'
     /// until the next call; `deriv` then uses the held values. A sample whose torque is
     /// clipped counts once in [`ClosedLoop::torque_limit_report`].
+    /// With a [`Perturbation`] the controller sees the measured q, qd and the disturbance
+    /// torque is added to the held torque (after its limits).
     pub fn sample_controller(&mut self, t: f64, x: &[f64]) -> Result<(), SimError> {
         self.held = false;
         self.clipped = false;
-        self.control(t, x)?;
+        if let Some(p) = self.perturbation.as_mut() {
+            let n = self.n;
+            let mut m = std::mem::take(&mut self.measured);
+            m.copy_from_slice(x);
+            let (q, qd) = m.split_at_mut(n);
+            p.measure(&x[..n], &x[n..2 * n], q, &mut qd[..n]);
+            self.held_dist.copy_from_slice(p.disturbance(t));
+            let r = self.control(t, &m);
+            self.measured = m;
+            r?;
+        } else {
+            self.control(t, x)?;
+        }
         if std::mem::take(&mut self.clipped) {
             self.limit_hits += 1;
         }
@@ -202,6 +231,18 @@ impl ClosedLoop {
         self.held_dth.copy_from_slice(&self.dth);
         self.held = true;
         Ok(())
+    }
+
+    /// Sets (or removes) the perturbations of sampled-data mode; the loop must then be run
+    /// with a control period (checked by the scenario).
+    pub fn set_perturbation(&mut self, p: Option<Perturbation>) {
+        self.measured = if p.is_some() {
+            vec![0.0; self.dim()]
+        } else {
+            Vec::new()
+        };
+        self.held_dist.fill(0.0);
+        self.perturbation = p.map(Box::new);
     }
 
     /// Back to continuous-time control.
@@ -217,6 +258,10 @@ impl ClosedLoop {
         self.clipped = false;
         self.limit_hits = 0;
         self.max_limit_excess = 0.0;
+        self.held_dist.fill(0.0);
+        if let Some(p) = self.perturbation.as_mut() {
+            p.reset();
+        }
     }
 
     /// Marks the end of an accepted integrator step (continuous-time control): the step
@@ -258,6 +303,11 @@ impl ClosedLoop {
                     self.max_limit_excess = self.max_limit_excess.max(excess);
                     self.tau[i] = self.tau[i].clamp(-lim[i], lim[i]);
                 }
+            }
+        }
+        if self.held && self.perturbation.is_some() {
+            for (t, d) in self.tau.iter_mut().zip(&self.held_dist) {
+                *t += d;
             }
         }
         Ok(())

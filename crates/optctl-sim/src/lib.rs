@@ -11,11 +11,13 @@ pub mod dopri5;
 pub mod error;
 pub mod ode;
 pub mod output;
+pub mod perturb;
 #[cfg(feature = "plot")]
 pub mod plot;
 pub mod rk4;
 pub mod scenario;
 pub mod simulate;
+pub mod sweep;
 
 pub use closed_loop::{ClosedLoop, Plant, PlantModel};
 pub use dopri5::{Dopri5, StepStats, Tolerances};
@@ -26,4 +28,6 @@ pub use scenario::{
     AdaptiveSetup, BuiltModel, ControllerSpec, ModelSpec, Models, PAPER_FIG3, PAPER_FIG4, Prepared,
     ReferenceSpec, Scenario,
 };
-pub use simulate::{Integrator, LogRow, SimOptions, SimResult, Summary, simulate};
+pub use simulate::{
+    Integrator, LogRow, RunEnd, SimOptions, SimResult, Summary, integrate, simulate,
+};

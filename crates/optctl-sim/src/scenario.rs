@@ -15,9 +15,11 @@
 //! # Ok::<(), optctl_sim::SimError>(())
 //! ```
 
+mod baselines;
 mod controller;
 mod integrator;
 mod model;
+mod perturb;
 mod prepare;
 mod reference;
 mod tagged;
@@ -33,7 +35,8 @@ pub use integrator::{IntegratorSpec, Method};
 pub use model::{
     BoxModel, BuiltModel, Coriolis, Mimic, ModelSpec, Payload, SimModel, TwoLinkSpec, UrdfSpec,
 };
-pub use prepare::{Models, Prepared};
+pub use perturb::{DisturbanceSpec, NoiseSpec, PerJoint};
+pub use prepare::{Models, Prepared, reference_at_start};
 pub use reference::ReferenceSpec;
 pub use weights::{MatrixSpec, Weights};
 
@@ -71,6 +74,12 @@ pub struct Scenario {
     /// Integration and sampling.
     #[serde(default)]
     pub integrator: IntegratorSpec,
+    /// Sensor noise and encoder resolution at the control samples.
+    #[serde(default)]
+    pub noise: Option<NoiseSpec>,
+    /// An additive torque held at the control rate.
+    #[serde(default)]
+    pub disturbance: Option<DisturbanceSpec>,
 }
 
 fn default_name() -> String {
@@ -89,6 +98,10 @@ pub struct Initial {
     /// qdot(0) (zeros when absent).
     #[serde(default)]
     pub qd: Option<Vec<f64>>,
+    /// Added to q(0) of the plant (one number for all joints or one per joint); the
+    /// reference and the classical laws' linearization point stay where they were.
+    #[serde(default)]
+    pub q_offset: Option<PerJoint>,
 }
 
 /// " (did you mean `x`?)" for serde's "unknown field `key`, expected one of `a`, `b`"

@@ -165,15 +165,24 @@ pub struct SimResult {
     pub stats: StepStats,
 }
 
-struct Logger {
+struct Logger<'a> {
     period: f64,
     next: usize,
-    rows: Vec<LogRow>,
+    sink: &'a mut dyn FnMut(LogRow),
     buf: Vec<f64>,
     dbuf: Vec<f64>,
 }
 
-impl Logger {
+/// The end of a run of [`integrate`].
+#[derive(Debug, Clone)]
+pub struct RunEnd {
+    /// The state at t_end.
+    pub x: Vec<f64>,
+    /// Integrator step counts.
+    pub stats: StepStats,
+}
+
+impl Logger<'_> {
     fn time(&self, k: usize) -> f64 {
         k as f64 * self.period
     }
@@ -184,7 +193,7 @@ impl Logger {
         let x = &self.buf;
         let (o, c, p) = (cl.theta_offset(), cl.cost_offset(), cl.num_adapted());
         let out = cl.outputs();
-        self.rows.push(LogRow {
+        (self.sink)(LogRow {
             t,
             q: x[..n].to_vec(),
             qd: x[n..2 * n].to_vec(),
@@ -297,8 +306,27 @@ pub fn simulate(
     cl: &mut ClosedLoop,
     x0: &[f64],
     opts: &SimOptions,
-    mut progress: Option<&mut dyn FnMut(f64)>,
+    progress: Option<&mut dyn FnMut(f64)>,
 ) -> Result<SimResult, SimError> {
+    let mut rows = Vec::new();
+    let end = integrate(cl, x0, opts, progress, &mut |r| rows.push(r))?;
+    let summary = summarize(cl, &rows, &end.x, opts.t_end, end.stats);
+    Ok(SimResult {
+        log: rows,
+        summary,
+        stats: end.stats,
+    })
+}
+
+/// As [`simulate`], handing each log sample to `sink` instead of keeping the log (a run
+/// then holds no more than its state and workspaces); returns the final state.
+pub fn integrate(
+    cl: &mut ClosedLoop,
+    x0: &[f64],
+    opts: &SimOptions,
+    mut progress: Option<&mut dyn FnMut(f64)>,
+    sink: &mut dyn FnMut(LogRow),
+) -> Result<RunEnd, SimError> {
     validate(opts)?;
     let dim = cl.dim();
     if x0.len() != dim {
@@ -312,7 +340,7 @@ pub fn simulate(
     let mut logger = Logger {
         period: 1.0 / opts.log_rate,
         next: 0,
-        rows: Vec::new(),
+        sink,
         buf: vec![0.0; dim],
         dbuf: vec![0.0; dim],
     };
@@ -400,12 +428,7 @@ pub fn simulate(
     if let Some(d) = &dopri {
         stats = d.stats;
     }
-    let summary = summarize(cl, &logger.rows, &x, opts.t_end, stats);
-    Ok(SimResult {
-        log: logger.rows,
-        summary,
-        stats,
-    })
+    Ok(RunEnd { x, stats })
 }
 
 fn summarize(cl: &ClosedLoop, rows: &[LogRow], x: &[f64], t_end: f64, stats: StepStats) -> Summary {

@@ -1,6 +1,7 @@
 //! The `[controller]` section, tagged by `law` (default `"optimal"`): the optimal law
 //! (36)/(37) or the adaptive law (48)-(49) with its unknown parameters theta of (47),
-//! K_theta of (49) and thetahat(0), each on the controller's model.
+//! K_theta of (49) and thetahat(0), each on the controller's model; or one of the
+//! classical laws of `docs/verify.md` tuned from the same weights (see [`super::baselines`]).
 
 use nalgebra::DMatrix;
 use optctl_core::Design;
@@ -14,7 +15,7 @@ use crate::error::SpecError;
 
 /// The control law and its model.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
-#[serde(tag = "law", rename_all = "lowercase", deny_unknown_fields)]
+#[serde(tag = "law", rename_all = "kebab-case", deny_unknown_fields)]
 pub enum ControllerSpec {
     /// Eq (36) (fast path (37) when T11 = t11 I) with known parameters.
     Optimal {
@@ -24,6 +25,26 @@ pub enum ControllerSpec {
     },
     /// Eqs (48)-(49).
     Adaptive(AdaptiveSpec),
+    /// (a) PD+ with the stiffness and damping of (36) linearized about rest at q_r(0).
+    PdPlus {
+        /// The controller's model; the plant's when absent.
+        #[serde(default)]
+        model: Option<ModelSpec>,
+    },
+    /// (b) Computed torque + LQR with the design's Q, R, S on the double integrator.
+    ComputedTorqueLqr {
+        /// The controller's model; the plant's when absent.
+        #[serde(default)]
+        model: Option<ModelSpec>,
+    },
+    /// (b') Computed torque + LQR with R_v = M0 R M0, S_v = M0 S, M0 = M(q_r(0)).
+    ComputedTorqueLqrScaled {
+        /// The controller's model; the plant's when absent.
+        #[serde(default)]
+        model: Option<ModelSpec>,
+    },
+    /// (c) Slotine-Li with the paper's surface, matched damping and Gamma = K_theta / t11^2.
+    SlotineLi(AdaptiveSpec),
 }
 
 impl Default for ControllerSpec {
@@ -75,23 +96,48 @@ impl ControllerSpec {
     /// The controller's model section, if it differs from the plant.
     pub fn model(&self) -> Option<&ModelSpec> {
         match self {
-            ControllerSpec::Optimal { model } => model.as_ref(),
-            ControllerSpec::Adaptive(a) => a.model.as_ref(),
+            ControllerSpec::Optimal { model }
+            | ControllerSpec::PdPlus { model }
+            | ControllerSpec::ComputedTorqueLqr { model }
+            | ControllerSpec::ComputedTorqueLqrScaled { model } => model.as_ref(),
+            ControllerSpec::Adaptive(a) | ControllerSpec::SlotineLi(a) => a.model.as_ref(),
         }
     }
 
     /// Whether the law adapts.
     pub fn is_adaptive(&self) -> bool {
-        matches!(self, ControllerSpec::Adaptive(_))
+        self.adaptive_spec().is_some()
+    }
+
+    /// The unknown parameters and gain of an adaptive law (`"adaptive"`, `"slotine-li"`).
+    pub fn adaptive_spec(&self) -> Option<&AdaptiveSpec> {
+        match self {
+            ControllerSpec::Adaptive(a) | ControllerSpec::SlotineLi(a) => Some(a),
+            _ => None,
+        }
+    }
+
+    /// The `law` string as written in a scenario.
+    pub fn law_name(&self) -> &'static str {
+        match self {
+            ControllerSpec::Optimal { .. } => "optimal",
+            ControllerSpec::Adaptive(_) => "adaptive",
+            ControllerSpec::PdPlus { .. } => "pd-plus",
+            ControllerSpec::ComputedTorqueLqr { .. } => "computed-torque-lqr",
+            ControllerSpec::ComputedTorqueLqrScaled { .. } => "computed-torque-lqr-scaled",
+            ControllerSpec::SlotineLi(_) => "slotine-li",
+        }
     }
 
     /// The law on the controller model `cmodel` (the adaptive setup resolved against the
-    /// plant `plant`). Errors name the key relative to the scenario.
+    /// plant `plant`); `q_lin` is q_r(0), where the classical laws are linearized
+    /// (docs/verify.md). Errors name the key relative to the scenario.
     pub fn build(
         &self,
         design: &Design,
         cmodel: &BuiltModel,
         plant: &dyn LinearInParameters,
+        q_lin: &[f64],
     ) -> Result<(Box<dyn Controller>, Option<AdaptiveSetup>), SpecError> {
         let law = |e: optctl_ctrl::CtrlError| SpecError::new("controller", e.to_string());
         match self {
@@ -105,6 +151,12 @@ impl ControllerSpec {
                 let c = AdaptiveLaw::new(design, model, &setup.unknown, setup.k_theta.clone())
                     .map_err(law)?;
                 Ok((Box::new(c), Some(setup)))
+            }
+            ControllerSpec::PdPlus { .. }
+            | ControllerSpec::ComputedTorqueLqr { .. }
+            | ControllerSpec::ComputedTorqueLqrScaled { .. }
+            | ControllerSpec::SlotineLi(_) => {
+                super::baselines::build(self, design, cmodel, plant, q_lin)
             }
         }
     }

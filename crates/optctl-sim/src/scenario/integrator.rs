@@ -48,6 +48,9 @@ pub struct IntegratorSpec {
     /// Step budget.
     #[serde(default)]
     pub max_steps: Option<usize>,
+    /// Measurement delay in whole control periods (needs `control_rate`).
+    #[serde(default)]
+    pub delay_steps: usize,
 }
 
 impl IntegratorSpec {

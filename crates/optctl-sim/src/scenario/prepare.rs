@@ -6,7 +6,7 @@
 use std::path::Path;
 
 use optctl_core::Design;
-use optctl_ctrl::Monitor;
+use optctl_ctrl::{Monitor, RefSample, Reference};
 use optctl_dyn::{Dynamics, ModelWarning};
 
 use super::model::{BuiltModel, ModelSpec};
@@ -131,14 +131,15 @@ impl Scenario {
         let n = check_sizes(models).map_err(bad)?;
         let design = self.weights.design(n).map_err(bad)?;
         let plant = models.plant.dynamics();
-        let (controller, adaptive) = self
-            .controller
-            .build(&design, &models.controller, plant.as_ref())
-            .map_err(bad)?;
-        let reference = self
+        let mut reference = self
             .reference
             .build(n, base)
             .map_err(|e| bad(e.under("reference")))?;
+        let q_lin = reference_at_start(reference.as_mut());
+        let (controller, adaptive) = self
+            .controller
+            .build(&design, &models.controller, plant.as_ref(), &q_lin)
+            .map_err(bad)?;
         let limits = self.torque_limits(&models.plant).map_err(bad)?;
         let joint_names = plant.joint_names().to_vec();
         let (ktheta, theta_true, th0, theta_names) = match adaptive {
@@ -147,13 +148,15 @@ impl Scenario {
         };
         let monitor = Monitor::new(&design, ktheta);
         let plant: Plant = plant;
-        let cl = ClosedLoop::new(plant, controller, reference, monitor, theta_true, limits)?;
+        let mut cl = ClosedLoop::new(plant, controller, reference, monitor, theta_true, limits)?;
         let qd0 = self
             .initial
             .check(n)
             .map_err(|e| bad(mimic_hint(e, &models.plant)))?;
         self.check_derived(models, &qd0).map_err(bad)?;
-        let x0 = cl.initial_state(&self.initial.q, &qd0, &th0)?;
+        cl.set_perturbation(self.perturbation(n).map_err(bad)?);
+        let q0 = self.plant_q0(n).map_err(bad)?;
+        let x0 = cl.initial_state(&q0, &qd0, &th0)?;
         let options = self
             .integrator
             .options(self.duration, self.log_rate)
@@ -270,6 +273,16 @@ fn mimic_hint(e: SpecError, plant: &BuiltModel) -> SpecError {
         model.joint_names().join(", "),
         mimics.join(", ")
     ))
+}
+
+/// q_r(0): the reference sampled at t = 0 from its initial state (the point where the
+/// classical laws are linearized).
+pub fn reference_at_start(reference: &mut dyn Reference) -> Vec<f64> {
+    let mut rs = vec![0.0; reference.state_dim()];
+    reference.initial_state(&mut rs);
+    let mut r = RefSample::zeros(reference.dof());
+    reference.sample(0.0, &rs, &mut r);
+    r.q
 }
 
 /// Plant and controller model have the same number of joints; returns it.
