@@ -38,6 +38,10 @@ enum Command {
     /// Write the regressor of a URDF robot or the paper's arm as a dependency-free Rust
     /// function of straight-line code.
     Codegen(cmd::codegen::CodegenArgs),
+    /// Run a robustness sweep (perturbed scenarios under several laws, in parallel, or the
+    /// I-th of N shards) and write runs.csv, summary.json and figures into --out; `sweep
+    /// merge SHARD_DIR... --out DIR` combines shards.
+    Sweep(cmd::sweep::SweepArgs),
 }
 
 fn run(cli: Cli) -> Result<(), CliError> {
@@ -48,6 +52,7 @@ fn run(cli: Cli) -> Result<(), CliError> {
         Command::Bench(args) => cmd::bench::run(&args),
         Command::Regressor(args) => cmd::regressor::run(&args),
         Command::Codegen(args) => cmd::codegen::run(&args),
+        Command::Sweep(args) => cmd::sweep::run(&args),
     }
 }
 

@@ -446,3 +446,37 @@ fn closed_loop_and_integrator_steps_do_not_allocate() {
     }
     audit.finish();
 }
+
+#[test]
+fn perturbed_control_samples_do_not_allocate() {
+    // Sensor noise, an encoder with differenced velocity, a delay and band-limited
+    // disturbance noise: every sample of the held controller.
+    let mut cases = Vec::new();
+    for (noise, disturbance) in [
+        (
+            "q_std = 0.001\nqd_std = 0.01",
+            "type = \"noise\"\nstd = 2.0\nbandwidth_hz = 5.0",
+        ),
+        (
+            "q_quantum = 1e-4\nvelocity_filter_hz = 50.0",
+            "type = \"sine\"\namplitude = 1.0\nfreq_hz = 2.0",
+        ),
+    ] {
+        cases.push(format!(
+            "{PAPER_FIG4}\ncontrol_rate = 500.0\ndelay_steps = 2\n[noise]\n{noise}\n\
+             [disturbance]\n{disturbance}\n"
+        ));
+    }
+    let mut audit = Audit::default();
+    for (i, text) in cases.iter().enumerate() {
+        let (mut cl, x0) = closed_loop(text, "perturbed", Path::new("."));
+        let x = x0.clone();
+        audit.check(
+            &format!("perturbed case {i}: ClosedLoop::sample_controller"),
+            |k| {
+                cl.sample_controller(2e-3 * k as f64, &x).expect("sample");
+            },
+        );
+    }
+    audit.finish();
+}

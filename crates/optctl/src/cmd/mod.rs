@@ -5,4 +5,6 @@ pub mod dynamics;
 pub mod model_args;
 pub mod regressor;
 pub mod simulate;
+pub mod sweep;
+pub mod sweep_out;
 pub mod synth;
