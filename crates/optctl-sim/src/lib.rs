@@ -14,6 +14,7 @@ pub mod error;
 pub mod lu;
 pub mod ode;
 pub mod output;
+pub mod perturb;
 #[cfg(feature = "plot")]
 pub mod plot;
 pub mod radau5;
@@ -26,6 +27,7 @@ pub mod scenario;
 pub mod simulate;
 pub mod stepper;
 pub mod stiffness;
+pub mod sweep;
 
 pub use closed_loop::{ClosedLoop, Plant, PlantModel};
 pub use diagnosis::Warning;
@@ -38,5 +40,7 @@ pub use scenario::{
     AdaptiveSetup, BuiltModel, ControllerSpec, ModelSpec, Models, PAPER_FIG3, PAPER_FIG4, Prepared,
     ReferenceSpec, Scenario,
 };
-pub use simulate::{Integrator, LogRow, SimOptions, SimResult, Summary, simulate};
+pub use simulate::{
+    Integrator, LogRow, RunEnd, SimOptions, SimResult, Summary, integrate, simulate,
+};
 pub use stepper::{Adaptive, IntegratorReport};

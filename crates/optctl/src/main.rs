@@ -44,6 +44,10 @@ enum Command {
     /// Redraw plots.svg and plots.png of a run folder from its trajectory.csv and
     /// summary.json.
     Plot(cmd::plot::PlotArgs),
+    /// Run a robustness sweep (perturbed scenarios under several laws, in parallel, or the
+    /// I-th of N shards) and write runs.csv, summary.json and figures into --out; `sweep
+    /// merge SHARD_DIR... --out DIR` combines shards.
+    Sweep(cmd::sweep::SweepArgs),
 }
 
 fn run(cli: Cli) -> Result<(), CliError> {
@@ -56,6 +60,7 @@ fn run(cli: Cli) -> Result<(), CliError> {
         Command::Regressor(args) => cmd::regressor::run(&args),
         Command::Codegen(args) => cmd::codegen::run(&args),
         Command::Plot(args) => cmd::plot::run(&args),
+        Command::Sweep(args) => cmd::sweep::run(&args),
     }
 }
 

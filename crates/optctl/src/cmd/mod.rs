@@ -7,4 +7,6 @@ pub mod model_args;
 pub mod plot;
 pub mod regressor;
 pub mod simulate;
+pub mod sweep;
+pub mod sweep_out;
 pub mod synth;
