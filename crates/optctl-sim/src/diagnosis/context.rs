@@ -65,8 +65,12 @@ impl RunContext {
             clipping: scenario.integrator.torque_limits,
             control_period: prep.options.control_period,
             adaptive: scenario.controller.is_adaptive(),
-            exact_optimal: !scenario.controller.is_adaptive()
-                && scenario.controller.model().is_none(),
+            // Theorem 2 (V non-increasing) holds for the optimal law on the plant's own
+            // model only, not for the adaptive or the classical laws.
+            exact_optimal: matches!(
+                scenario.controller,
+                crate::scenario::ControllerSpec::Optimal { model: None }
+            ),
         }
     }
 }
