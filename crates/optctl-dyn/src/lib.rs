@@ -12,7 +12,8 @@
 //!   analytic [`two_link::TwoLinkArm`]; failures are [`DynError`] / [`ModelError`], and
 //!   what a URDF load accepted with a remark is [`ModelWarning`] ([`Model::warnings`]);
 //! - helpers in named modules: [`spatial`] (the spatial algebra), [`regressor`],
-//!   [`symbolic`] (code generation), [`trig`] (the `sin`/`cos` kernel), [`base_params`].
+//!   [`symbolic`] (code generation), [`trig`] (the `sin`/`cos` kernel), [`base_params`],
+//!   [`forward_kinematics`] (the placement of every URDF link, end-effector poses).
 //!
 //! [`nalgebra`] is re-exported: every matrix of the API is one of its types.
 
@@ -26,6 +27,7 @@ pub mod data;
 pub mod dual;
 pub mod dynamics;
 pub mod error;
+pub mod forward_kinematics;
 pub mod joint;
 pub mod mimic;
 pub mod model;
