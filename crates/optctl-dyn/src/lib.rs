@@ -13,7 +13,8 @@
 //!   what a URDF load accepted with a remark is [`ModelWarning`] ([`Model::warnings`]);
 //! - helpers in named modules: [`spatial`] (the spatial algebra), [`regressor`],
 //!   [`symbolic`] (code generation), [`trig`] (the `sin`/`cos` kernel), [`base_params`],
-//!   [`forward_kinematics`] (the placement of every URDF link, end-effector poses).
+//!   [`forward_kinematics`] (the placement of every URDF link, end-effector poses),
+//!   [`urdf_geometry`] (visual and collision shapes, mesh file resolution).
 //!
 //! [`nalgebra`] is re-exported: every matrix of the API is one of its types.
 
@@ -40,6 +41,7 @@ pub mod trig;
 pub mod two_link;
 pub mod urdf;
 pub mod urdf_dynamics;
+pub mod urdf_geometry;
 pub mod urdf_options;
 mod urdf_regressor;
 mod urdf_xml;

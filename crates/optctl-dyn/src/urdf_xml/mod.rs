@@ -38,11 +38,13 @@
 //! model builder).
 
 mod element;
+mod geometry;
 mod types;
 
 use crate::error::ModelError;
 use crate::warning::ModelWarning;
 use element::{Element, element, first, line_of, parse_version};
+pub(crate) use geometry::read_geometry;
 use quick_xml::Reader;
 use quick_xml::events::Event;
 use types::Joint;
