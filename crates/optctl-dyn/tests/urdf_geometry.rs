@@ -100,7 +100,11 @@ fn resolves_relative_and_package_names() {
     );
     // DIR/rest.
     assert_eq!(
-        resolve_mesh("package://other/a.stl", Path::new("/"), std::slice::from_ref(&pkg)),
+        resolve_mesh(
+            "package://other/a.stl",
+            Path::new("/"),
+            std::slice::from_ref(&pkg)
+        ),
         Some(pkg.join("a.stl"))
     );
     // Relative to the URDF directory, and file://.

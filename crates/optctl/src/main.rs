@@ -1,5 +1,6 @@
 //! The `optctl` command line.
 
+mod animation;
 mod cmd;
 mod error;
 mod output;
@@ -38,6 +39,9 @@ enum Command {
     /// Write the regressor of a URDF robot or the paper's arm as a dependency-free Rust
     /// function of straight-line code.
     Codegen(cmd::codegen::CodegenArgs),
+    /// Rebuild animation.html (the robot in 3D with the reference ghost, a timeline and the
+    /// key time series) from a run folder written by `optctl simulate`.
+    Animate(cmd::animate::AnimateArgs),
 }
 
 fn run(cli: Cli) -> Result<(), CliError> {
@@ -48,6 +52,7 @@ fn run(cli: Cli) -> Result<(), CliError> {
         Command::Bench(args) => cmd::bench::run(&args),
         Command::Regressor(args) => cmd::regressor::run(&args),
         Command::Codegen(args) => cmd::codegen::run(&args),
+        Command::Animate(args) => cmd::animate::run(&args),
     }
 }
 

@@ -1,4 +1,5 @@
 //! One module per `optctl` subcommand (the URDF options they share: [`model_args`]).
+pub mod animate;
 pub mod bench;
 pub mod codegen;
 pub mod dynamics;

@@ -24,6 +24,10 @@ pub struct SimulateArgs {
     /// No progress bar.
     #[arg(long)]
     pub quiet: bool,
+    /// Directory searched for `package://NAME/rest` meshes of animation.html, as
+    /// DIR/NAME/rest or DIR/rest (repeatable).
+    #[arg(long = "mesh-path", value_name = "DIR")]
+    pub mesh_path: Vec<PathBuf>,
 }
 
 /// Maps a simulation error to the CLI's exit codes: bad input 2, failed run 1.
@@ -96,6 +100,13 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
         &prep.prismatic,
     )
     .map_err(|e| CliError::run(e.to_string()))?;
+    let (page, notes) = crate::animation::write_for_simulate(
+        &args.out,
+        args.scenario.as_deref(),
+        PAPER_FIG3,
+        &args.mesh_path,
+    )?;
+    crate::cmd::animate::print_warnings(&notes);
     let s = &result.summary;
     let mut out = String::new();
     let _ = writeln!(out, "scenario       {}", prep.name);
@@ -136,5 +147,8 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
         "wrote          {}/{{trajectory.csv, summary.json, plots.svg, plots.png}}",
         args.out.display()
     );
+    if let Some(page) = page {
+        let _ = writeln!(out, "animation      {}", page.display());
+    }
     write_stdout(&out)
 }
