@@ -12,7 +12,9 @@
 //!   analytic [`two_link::TwoLinkArm`]; failures are [`DynError`] / [`ModelError`], and
 //!   what a URDF load accepted with a remark is [`ModelWarning`] ([`Model::warnings`]);
 //! - helpers in named modules: [`spatial`] (the spatial algebra), [`regressor`],
-//!   [`symbolic`] (code generation), [`trig`] (the `sin`/`cos` kernel), [`base_params`].
+//!   [`symbolic`] (code generation), [`trig`] (the `sin`/`cos` kernel), [`base_params`],
+//!   [`forward_kinematics`] (the placement of every URDF link, end-effector poses),
+//!   [`urdf_geometry`] (visual and collision shapes, mesh file resolution).
 //!
 //! [`nalgebra`] is re-exported: every matrix of the API is one of its types.
 
@@ -26,6 +28,7 @@ pub mod data;
 pub mod dual;
 pub mod dynamics;
 pub mod error;
+pub mod forward_kinematics;
 pub mod joint;
 pub mod mimic;
 pub mod model;
@@ -38,6 +41,7 @@ pub mod trig;
 pub mod two_link;
 pub mod urdf;
 pub mod urdf_dynamics;
+pub mod urdf_geometry;
 pub mod urdf_options;
 mod urdf_regressor;
 mod urdf_xml;

@@ -1,5 +1,6 @@
 //! The `optctl` command line.
 
+mod animation;
 mod cmd;
 mod error;
 mod output;
@@ -48,6 +49,9 @@ enum Command {
     /// I-th of N shards) and write runs.csv, summary.json and figures into --out; `sweep
     /// merge SHARD_DIR... --out DIR` combines shards.
     Sweep(cmd::sweep::SweepArgs),
+    /// Rebuild animation.html (the robot in 3D with the reference ghost, a timeline and the
+    /// key time series) from a run folder written by `optctl simulate`.
+    Animate(cmd::animate::AnimateArgs),
 }
 
 fn run(cli: Cli) -> Result<(), CliError> {
@@ -61,6 +65,7 @@ fn run(cli: Cli) -> Result<(), CliError> {
         Command::Codegen(args) => cmd::codegen::run(&args),
         Command::Plot(args) => cmd::plot::run(&args),
         Command::Sweep(args) => cmd::sweep::run(&args),
+        Command::Animate(args) => cmd::animate::run(&args),
     }
 }
 

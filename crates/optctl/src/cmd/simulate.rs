@@ -29,6 +29,10 @@ pub struct SimulateArgs {
     /// are printed on stderr and listed in summary.json `warnings`).
     #[arg(long)]
     pub deny_warnings: bool,
+    /// Directory searched for `package://NAME/rest` meshes of animation.html, as
+    /// DIR/NAME/rest or DIR/rest (repeatable).
+    #[arg(long = "mesh-path", value_name = "DIR")]
+    pub mesh_path: Vec<PathBuf>,
 }
 
 /// Maps a simulation error to the CLI's exit codes: bad input 2, failed run 1.
@@ -110,6 +114,13 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
     }
     write_run(&args.out, &prep.name, &result, &prep.run_info())
         .map_err(|e| CliError::run(e.to_string()))?;
+    let (page, notes) = crate::animation::write_for_simulate(
+        &args.out,
+        args.scenario.as_deref(),
+        PAPER_FIG3,
+        &args.mesh_path,
+    )?;
+    crate::cmd::animate::print_warnings(&notes);
     let s = &result.summary;
     let mut out = String::new();
     let _ = writeln!(out, "scenario       {}", prep.name);
@@ -154,6 +165,9 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
         "wrote          {}/{{trajectory.csv, summary.json, plots.svg, plots.png}}",
         args.out.display()
     );
+    if let Some(page) = page {
+        let _ = writeln!(out, "animation      {}", page.display());
+    }
     write_stdout(&out)?;
     if args.deny_warnings && !s.warnings.is_empty() {
         return Err(CliError::run(format!(
