@@ -85,7 +85,7 @@ fn each_classical_law_in_a_scenario_is_the_law_built_by_hand() {
         let s = short(PAPER_FIG3, law);
         compare(&s, &|s| {
             let models = s.build_models(Path::new(".")).unwrap();
-            let d = s.weights.design(2).unwrap();
+            let d = s.weights.design(2, || DMatrix::zeros(2, 2), None).unwrap();
             let m = models.controller.dynamics();
             let q = q_lin(s);
             let c: Box<dyn Controller> = match law {
@@ -105,7 +105,7 @@ fn each_classical_law_in_a_scenario_is_the_law_built_by_hand() {
     let s = short(PAPER_FIG4, "slotine-li");
     compare(&s, &|s| {
         let models = s.build_models(Path::new(".")).unwrap();
-        let d = s.weights.design(2).unwrap();
+        let d = s.weights.design(2, || DMatrix::zeros(2, 2), None).unwrap();
         let a = s.controller.adaptive_spec().unwrap();
         let k = a.k_theta.to_matrix(1, "k").unwrap();
         let g = gamma_matching(&d, &k).unwrap();
