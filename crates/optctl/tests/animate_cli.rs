@@ -62,3 +62,30 @@ fn simulate_writes_the_run_files_and_animate_rebuilds_the_page() {
     assert_eq!(out.status.code(), Some(2));
     assert!(stderr(&out).contains("run.json"), "{}", stderr(&out));
 }
+
+/// The paper's arm (the default Fig. 3 run) has no URDF: simulate writes one for the page
+/// (link lengths of the scenario) and animates the paper's absolute angles.
+#[test]
+fn the_paper_arm_is_animated_from_a_generated_urdf() {
+    let dir = scratch_dir("animate_paper");
+    let out = command()
+        .args(["simulate", "--quiet", "--out"])
+        .arg(&dir)
+        .output()
+        .unwrap();
+    assert_success("simulate", &out);
+    let run: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("run.json")).unwrap()).unwrap();
+    assert_eq!(run["paper_arm"], true);
+    let urdf = dir.join("paper_two_link.urdf").canonicalize().unwrap();
+    assert_eq!(run["urdf"].as_str().unwrap(), urdf.to_str().unwrap());
+    let text = std::fs::read_to_string(&urdf).unwrap();
+    // The paper's l1 = 1 m: joint 2 sits 1 m up link 1.
+    assert!(
+        text.contains("<origin xyz=\"0 0 1.0\"/><axis xyz=\"0 1 0\"/>"),
+        "{text}"
+    );
+    let page = std::fs::read_to_string(dir.join("animation.html")).unwrap();
+    assert!(page.contains("\"joints\":[\"q1\",\"q2\"]"));
+    assert!(!stderr(&out).contains("warning"), "{}", stderr(&out));
+}

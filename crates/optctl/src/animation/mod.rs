@@ -13,6 +13,7 @@
 //! scenario.resolved.toml, trajectory.csv, summary.json).
 
 pub mod page;
+pub mod paper_arm;
 pub mod run_files;
 pub mod scene;
 pub mod trajectory;
@@ -46,7 +47,7 @@ pub fn animate_run(
         .map_err(|e| CliError::input(format!("{}: {e}", scenario_path.display())))?;
     let Some(urdf) = info.urdf.clone() else {
         return Err(CliError::input(format!(
-            "{}: the plant has no URDF (the paper's analytic arm): nothing to draw",
+            "{}: no URDF to draw the plant from",
             run_dir.join("run.json").display()
         )));
     };
@@ -72,9 +73,18 @@ pub fn animate_run(
     // The binary block: robot poses, ghost poses, q, q_r, tau, V, V_X, thetahat.
     let mut bin: Vec<f32> = Vec::new();
     let pose = bin.len();
-    scene::append_poses(&model, &frames, &f.q, &mut bin);
+    // The paper's arm logs absolute angles; its URDF turns joint 2 relative to link 1.
+    let (q_urdf, q_r_urdf) = if info.paper_arm {
+        (
+            paper_arm::relative_angles(&f.q),
+            paper_arm::relative_angles(&f.q_r),
+        )
+    } else {
+        (f.q.clone(), f.q_r.clone())
+    };
+    scene::append_poses(&model, &frames, &q_urdf, &mut bin);
     let ghost = bin.len();
-    scene::append_poses(&model, &frames, &f.q_r, &mut bin);
+    scene::append_poses(&model, &frames, &q_r_urdf, &mut bin);
     let block = |bin: &mut Vec<f32>, v: &[f64]| {
         let at = bin.len();
         bin.extend(v.iter().map(|x| *x as f32));
@@ -158,8 +168,8 @@ fn true_values(run_dir: &Path, names: &[String]) -> Value {
 
 /// After a simulation: writes run.json and scenario.resolved.toml into `out` for the
 /// scenario file `scenario` (the embedded paper example `embedded` when `None`), then
-/// animation.html when the plant is a URDF. Returns the path of the page (if written) and
-/// the warnings.
+/// animation.html (the paper's analytic arm from a URDF written for it,
+/// [`paper_arm`]). Returns the path of the page and the warnings.
 pub fn write_for_simulate(
     out: &Path,
     scenario: Option<&Path>,
@@ -174,17 +184,7 @@ pub fn write_for_simulate(
         ),
         None => (embedded.to_string(), PathBuf::from(".")),
     };
-    let urdf = run_files::write_run_files(out, &text, &base, mesh_path)?;
-    if urdf.is_none() {
-        return Ok((
-            None,
-            vec![
-                "animation.html not written: the plant is the paper's analytic arm, which has \
-                  no URDF geometry"
-                    .into(),
-            ],
-        ));
-    }
+    run_files::write_run_files(out, &text, &base, mesh_path)?;
     let page = out.join("animation.html");
     let warnings = animate_run(out, &[], &page)?;
     Ok((Some(page), warnings))

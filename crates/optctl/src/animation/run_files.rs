@@ -16,12 +16,17 @@ pub const RESOLVED: &str = "scenario.resolved.toml";
 /// run.json.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct RunInfo {
-    /// The plant's URDF, absolute (`None`: the paper's analytic arm).
+    /// The URDF the page draws the plant from, absolute (`None` in run folders of other
+    /// tools: nothing to draw).
     pub urdf: Option<PathBuf>,
     /// The resolved scenario, relative to the run folder.
     pub scenario: String,
     /// Mesh directories given with `--mesh-path`, absolute.
     pub mesh_path: Vec<PathBuf>,
+    /// The plant is the paper's analytic arm: `urdf` is the file written for the page
+    /// ([`super::paper_arm`]) and the logged q are the paper's absolute angles.
+    #[serde(default)]
+    pub paper_arm: bool,
 }
 
 /// `path` made absolute (against the working directory) and, when it exists, canonical.
@@ -63,11 +68,29 @@ pub fn write_run_files(
         .parse()
         .map_err(|e| CliError::input(format!("scenario: {e}")))?;
     resolve_paths(&mut table, base);
-    let urdf = table
-        .get("plant")
+    let plant = table.get("plant");
+    let mut urdf = plant
         .and_then(|p| p.get("urdf"))
         .and_then(Value::as_str)
         .map(PathBuf::from);
+    let paper_arm =
+        plant.and_then(|p| p.get("model")).and_then(Value::as_str) == Some("paper-two-link");
+    if paper_arm {
+        let scenario = optctl_sim::Scenario::parse(text, "scenario")
+            .map_err(|e| CliError::input(e.to_string()))?;
+        let optctl_sim::ModelSpec::PaperTwoLink(spec) = &scenario.plant else {
+            return Err(CliError::input(
+                "scenario: plant.model is not the paper's arm",
+            ));
+        };
+        let p = spec
+            .params()
+            .map_err(|e| CliError::input(format!("plant.{e}")))?;
+        let path = out.join(super::paper_arm::URDF);
+        std::fs::write(&path, super::paper_arm::urdf(&p))
+            .map_err(|e| CliError::run(format!("{}: cannot write: {e}", path.display())))?;
+        urdf = Some(absolute(&path));
+    }
     let resolved = format!(
         "# The scenario as run by optctl simulate, file paths made absolute.\n{}",
         toml::to_string(&table).map_err(|e| CliError::run(format!("{RESOLVED}: {e}")))?
@@ -76,6 +99,7 @@ pub fn write_run_files(
         urdf: urdf.clone(),
         scenario: RESOLVED.into(),
         mesh_path: mesh_path.iter().map(|p| absolute(p)).collect(),
+        paper_arm,
     };
     let json = serde_json::to_string_pretty(&info).map_err(|e| CliError::run(e.to_string()))?;
     for (name, body) in [(RESOLVED, resolved), ("run.json", json + "\n")] {
