@@ -195,8 +195,6 @@ pub struct SimResult {
     pub summary: Summary,
     /// Integrator step counts.
     pub stats: StepStats,
-    /// The method that ran, the time of an `"auto"` switch and the steps per method.
-    pub integrator: IntegratorReport,
 }
 
 struct Logger<'a> {
@@ -214,6 +212,8 @@ pub struct RunEnd {
     pub x: Vec<f64>,
     /// Integrator step counts.
     pub stats: StepStats,
+    /// The method that ran, the time of an `"auto"` switch and the steps per method.
+    pub integrator: IntegratorReport,
 }
 
 impl Logger<'_> {

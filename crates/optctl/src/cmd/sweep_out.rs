@@ -117,9 +117,7 @@ pub fn keep_runs(engine: &Engine, rows: &[RunRow], out: &Path) -> Result<usize, 
             &dir,
             &format!("{} run {run}, {law}", prep.name),
             &result,
-            &prep.joint_names,
-            &prep.theta_names,
-            &prep.prismatic,
+            &prep.run_info(),
         )
         .map_err(|e| CliError::run(e.to_string()))?;
     }
