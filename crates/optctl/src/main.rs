@@ -48,6 +48,8 @@ enum Command {
     /// I-th of N shards) and write runs.csv, summary.json and figures into --out; `sweep
     /// merge SHARD_DIR... --out DIR` combines shards.
     Sweep(cmd::sweep::SweepArgs),
+    /// Print a reference embedded in the binary (`docs scenario`: the scenario file keys).
+    Docs(cmd::docs::DocsArgs),
 }
 
 fn run(cli: Cli) -> Result<(), CliError> {
@@ -61,6 +63,7 @@ fn run(cli: Cli) -> Result<(), CliError> {
         Command::Codegen(args) => cmd::codegen::run(&args),
         Command::Plot(args) => cmd::plot::run(&args),
         Command::Sweep(args) => cmd::sweep::run(&args),
+        Command::Docs(args) => cmd::docs::run(&args),
     }
 }
 

@@ -2,6 +2,7 @@
 pub mod bench;
 pub mod codegen;
 pub mod design;
+pub mod docs;
 pub mod dynamics;
 pub mod model_args;
 pub mod plot;

@@ -17,7 +17,7 @@ use crate::output::{write_stderr, write_stdout, write_warnings};
 /// Arguments of `optctl simulate`.
 #[derive(Args, Debug)]
 pub struct SimulateArgs {
-    /// Scenario file (TOML, keys in docs/scenario.md); the paper's Fig. 3 when absent.
+    /// Scenario file (TOML, keys: `optctl docs scenario`); the paper's Fig. 3 when absent.
     pub scenario: Option<PathBuf>,
     /// Output folder (created).
     #[arg(long)]
