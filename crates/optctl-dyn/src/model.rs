@@ -205,6 +205,10 @@ impl<T: Scalar> Model<T> {
     pub fn friction(&self, c: usize) -> &JointFriction {
         &self.friction[self.coupling.coord_body[c]]
     }
+    /// `<dynamics>` damping and friction of body `i`'s own joint (mimic joints included).
+    pub fn joint_friction(&self, i: usize) -> &JointFriction {
+        &self.friction[i]
+    }
     /// What the URDF loader accepted with a remark (empty for models built in code): one
     /// [`ModelWarning`] per link with a triangle-inequality violation, repeated element or
     /// ignored `<mimic>`.

@@ -50,6 +50,9 @@ enum Command {
     Sweep(cmd::sweep::SweepArgs),
     /// Print a reference embedded in the binary (`docs scenario`: the scenario file keys).
     Docs(cmd::docs::DocsArgs),
+    /// What the loader made of a URDF: joints (type, axis, limits, effort, velocity,
+    /// damping, friction, mimic), bodies (mass, com, inertia), parameter names, warnings.
+    Info(cmd::info::InfoArgs),
 }
 
 fn run(cli: Cli) -> Result<(), CliError> {
@@ -64,6 +67,7 @@ fn run(cli: Cli) -> Result<(), CliError> {
         Command::Plot(args) => cmd::plot::run(&args),
         Command::Sweep(args) => cmd::sweep::run(&args),
         Command::Docs(args) => cmd::docs::run(&args),
+        Command::Info(args) => cmd::info::run(&args),
     }
 }
 

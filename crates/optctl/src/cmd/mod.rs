@@ -4,6 +4,7 @@ pub mod codegen;
 pub mod design;
 pub mod docs;
 pub mod dynamics;
+pub mod info;
 pub mod model_args;
 pub mod plot;
 pub mod regressor;
