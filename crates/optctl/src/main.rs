@@ -53,6 +53,9 @@ enum Command {
     /// What the loader made of a URDF: joints (type, axis, limits, effort, velocity,
     /// damping, friction, mimic), bodies (mass, com, inertia), parameter names, warnings.
     Info(cmd::info::InfoArgs),
+    /// Print a commented starter scenario for a URDF robot (`--template URDF`): its joints,
+    /// a limits-aware sine reference and designed weights; it runs as is.
+    Scenario(cmd::scenario::ScenarioArgs),
 }
 
 fn run(cli: Cli) -> Result<(), CliError> {
@@ -68,6 +71,7 @@ fn run(cli: Cli) -> Result<(), CliError> {
         Command::Sweep(args) => cmd::sweep::run(&args),
         Command::Docs(args) => cmd::docs::run(&args),
         Command::Info(args) => cmd::info::run(&args),
+        Command::Scenario(args) => cmd::scenario::run(&args),
     }
 }
 

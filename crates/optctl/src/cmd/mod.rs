@@ -8,6 +8,7 @@ pub mod info;
 pub mod model_args;
 pub mod plot;
 pub mod regressor;
+pub mod scenario;
 pub mod simulate;
 pub mod sweep;
 pub mod sweep_out;
