@@ -11,7 +11,12 @@ use error::CliError;
 /// URDF manipulator to the optimal and self-optimizing adaptive motion controller of
 /// R. Johansson, "Quadratic Optimization of Motion Coordination and Control" (IEEE TAC 1990).
 #[derive(Parser)]
-#[command(name = "optctl", version, about)]
+#[command(
+    name = "optctl",
+    version,
+    about,
+    after_help = "Example:\n  optctl scenario --template ROBOT.urdf > robot.toml\n  optctl simulate robot.toml --out out/robot\n(`optctl <command> --help` shows an example per command)"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,

@@ -38,6 +38,7 @@ use crate::output::{json_text, write_stdout};
 
 /// Arguments of `optctl bench`.
 #[derive(Args, Debug)]
+#[command(after_help = "Example:\n  optctl bench fixtures/panda_arm.urdf --json")]
 pub struct BenchArgs {
     /// URDF file of the robot to time (fixed base). Optional with --scenario or
     /// --scenario-file.

@@ -16,6 +16,9 @@ use crate::output::write_stdout;
 
 /// Arguments of `optctl codegen`.
 #[derive(clap::Args, Debug)]
+#[command(
+    after_help = "Example:\n  optctl codegen fixtures/panda_arm.urdf --kind slotine-li --out regressor.rs"
+)]
 pub struct CodegenArgs {
     /// URDF file of the robot, or `paper-two-link` for the paper's analytic arm (eqs 53-58).
     pub robot: String,

@@ -15,6 +15,9 @@ use crate::states;
 
 /// Arguments of `optctl dynamics`.
 #[derive(clap::Args, Debug)]
+#[command(
+    after_help = "Example (states.json: {\"samples\": [{\"q\": [0, 0.5, 0, -1.5, 0, 1.8, 0]}]}):\n  optctl dynamics fixtures/panda_arm.urdf --states states.json --json"
+)]
 pub struct DynamicsArgs {
     /// URDF file of the robot (fixed base; revolute, continuous, prismatic and fixed joints).
     pub urdf: PathBuf,

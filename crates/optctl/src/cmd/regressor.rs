@@ -65,6 +65,7 @@ pub enum CoriolisArg {
 
 /// Arguments of `optctl regressor`.
 #[derive(clap::Args, Debug)]
+#[command(after_help = "Example:\n  optctl regressor paper-two-link --symbolic")]
 pub struct RegressorArgs {
     /// URDF file of the robot, or `paper-two-link` for the paper's analytic arm (eqs 53-58).
     pub robot: String,

@@ -16,6 +16,9 @@ use crate::output::{write_stderr, write_stdout, write_warnings};
 
 /// Arguments of `optctl simulate`.
 #[derive(Args, Debug)]
+#[command(
+    after_help = "Example:\n  optctl simulate fixtures/panda-sine-payload.toml --out out/panda --deny-warnings\n  (a starter scenario for any robot: optctl scenario --template ROBOT.urdf)"
+)]
 pub struct SimulateArgs {
     /// Scenario file (TOML, keys: `optctl docs scenario`); the paper's Fig. 3 when absent.
     pub scenario: Option<PathBuf>,

@@ -17,7 +17,11 @@ use crate::output::write_stdout;
 
 /// Arguments of `optctl sweep`.
 #[derive(Args, Debug)]
-#[command(args_conflicts_with_subcommands = true, subcommand_negates_reqs = true)]
+#[command(
+    args_conflicts_with_subcommands = true,
+    subcommand_negates_reqs = true,
+    after_help = "Example:\n  optctl sweep fixtures/sweeps/panda-grid.toml --out out/sweep --shard 0/3"
+)]
 pub struct SweepArgs {
     /// `merge SHARD_DIR... --out DIR`.
     #[command(subcommand)]

@@ -18,6 +18,9 @@ use crate::output::write_stdout;
 
 /// Arguments of `optctl sweep merge`.
 #[derive(Args, Debug)]
+#[command(
+    after_help = "Example:\n  optctl sweep merge out/shard0 out/shard1 out/shard2 --out out/sweep"
+)]
 pub struct MergeArgs {
     /// The output folders of `optctl sweep --shard I/N` (any order).
     #[arg(required = true)]

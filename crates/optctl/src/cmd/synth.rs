@@ -17,6 +17,7 @@ use crate::output::{json_text, write_stdout};
 
 /// Arguments of `optctl synth`.
 #[derive(clap::Args, Debug)]
+#[command(after_help = "Example:\n  optctl synth fixtures/synth/paper.toml --json")]
 pub struct SynthArgs {
     /// Weights file, TOML (.toml) or JSON (.json): keys `Q` (2n x 2n), `R` (n x n) and
     /// optionally `S` (n x 2n, rows). `Q` and `R` are written as in scenarios: a number
