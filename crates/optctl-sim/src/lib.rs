@@ -41,6 +41,6 @@ pub use scenario::{
     ReferenceSpec, Scenario,
 };
 pub use simulate::{
-    Integrator, LogRow, RunEnd, SimOptions, SimResult, Summary, integrate, simulate,
+    Integrator, LogRow, Progress, RunEnd, SimOptions, SimResult, Summary, integrate, simulate,
 };
 pub use stepper::{Adaptive, IntegratorReport};

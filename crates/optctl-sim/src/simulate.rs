@@ -3,6 +3,8 @@
 //! fixed rate with zero-order hold). Divergence stops the run with an error naming the
 //! time and the quantity.
 
+use std::ops::ControlFlow;
+
 use serde::{Deserialize, Deserializer, Serialize};
 
 use crate::closed_loop::ClosedLoop;
@@ -179,6 +181,10 @@ pub struct Summary {
     /// ([`crate::diagnosis`]); empty unless the run was diagnosed.
     #[serde(default)]
     pub warnings: Vec<crate::diagnosis::Warning>,
+    /// The run was stopped by its progress callback (Ctrl-C in `optctl simulate`) at
+    /// `t_end`, before the scenario's duration; the log ends there.
+    #[serde(default)]
+    pub interrupted: bool,
 }
 
 /// An f64 that JSON may hold as null (serde_json writes NaN and infinities as null).
@@ -214,6 +220,9 @@ pub struct RunEnd {
     pub stats: StepStats,
     /// The method that ran, the time of an `"auto"` switch and the steps per method.
     pub integrator: IntegratorReport,
+    /// The time at which the progress callback asked to stop (`ControlFlow::Break`), the
+    /// end of the run then; `None` when the run reached t_end.
+    pub stopped_at: Option<f64>,
 }
 
 impl Logger<'_> {
@@ -336,18 +345,25 @@ pub fn validate(opts: &SimOptions) -> Result<(), SimError> {
     }
 }
 
-/// Runs the loop from `x0` over [0, t_end]. `progress` is called with the current time
-/// after each accepted step (for a progress bar).
+/// A progress callback: called with the current time after each accepted step (for a
+/// progress bar); `ControlFlow::Break(())` stops the run cleanly at that step (what was
+/// logged so far is kept, as for an interrupt).
+pub type Progress<'a> = &'a mut dyn FnMut(f64) -> ControlFlow<()>;
+
+/// Runs the loop from `x0` over [0, t_end] (see [`Progress`]; a stopped run's summary has
+/// `interrupted = true` and `t_end` the time reached).
 pub fn simulate(
     cl: &mut ClosedLoop,
     x0: &[f64],
     opts: &SimOptions,
-    progress: Option<&mut dyn FnMut(f64)>,
+    progress: Option<Progress<'_>>,
 ) -> Result<SimResult, SimError> {
     let mut rows = Vec::new();
     let end = integrate(cl, x0, opts, progress, &mut |r| rows.push(r))?;
-    let mut summary = summarize(cl, &rows, &end.x, opts.t_end, end.stats);
+    let t_end = end.stopped_at.unwrap_or(opts.t_end);
+    let mut summary = summarize(cl, &rows, &end.x, t_end, end.stats);
     summary.integrator = end.integrator;
+    summary.interrupted = end.stopped_at.is_some();
     Ok(SimResult {
         log: rows,
         summary,
@@ -361,7 +377,7 @@ pub fn integrate(
     cl: &mut ClosedLoop,
     x0: &[f64],
     opts: &SimOptions,
-    mut progress: Option<&mut dyn FnMut(f64)>,
+    mut progress: Option<Progress<'_>>,
     sink: &mut dyn FnMut(LogRow),
 ) -> Result<RunEnd, SimError> {
     validate(opts)?;
@@ -392,7 +408,8 @@ pub fn integrate(
         .and_then(|tol| Adaptive::new(opts.integrator.key(), dim, tol));
     let mut rk4 = Rk4::new(dim);
     let mut k_seg = 0usize;
-    while t < opts.t_end - 1e-12 * opts.t_end {
+    let mut stopped_at = None;
+    'run: while t < opts.t_end - 1e-12 * opts.t_end {
         let t_seg_end = ((k_seg + 1) as f64 * seg).min(opts.t_end);
         k_seg += 1;
         if opts.control_period.is_some() {
@@ -431,8 +448,11 @@ pub fn integrate(
                             steps: st.accepted + st.rejected,
                         });
                     }
-                    if let Some(p) = progress.as_mut() {
-                        p(t);
+                    if let Some(p) = progress.as_mut()
+                        && p(t).is_break()
+                    {
+                        stopped_at = Some(t);
+                        break 'run;
                     }
                 }
             }
@@ -462,8 +482,11 @@ pub fn integrate(
                         logger.next += 1;
                     }
                     cl.step_accepted();
-                    if let Some(p) = progress.as_mut() {
-                        p(t);
+                    if let Some(p) = progress.as_mut()
+                        && p(t).is_break()
+                    {
+                        stopped_at = Some(t);
+                        break 'run;
                     }
                 }
             }
@@ -485,6 +508,7 @@ pub fn integrate(
         x,
         stats,
         integrator: report,
+        stopped_at,
     })
 }
 
@@ -520,5 +544,6 @@ fn summarize(cl: &ClosedLoop, rows: &[LogRow], x: &[f64], t_end: f64, stats: Ste
         torque_limit_hits: cl.torque_limit_report().0,
         integrator: IntegratorReport::default(),
         warnings: Vec::new(),
+        interrupted: false,
     }
 }

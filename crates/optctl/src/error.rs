@@ -9,6 +9,9 @@ pub enum Failure {
     BadInput,
     /// The input was valid but the run failed (divergence, solver failure): exit code 1.
     RunFailed,
+    /// Stopped by Ctrl-C (SIGINT) after writing what was done: exit code 130, the shell's
+    /// 128 + SIGINT.
+    Interrupted,
 }
 
 /// An error the CLI prints (without a backtrace) before exiting non-zero.
@@ -33,11 +36,19 @@ impl CliError {
             message: message.into(),
         }
     }
+    /// Stopped by Ctrl-C (exit code 130).
+    pub fn interrupted(message: impl Into<String>) -> Self {
+        Self {
+            failure: Failure::Interrupted,
+            message: message.into(),
+        }
+    }
     /// The process exit code for this error.
     pub fn exit_code(&self) -> i32 {
         match self.failure {
             Failure::BadInput => 2,
             Failure::RunFailed => 1,
+            Failure::Interrupted => 130,
         }
     }
 }

@@ -70,7 +70,7 @@ pub fn simulate_diagnosed(
     scenario: &Scenario,
     models: &Models,
     prep: &mut Prepared,
-    progress: Option<&mut dyn FnMut(f64)>,
+    progress: Option<crate::simulate::Progress<'_>>,
     mut before: impl FnMut(&Stability),
 ) -> Result<(SimResult, Stability), SimError> {
     let ctx = RunContext::new(scenario, models, prep);

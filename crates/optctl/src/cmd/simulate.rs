@@ -1,10 +1,15 @@
 //! `optctl simulate [SCENARIO.toml] --out DIR`: runs a closed-loop scenario (the paper's
 //! Fig. 3 example when no file is given) and writes trajectory.csv, summary.json and
-//! plots.svg into DIR.
+//! plots.svg into DIR. Ctrl-C (SIGINT) stops the run at the next step: what was simulated
+//! so far is written into DIR with summary.json `"interrupted": true` and `t_end` the time
+//! reached, and the exit code is 130 (128 + SIGINT); a second Ctrl-C exits at once.
 
 use std::fmt::Write as _;
 use std::io::IsTerminal;
+use std::ops::ControlFlow;
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 use clap::Args;
 use optctl_sim::diagnosis::{Stability, simulate_diagnosed};
@@ -72,17 +77,25 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
     let bar = if show {
         let b = indicatif::ProgressBar::new(1000);
         b.set_style(
-            indicatif::ProgressStyle::with_template("{msg} [{bar:40}] {percent}% ({elapsed})")
-                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+            indicatif::ProgressStyle::with_template(
+                "{msg} [{bar:40}] {percent}% ({elapsed}, ETA {eta})",
+            )
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
         );
         b.set_message(format!("simulating {}", prep.name));
         Some(b)
     } else {
         None
     };
+    let stop = interrupt_flag();
     let mut tick = |t: f64| {
         if let Some(b) = &bar {
             b.set_position((1000.0 * t / t_end) as u64);
+        }
+        if stop.load(Ordering::Relaxed) {
+            ControlFlow::Break(())
+        } else {
+            ControlFlow::Continue(())
         }
     };
     // The diagnosis before the run prints its warnings at once (they explain a
@@ -158,6 +171,14 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
         args.out.display()
     );
     write_stdout(&out)?;
+    if s.interrupted {
+        return Err(CliError::interrupted(format!(
+            "{file}: interrupted at t = {:.6} s of {t_end} s; {} holds the run up to there \
+             (summary.json \"interrupted\": true)",
+            s.t_end,
+            args.out.display()
+        )));
+    }
     if args.deny_warnings && !s.warnings.is_empty() {
         return Err(CliError::run(format!(
             "{file}: {} warning(s) and --deny-warnings",
@@ -165,6 +186,20 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
         )));
     }
     Ok(())
+}
+
+/// A flag that Ctrl-C (SIGINT) sets; the progress callback of the run reads it and stops
+/// the integration. A second Ctrl-C exits at once with code 130. Without a handler (one is
+/// installed already) the flag stays false and Ctrl-C keeps its default action.
+fn interrupt_flag() -> Arc<AtomicBool> {
+    let flag = Arc::new(AtomicBool::new(false));
+    let f = Arc::clone(&flag);
+    let _ = ctrlc::set_handler(move || {
+        if f.swap(true, Ordering::SeqCst) {
+            std::process::exit(130);
+        }
+    });
+    flag
 }
 
 /// One line on the linearized loop: slowest and fastest time constant at q(0), and in
