@@ -51,8 +51,21 @@ pub fn classify(e: SimError) -> CliError {
     }
 }
 
+/// `--out DIR` must be a folder or not exist yet: an existing regular file there is
+/// misuse (exit 2), found before any work is done.
+pub fn check_out_dir(out: &Path) -> Result<(), CliError> {
+    if out.is_file() {
+        return Err(CliError::input(format!(
+            "--out {}: is an existing file; give a folder (created if missing)",
+            out.display()
+        )));
+    }
+    Ok(())
+}
+
 /// Runs `optctl simulate`.
 pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
+    check_out_dir(&args.out)?;
     let (scenario, base, file) = match &args.scenario {
         Some(path) => {
             let s = Scenario::from_file(path).map_err(classify)?;

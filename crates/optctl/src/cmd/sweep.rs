@@ -72,6 +72,7 @@ pub fn run(args: &SweepArgs) -> Result<(), CliError> {
     let (Some(file), Some(out)) = (&args.sweep, &args.out) else {
         return Err(CliError::input("optctl sweep SWEEP.toml --out DIR"));
     };
+    crate::cmd::simulate::check_out_dir(out)?;
     let shard = match &args.shard {
         Some(s) => parse_shard(s)?,
         None => (0, 1),
