@@ -12,7 +12,12 @@ use error::CliError;
 /// URDF manipulator to the optimal and self-optimizing adaptive motion controller of
 /// R. Johansson, "Quadratic Optimization of Motion Coordination and Control" (IEEE TAC 1990).
 #[derive(Parser)]
-#[command(name = "optctl", version, about)]
+#[command(
+    name = "optctl",
+    version,
+    about,
+    after_help = "Example:\n  optctl scenario --template ROBOT.urdf > robot.toml\n  optctl simulate robot.toml --out out/robot\n(`optctl <command> --help` shows an example per command)"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -52,6 +57,14 @@ enum Command {
     /// Rebuild animation.html (the robot in 3D with the reference ghost, a timeline and the
     /// key time series) from a run folder written by `optctl simulate`.
     Animate(cmd::animate::AnimateArgs),
+    /// Print a reference embedded in the binary (`docs scenario`: the scenario file keys).
+    Docs(cmd::docs::DocsArgs),
+    /// What the loader made of a URDF: joints (type, axis, limits, effort, velocity,
+    /// damping, friction, mimic), bodies (mass, com, inertia), parameter names, warnings.
+    Info(cmd::info::InfoArgs),
+    /// Print a commented starter scenario for a URDF robot (`--template URDF`): its joints,
+    /// a limits-aware sine reference and designed weights; it runs as is.
+    Scenario(cmd::scenario::ScenarioArgs),
 }
 
 fn run(cli: Cli) -> Result<(), CliError> {
@@ -66,6 +79,9 @@ fn run(cli: Cli) -> Result<(), CliError> {
         Command::Plot(args) => cmd::plot::run(&args),
         Command::Sweep(args) => cmd::sweep::run(&args),
         Command::Animate(args) => cmd::animate::run(&args),
+        Command::Docs(args) => cmd::docs::run(&args),
+        Command::Info(args) => cmd::info::run(&args),
+        Command::Scenario(args) => cmd::scenario::run(&args),
     }
 }
 

@@ -1,10 +1,15 @@
 //! `optctl simulate [SCENARIO.toml] --out DIR`: runs a closed-loop scenario (the paper's
 //! Fig. 3 example when no file is given) and writes trajectory.csv, summary.json and
-//! plots.svg into DIR.
+//! plots.svg into DIR. Ctrl-C (SIGINT) stops the run at the next step: what was simulated
+//! so far is written into DIR with summary.json `"interrupted": true` and `t_end` the time
+//! reached, and the exit code is 130 (128 + SIGINT); a second Ctrl-C exits at once.
 
 use std::fmt::Write as _;
 use std::io::IsTerminal;
+use std::ops::ControlFlow;
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 use clap::Args;
 use optctl_sim::diagnosis::{Stability, simulate_diagnosed};
@@ -16,8 +21,11 @@ use crate::output::{write_stderr, write_stdout, write_warnings};
 
 /// Arguments of `optctl simulate`.
 #[derive(Args, Debug)]
+#[command(
+    after_help = "Example:\n  optctl simulate fixtures/panda-sine-payload.toml --out out/panda --deny-warnings\n  (a starter scenario for any robot: optctl scenario --template ROBOT.urdf)"
+)]
 pub struct SimulateArgs {
-    /// Scenario file (TOML, keys in docs/scenario.md); the paper's Fig. 3 when absent.
+    /// Scenario file (TOML, keys: `optctl docs scenario`); the paper's Fig. 3 when absent.
     pub scenario: Option<PathBuf>,
     /// Output folder (created).
     #[arg(long)]
@@ -47,8 +55,21 @@ pub fn classify(e: SimError) -> CliError {
     }
 }
 
+/// `--out DIR` must be a folder or not exist yet: an existing regular file there is
+/// misuse (exit 2), found before any work is done.
+pub fn check_out_dir(out: &Path) -> Result<(), CliError> {
+    if out.is_file() {
+        return Err(CliError::input(format!(
+            "--out {}: is an existing file; give a folder (created if missing)",
+            out.display()
+        )));
+    }
+    Ok(())
+}
+
 /// Runs `optctl simulate`.
 pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
+    check_out_dir(&args.out)?;
     let (scenario, base, file) = match &args.scenario {
         Some(path) => {
             let s = Scenario::from_file(path).map_err(classify)?;
@@ -73,17 +94,25 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
     let bar = if show {
         let b = indicatif::ProgressBar::new(1000);
         b.set_style(
-            indicatif::ProgressStyle::with_template("{msg} [{bar:40}] {percent}% ({elapsed})")
-                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+            indicatif::ProgressStyle::with_template(
+                "{msg} [{bar:40}] {percent}% ({elapsed}, ETA {eta})",
+            )
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
         );
         b.set_message(format!("simulating {}", prep.name));
         Some(b)
     } else {
         None
     };
+    let stop = interrupt_flag();
     let mut tick = |t: f64| {
         if let Some(b) = &bar {
             b.set_position((1000.0 * t / t_end) as u64);
+        }
+        if stop.load(Ordering::Relaxed) {
+            ControlFlow::Break(())
+        } else {
+            ControlFlow::Continue(())
         }
     };
     // The diagnosis before the run prints its warnings at once (they explain a
@@ -169,6 +198,14 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
         let _ = writeln!(out, "animation      {}", page.display());
     }
     write_stdout(&out)?;
+    if s.interrupted {
+        return Err(CliError::interrupted(format!(
+            "{file}: interrupted at t = {:.6} s of {t_end} s; {} holds the run up to there \
+             (summary.json \"interrupted\": true)",
+            s.t_end,
+            args.out.display()
+        )));
+    }
     if args.deny_warnings && !s.warnings.is_empty() {
         return Err(CliError::run(format!(
             "{file}: {} warning(s) and --deny-warnings",
@@ -178,14 +215,32 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
     Ok(())
 }
 
+/// A flag that Ctrl-C (SIGINT) sets; the progress callback of the run reads it and stops
+/// the integration. A second Ctrl-C exits at once with code 130. Without a handler (one is
+/// installed already) the flag stays false and Ctrl-C keeps its default action.
+fn interrupt_flag() -> Arc<AtomicBool> {
+    let flag = Arc::new(AtomicBool::new(false));
+    let f = Arc::clone(&flag);
+    let _ = ctrlc::set_handler(move || {
+        if f.swap(true, Ordering::SeqCst) {
+            std::process::exit(130);
+        }
+    });
+    flag
+}
+
 /// One line on the linearized loop: slowest and fastest time constant at q(0), and in
 /// sampled-data mode the spectral radius and the largest stable control period.
 fn stability_line(st: &Stability) -> String {
     let tc = st.initial.time_constants();
+    let e3 = |v: Option<&f64>| match v {
+        Some(v) if v.is_finite() => format!("{v:.3e}"),
+        _ => "n/a".into(),
+    };
     let mut line = format!(
-        "stability      time constants at q(0) {:.3e} .. {:.3e} s",
-        tc.first().copied().unwrap_or(f64::NAN),
-        tc.last().copied().unwrap_or(f64::NAN)
+        "stability      time constants at q(0) {} .. {} s",
+        e3(tc.first()),
+        e3(tc.last())
     );
     if let Some(r) = st.worst.radius {
         let h = [st.initial.max_period, st.worst.max_period]

@@ -17,7 +17,11 @@ use crate::output::write_stdout;
 
 /// Arguments of `optctl sweep`.
 #[derive(Args, Debug)]
-#[command(args_conflicts_with_subcommands = true, subcommand_negates_reqs = true)]
+#[command(
+    args_conflicts_with_subcommands = true,
+    subcommand_negates_reqs = true,
+    after_help = "Example:\n  optctl sweep fixtures/sweeps/panda-grid.toml --out out/sweep --shard 0/3"
+)]
 pub struct SweepArgs {
     /// `merge SHARD_DIR... --out DIR`.
     #[command(subcommand)]
@@ -68,6 +72,7 @@ pub fn run(args: &SweepArgs) -> Result<(), CliError> {
     let (Some(file), Some(out)) = (&args.sweep, &args.out) else {
         return Err(CliError::input("optctl sweep SWEEP.toml --out DIR"));
     };
+    crate::cmd::simulate::check_out_dir(out)?;
     let shard = match &args.shard {
         Some(s) => parse_shard(s)?,
         None => (0, 1),
