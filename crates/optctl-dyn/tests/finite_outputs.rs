@@ -19,7 +19,9 @@ use optctl_dyn::algorithms::{
     bias, coriolis_matrix, crba, forward_dynamics, gravity, kinetic_energy, mass_matrix_derivative,
     potential_energy, rnea,
 };
-use optctl_dyn::{Data, Dynamics, LinearInParameters, Model, ModelError, UrdfDynamics};
+use optctl_dyn::{
+    Data, Dynamics, LinearInParameters, Model, ModelError, ModelWarning, UrdfDynamics, UrdfOptions,
+};
 use proptest::prelude::*;
 use std::fmt::Write;
 
@@ -318,8 +320,23 @@ fn load_err(xml: &str) -> ModelError {
     }
 }
 
+/// A model whose M(q) is singular: loaded with one `SingularMassMatrix` warning (as
+/// Pinocchio loads it); strict loading returns the error.
+fn singular_err(xml: &str) -> ModelError {
+    let m = Model::from_urdf_str_named(xml, "t.urdf").expect("loads with a warning");
+    assert!(
+        matches!(m.warnings(), [ModelWarning::SingularMassMatrix { .. }]),
+        "{:?}",
+        m.warnings()
+    );
+    match Model::from_urdf_str_with(xml, "t.urdf", &UrdfOptions::default().strict(true)) {
+        Ok(m) => panic!("strict: loaded a model with {} joints from\n{xml}", m.dof()),
+        Err(e) => e,
+    }
+}
+
 #[test]
-fn coaxial_joints_with_massless_links_between_are_rejected() {
+fn coaxial_joints_with_massless_links_between_are_singular() {
     for (kind, origin) in [
         ("revolute", "0 0 0"),
         ("revolute", "0 0 0.5"),
@@ -330,7 +347,7 @@ fn coaxial_joints_with_massless_links_between_are_rejected() {
             joint("j1", kind, "base", "mid", "0 0 1", "0 0 0"),
             joint("j2", kind, "mid", "tip", "0 0 2", origin),
         ));
-        let e = load_err(&xml);
+        let e = singular_err(&xml);
         assert!(
             matches!(e, ModelError::DependentJoint { .. }),
             "{kind}: {e:?}"
@@ -351,7 +368,7 @@ fn coaxial_joints_with_massless_links_between_are_rejected() {
         joint("j1", "revolute", "base", "mid", "1 0 0", "0 0 0"),
         joint("j2", "revolute", "mid2", "tip", "-1 0 0", "0 0 0"),
     ));
-    let e = load_err(&xml);
+    let e = singular_err(&xml);
     assert!(matches!(e, ModelError::DependentJoint { .. }), "{e:?}");
 }
 
