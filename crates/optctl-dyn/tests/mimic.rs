@@ -12,7 +12,7 @@ use optctl_dyn::algorithms::{
     forward_dynamics, gravity, kinetic_energy, mass_matrix_derivative, rnea, rnea_mdot,
 };
 use optctl_dyn::regressor::{regressor_paper, regressor_slotine_li, regressor_standard};
-use optctl_dyn::{Data, MimicMode, Model, ModelError, UrdfOptions};
+use optctl_dyn::{Data, MimicMode, Model, ModelError, ModelWarning, UrdfOptions};
 
 /// A tree with a gripper (`f2` mimics `f1` with -1 on another branch), a joint that
 /// mimics one later in the document and in another branch (`b1` follows `e2`), and a
@@ -289,7 +289,21 @@ fn a_massless_follower_loads_only_coupled() {
     let mut d = Data::new(&coupled);
     let m = crba(&coupled, &mut d, &[0.1, 0.2, 0.01, -0.3]).clone();
     assert!(m.cholesky().is_some());
-    let e = load(&xml, MimicMode::Independent).unwrap_err().to_string();
+    // Independent: g2 is its own coordinate and moves no mass, so M(q) is singular: loaded
+    // with that warning (as Pinocchio loads it), refused in strict mode.
+    let independent = load(&xml, MimicMode::Independent).unwrap();
+    match independent.warnings() {
+        [w @ ModelWarning::SingularMassMatrix { .. }] => {
+            assert!(w.to_string().contains("'g2'"), "{w}")
+        }
+        w => panic!("{w:?}"),
+    }
+    let strict = UrdfOptions::default()
+        .mimic(MimicMode::Independent)
+        .strict(true);
+    let e = Model::from_urdf_str_with(&xml, "mimic_tree", &strict)
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("'g2'"), "{e}");
     // A massless leaf whose joint moves bodies in another branch (k1, k2 follow e2).
     let xml = urdf(0.3);
@@ -300,7 +314,15 @@ fn a_massless_follower_loads_only_coupled() {
     let mut d = Data::new(&coupled);
     let m = crba(&coupled, &mut d, &[0.1, 0.2, 0.01, -0.3]).clone();
     assert!(m[(3, 3)] > 0.0 && m.cholesky().is_some());
-    let e = load(&xml, MimicMode::Independent).unwrap_err().to_string();
+    let independent = load(&xml, MimicMode::Independent).unwrap();
+    assert!(
+        matches!(independent.warnings(), [w @ ModelWarning::SingularMassMatrix { .. }] if w.to_string().contains("'e2'")),
+        "{:?}",
+        independent.warnings()
+    );
+    let e = Model::from_urdf_str_with(&xml, "mimic_tree", &strict)
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("'e2'"), "{e}");
 }
 

@@ -12,6 +12,9 @@ use crate::output::{write_stderr, write_stdout};
 
 /// Arguments of `optctl animate`.
 #[derive(Args, Debug)]
+#[command(
+    after_help = "Example: optctl animate runs/panda --mesh-path /path/to/example-robot-data/cmeel.prefix/share"
+)]
 pub struct AnimateArgs {
     /// Run folder written by `optctl simulate`.
     pub run_dir: PathBuf,
