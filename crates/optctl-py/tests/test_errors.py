@@ -178,8 +178,12 @@ def test_bad_scenarios_raise_like_the_cli(cli, tmp_path, name):
         # A scenario that runs (e.g. torque limits): Python runs it too.
         optctl.simulate(ROOT / path)
         return
-    assert p.returncode in (1, 2) and p.stderr.startswith("error: ")
-    msg = p.stderr[len("error: "):].rstrip("\n")
+    # The diagnosis before the run may print warning lines first (they explain a
+    # divergence); the error follows them.
+    lines = p.stderr.split("\n")
+    k = next(i for i, line in enumerate(lines) if not line.startswith("warning: "))
+    assert p.returncode in (1, 2) and lines[k].startswith("error: "), p.stderr
+    msg = "\n".join(lines[k:])[len("error: "):].rstrip("\n")
     exc = optctl.ScenarioError if p.returncode == 2 else optctl.SimulationError
     with pytest.raises(exc) as e:
         optctl.simulate(path)
