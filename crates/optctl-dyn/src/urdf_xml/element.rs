@@ -40,6 +40,22 @@ fn quaternion_to_rpy([x, y, z, w]: [f64; 4]) -> [f64; 3] {
     }
 }
 
+/// The next XML event of `reader` over `text`; a read error is `NotUrdf` naming `file` and
+/// the line.
+pub(super) fn next_event<'a>(
+    reader: &mut quick_xml::Reader<&'a [u8]>,
+    text: &str,
+    file: &str,
+) -> Result<quick_xml::events::Event<'a>, ModelError> {
+    reader.read_event().map_err(|err| ModelError::NotUrdf {
+        file: file.to_string(),
+        reason: format!(
+            "XML error near line {}: {err}",
+            line_of(text, reader.error_position())
+        ),
+    })
+}
+
 pub(super) fn line_of(text: &str, pos: u64) -> usize {
     let pos = (pos as usize).min(text.len());
     text.as_bytes()[..pos]

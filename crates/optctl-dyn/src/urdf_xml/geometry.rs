@@ -4,7 +4,7 @@
 //! robot-level `<material name>`). Everything else is skipped; numbers are checked as in
 //! the dynamics pass (see the parent module).
 
-use super::element::{Element, element, line_of, parse_version};
+use super::element::{Element, element, next_event, parse_version};
 use crate::error::ModelError;
 use crate::spatial::Transform;
 use crate::urdf_geometry::{Geometry, LinkGeometry, Shape, pose_transform};
@@ -26,10 +26,6 @@ struct Parts {
 pub(crate) fn read_geometry(text: &str, file: &str) -> Result<Vec<LinkGeometry>, ModelError> {
     let mut reader = Reader::from_str(text);
     let decoder = reader.decoder();
-    let not_urdf = |reason: String| ModelError::NotUrdf {
-        file: file.to_string(),
-        reason,
-    };
     let mut stack: Vec<String> = Vec::new();
     let mut version = (1, 0);
     let mut links: Vec<LinkGeometry> = Vec::new();
@@ -42,12 +38,7 @@ pub(crate) fn read_geometry(text: &str, file: &str) -> Result<Vec<LinkGeometry>,
     let mut pending: Vec<(usize, usize, String)> = Vec::new();
     loop {
         let pos = reader.buffer_position();
-        let ev = reader.read_event().map_err(|err| {
-            not_urdf(format!(
-                "XML error near line {}: {err}",
-                line_of(text, reader.error_position())
-            ))
-        })?;
+        let ev = next_event(&mut reader, text, file)?;
         let (start, empty) = match &ev {
             Event::Start(e) => (e, false),
             Event::Empty(e) => (e, true),

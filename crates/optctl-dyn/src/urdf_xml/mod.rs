@@ -43,7 +43,7 @@ mod types;
 
 use crate::error::ModelError;
 use crate::warning::ModelWarning;
-use element::{Element, element, first, line_of, parse_version};
+use element::{Element, element, first, line_of, next_event, parse_version};
 pub(crate) use geometry::read_geometry;
 use quick_xml::Reader;
 use quick_xml::events::Event;
@@ -102,12 +102,7 @@ pub(crate) fn read_urdf(text: &str, file: &str) -> Result<Robot, ModelError> {
     let mut open = Open::Other;
     loop {
         let pos = reader.buffer_position();
-        let ev = reader.read_event().map_err(|err| {
-            not_urdf(format!(
-                "XML error near line {}: {err}",
-                line_of(text, reader.error_position())
-            ))
-        })?;
+        let ev = next_event(&mut reader, text, file)?;
         let (start, empty) = match &ev {
             Event::Start(e) => (e, false),
             Event::Empty(e) => (e, true),
