@@ -22,20 +22,30 @@ struct Parts {
     owner: String,
 }
 
+/// The open elements and what has been read so far.
+#[derive(Default)]
+struct Walk {
+    /// Names of the open elements, outermost first.
+    stack: Vec<String>,
+    /// The `<link>` being read.
+    link: Option<LinkGeometry>,
+    /// The `<visual>` or `<collision>` being read.
+    parts: Option<Parts>,
+    /// The links read so far.
+    links: Vec<LinkGeometry>,
+    /// Visuals whose color is a robot-level material, resolved at the end: (link, visual,
+    /// material name).
+    pending: Vec<(usize, usize, String)>,
+}
+
 /// Reads every link's geometry (see [`crate::urdf_geometry::read_geometry`]).
 pub(crate) fn read_geometry(text: &str, file: &str) -> Result<Vec<LinkGeometry>, ModelError> {
     let mut reader = Reader::from_str(text);
     let decoder = reader.decoder();
-    let mut stack: Vec<String> = Vec::new();
+    let mut w = Walk::default();
     let mut version = (1, 0);
-    let mut links: Vec<LinkGeometry> = Vec::new();
-    let mut link: Option<LinkGeometry> = None;
-    let mut parts: Option<Parts> = None;
     let mut materials: HashMap<String, [f64; 4]> = HashMap::new();
     let mut robot_material: Option<String> = None;
-    // Visuals whose color is a robot-level material, resolved at the end: (link, visual,
-    // material name).
-    let mut pending: Vec<(usize, usize, String)> = Vec::new();
     loop {
         let pos = reader.buffer_position();
         let ev = next_event(&mut reader, text, file)?;
@@ -43,33 +53,26 @@ pub(crate) fn read_geometry(text: &str, file: &str) -> Result<Vec<LinkGeometry>,
             Event::Start(e) => (e, false),
             Event::Empty(e) => (e, true),
             Event::End(_) => {
-                close(
-                    &mut stack,
-                    &mut link,
-                    &mut parts,
-                    &mut links,
-                    &mut pending,
-                    file,
-                )?;
+                close(&mut w, file)?;
                 continue;
             }
             Event::Eof => break,
             _ => continue,
         };
         let mut e = element(start, text, file, pos, decoder)?;
-        let depth = stack.len();
-        let parent = stack.last().map(String::as_str);
+        let depth = w.stack.len();
+        let parent = w.stack.last().map(String::as_str);
         match (depth, parent, e.name.as_str()) {
             (0, _, "robot") => version = parse_version(e.get("version")),
             (1, _, "link") => {
                 e.owner = "link".into();
-                link = Some(LinkGeometry {
+                w.link = Some(LinkGeometry {
                     link: e.required("name")?.to_string(),
                     ..LinkGeometry::default()
                 });
             }
             (1, _, "material") => robot_material = e.get("name").map(str::to_string),
-            (2, Some("material"), "color") if link.is_none() => {
+            (2, Some("material"), "color") if w.link.is_none() => {
                 if let Some(name) = &robot_material {
                     e.owner = format!("material '{name}'");
                     if let Some(c) = e.numbers::<4>("rgba", true)? {
@@ -78,8 +81,8 @@ pub(crate) fn read_geometry(text: &str, file: &str) -> Result<Vec<LinkGeometry>,
                 }
             }
             (2, Some("link"), "visual" | "collision") => {
-                let name = link.as_ref().map(|l| l.link.clone()).unwrap_or_default();
-                parts = Some(Parts {
+                let name = w.link.as_ref().map(|l| l.link.clone()).unwrap_or_default();
+                w.parts = Some(Parts {
                     visual: e.name == "visual",
                     origin: None,
                     shape: None,
@@ -89,26 +92,20 @@ pub(crate) fn read_geometry(text: &str, file: &str) -> Result<Vec<LinkGeometry>,
                 });
             }
             (3.., _, _) => {
-                if let Some(p) = parts.as_mut() {
+                if let Some(p) = w.parts.as_mut() {
                     e.owner = p.owner.clone();
                     read_part(p, &e, depth, parent, version)?;
                 }
             }
             _ => {}
         }
-        stack.push(e.name.clone());
+        w.stack.push(e.name.clone());
         if empty {
-            close(
-                &mut stack,
-                &mut link,
-                &mut parts,
-                &mut links,
-                &mut pending,
-                file,
-            )?;
+            close(&mut w, file)?;
         }
     }
-    for (l, v, name) in pending {
+    let mut links = w.links;
+    for (l, v, name) in w.pending {
         links[l].visuals[v].color = materials.get(&name).copied();
     }
     Ok(links)
@@ -165,14 +162,14 @@ fn read_part(
 }
 
 /// Closes the innermost open element: completes a `<visual>`, `<collision>` or `<link>`.
-fn close(
-    stack: &mut Vec<String>,
-    link: &mut Option<LinkGeometry>,
-    parts: &mut Option<Parts>,
-    links: &mut Vec<LinkGeometry>,
-    pending: &mut Vec<(usize, usize, String)>,
-    file: &str,
-) -> Result<(), ModelError> {
+fn close(w: &mut Walk, file: &str) -> Result<(), ModelError> {
+    let Walk {
+        stack,
+        link,
+        parts,
+        links,
+        pending,
+    } = w;
     let name = stack.pop().unwrap_or_default();
     match (stack.len(), name.as_str()) {
         (2, "visual" | "collision") => {
