@@ -147,7 +147,7 @@ impl Engine {
             pairs
                 .par_iter()
                 .map(|&(r, l)| {
-                    let row = self.run_pair(r, l);
+                    let row = self.row(r, l);
                     tick();
                     row
                 })
@@ -231,7 +231,10 @@ impl Engine {
             .map_err(|e| e.to_string())
     }
 
-    fn run_pair(&self, run: usize, law: usize) -> RunRow {
+    /// The row of run `run` under law `law` (index into `laws`), on the calling thread:
+    /// built, simulated without a log, reduced to its metrics; a failure, divergence or
+    /// panic is the row's reason.
+    pub fn row(&self, run: usize, law: usize) -> RunRow {
         let mut row = RunRow {
             run,
             law: self.sweep.laws[law].clone(),

@@ -1,8 +1,9 @@
 //! Robustness sweeps: many perturbed closed loops of one base scenario, under several
 //! laws, run in parallel and reduced to one row of metrics each ([`Engine`]); the file
 //! format ([`Sweep`]), the design ([`design`]), the metrics ([`metrics`]), the table and
-//! its statistics ([`table`]).
+//! its statistics ([`table`]), the throughput benchmark ([`bench`]).
 
+pub mod bench;
 pub mod design;
 pub mod engine;
 pub mod metrics;
