@@ -2,10 +2,12 @@
 //! (every perturbed scenario under every law, in parallel) and writes runs.csv,
 //! traces.csv, summary.json, sweep.json and the figures into DIR; `optctl sweep merge
 //! SHARD_DIR... --out DIR` combines the folders of `--shard I/N` runs into the files of
-//! the unsharded run.
+//! the unsharded run; `optctl sweep SWEEP.toml --bench [--jobs N] [--shard I/N] [--repeat
+//! R]` writes nothing and prints the throughput of the sweep at 1 and N jobs against its
+//! bare simulations ([`optctl_sim::sweep::bench`]).
 
 use std::io::IsTerminal;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use clap::{Args, Subcommand};
 use optctl_sim::sweep::{Engine, Keep, Sweep, table};
@@ -20,7 +22,8 @@ use crate::output::write_stdout;
 #[command(
     args_conflicts_with_subcommands = true,
     subcommand_negates_reqs = true,
-    after_help = "Example:\n  optctl sweep fixtures/sweeps/panda-grid.toml --out out/sweep --shard 0/3"
+    after_help = "Example:\n  optctl sweep fixtures/sweeps/panda-grid.toml --out out/sweep --shard 0/3\n  \
+                  optctl sweep fixtures/sweeps/panda-payload-10k.toml --bench --shard 0/500"
 )]
 pub struct SweepArgs {
     /// `merge SHARD_DIR... --out DIR`.
@@ -30,8 +33,15 @@ pub struct SweepArgs {
     #[arg(required = true)]
     pub sweep: Option<PathBuf>,
     /// Output folder (created).
-    #[arg(long, required = true)]
+    #[arg(long, required_unless_present = "bench", conflicts_with = "bench")]
     pub out: Option<PathBuf>,
+    /// Write nothing; time the rows (of the shard) bare, then swept at 1 job and at --jobs
+    /// (default 2): rows/s, speed-up and the per-row overhead beyond the simulation.
+    #[arg(long)]
+    pub bench: bool,
+    /// With --bench: repetitions of every phase (interleaved; the minimum is reported).
+    #[arg(long, requires = "bench", default_value_t = 1)]
+    pub repeat: usize,
     /// Worker threads (default: the available cores).
     #[arg(long)]
     pub jobs: Option<usize>,
@@ -69,10 +79,6 @@ pub fn run(args: &SweepArgs) -> Result<(), CliError> {
     if let Some(SweepCommand::Merge(m)) = &args.merge {
         return crate::cmd::sweep_out::merge(m);
     }
-    let (Some(file), Some(out)) = (&args.sweep, &args.out) else {
-        return Err(CliError::input("optctl sweep SWEEP.toml --out DIR"));
-    };
-    crate::cmd::simulate::check_out_dir(out)?;
     let shard = match &args.shard {
         Some(s) => parse_shard(s)?,
         None => (0, 1),
@@ -80,8 +86,19 @@ pub fn run(args: &SweepArgs) -> Result<(), CliError> {
     let jobs = match args.jobs {
         Some(0) => return Err(CliError::input("--jobs 0: at least one job")),
         Some(j) => j,
+        None if args.bench => 2,
         None => std::thread::available_parallelism().map_or(1, |n| n.get()),
     };
+    let Some(file) = &args.sweep else {
+        return Err(CliError::input("optctl sweep SWEEP.toml --out DIR"));
+    };
+    if args.bench {
+        return bench(file, shard, jobs, args.repeat);
+    }
+    let Some(out) = &args.out else {
+        return Err(CliError::input("optctl sweep SWEEP.toml --out DIR"));
+    };
+    crate::cmd::simulate::check_out_dir(out)?;
     let sweep = Sweep::from_file(file).map_err(classify)?;
     let engine = Engine::new(sweep);
     let pairs = engine.pairs(shard);
@@ -134,5 +151,56 @@ pub fn run(args: &SweepArgs) -> Result<(), CliError> {
         rows.len(),
         rows.len() as f64 / secs.max(1e-9),
         out.display()
+    ))
+}
+
+/// `optctl sweep --bench`: the timings of [`optctl_sim::sweep::bench::bench`] and the
+/// machine's load average.
+fn bench(file: &Path, shard: (usize, usize), jobs: usize, repeat: usize) -> Result<(), CliError> {
+    if repeat == 0 {
+        return Err(CliError::input("--repeat 0: at least one repetition"));
+    }
+    let load_start = std::fs::read_to_string("/proc/loadavg").unwrap_or_default();
+    let t0 = std::time::Instant::now();
+    let engine = Engine::new(Sweep::from_file(file).map_err(classify)?);
+    let load = t0.elapsed().as_secs_f64();
+    let pairs = engine.pairs(shard);
+    if pairs.is_empty() {
+        return Err(CliError::input(format!(
+            "--shard {}/{}: no runs in this shard",
+            shard.0, shard.1
+        )));
+    }
+    let t = optctl_sim::sweep::bench::bench(&engine, &pairs, jobs, repeat)
+        .map_err(|e| CliError::run(e.to_string()))?;
+    let rows = t.rows as f64;
+    let load_end = std::fs::read_to_string("/proc/loadavg").unwrap_or_default();
+    let ms = |s: f64| 1e3 * s / rows;
+    write_stdout(&format!(
+        "bench          {} rows ({} runs x {} laws, shard {}/{}), minimum of {repeat}\n\
+         load model     {load:.3} s (once per sweep)\n\
+         simulation     {:.3} ms/row (integrate alone, 1 thread; {} rows not prepared)\n\
+         prepare        {:.3} ms/row ({:.2} % of the simulation)\n\
+         jobs 1         {:.3} ms/row, {:.2} rows/s, overhead {:.2} % beyond the simulation\n\
+         jobs {}         {:.3} ms/row, {:.2} rows/s, {:.2}x the throughput of 1 job\n\
+         loadavg        {} -> {}\n",
+        t.rows,
+        t.rows / engine.sweep().laws.len().max(1),
+        engine.sweep().laws.len(),
+        shard.0,
+        shard.1,
+        ms(t.bare),
+        t.unprepared,
+        ms(t.prepare),
+        100.0 * t.prepare / t.bare,
+        ms(t.sweep_1),
+        rows / t.sweep_1,
+        100.0 * t.overhead(),
+        t.sweep_n.0,
+        ms(t.sweep_n.1),
+        rows / t.sweep_n.1,
+        t.speedup(),
+        load_start.trim(),
+        load_end.trim(),
     ))
 }
