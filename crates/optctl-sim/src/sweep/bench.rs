@@ -12,6 +12,14 @@
 //! - per-row overhead at one job: (sweep time at 1 job - bare time) / bare time;
 //! - speed-up at `jobs`: sweep time at 1 job / sweep time at `jobs`.
 //!
+//! On a machine shared with other work the wall times measure the share of the cores the
+//! sweep got; the process CPU time of each sweep phase (utime + stime of
+//! `/proc/self/stat`, 10 ms ticks; Linux only) does not depend on it: equal CPU time at
+//! 1 and at `jobs` threads means the threads add no work, so that on idle cores the
+//! speed-up approaches `jobs` up to the balance of the rows. The bare phase is timed in
+//! CPU time too (the thread's run time of `/proc/thread-self/schedstat`, ns), so the
+//! overhead in CPU time, (CPU at 1 job - bare CPU) / bare CPU, holds on a loaded machine.
+//!
 //! Every phase runs `repeat` times, interleaved (bare, 1 job, `jobs`, bare, ...) so that a
 //! slow phase of a loaded machine hits them alike, and the minimum of each is reported.
 
@@ -36,6 +44,10 @@ pub struct BenchTimes {
     pub sweep_1: f64,
     /// (jobs, wall time of the sweep of the rows at that many jobs).
     pub sweep_n: (usize, f64),
+    /// Process CPU time of the sweep at 1 job and at `jobs` (NaN where not available).
+    pub cpu: (f64, f64),
+    /// CPU time of the preparations and of the bare simulations (NaN where not available).
+    pub cpu_bare: (f64, f64),
 }
 
 impl BenchTimes {
@@ -44,29 +56,64 @@ impl BenchTimes {
         (self.sweep_1 - self.bare) / self.bare
     }
 
+    /// (CPU at 1 job - bare CPU) / bare CPU.
+    pub fn cpu_overhead(&self) -> f64 {
+        (self.cpu.0 - self.cpu_bare.1) / self.cpu_bare.1
+    }
+
     /// Throughput at `jobs` over throughput at 1 job.
     pub fn speedup(&self) -> f64 {
         self.sweep_1 / self.sweep_n.1
     }
 }
 
-/// Sum of the preparation and of the bare simulation times of `pairs`, one thread.
-fn bare_times(engine: &Engine, pairs: &[(usize, usize)]) -> (f64, f64, usize) {
-    let (mut prepare, mut bare, mut unprepared) = (0.0, 0.0, 0);
+/// The CPU time of this process so far \[s\] (utime + stime of `/proc/self/stat`, in
+/// ticks of 1/100 s), NaN where it cannot be read.
+fn process_cpu() -> f64 {
+    let Ok(stat) = std::fs::read_to_string("/proc/self/stat") else {
+        return f64::NAN;
+    };
+    // Fields after the command name in parentheses: state is field 3, utime 14, stime 15.
+    let rest = stat.rsplit_once(')').map_or("", |(_, r)| r);
+    let f: Vec<&str> = rest.split_whitespace().collect();
+    match (f.get(11), f.get(12)) {
+        (Some(u), Some(s)) => match (u.parse::<f64>(), s.parse::<f64>()) {
+            (Ok(u), Ok(s)) => (u + s) / 100.0,
+            _ => f64::NAN,
+        },
+        _ => f64::NAN,
+    }
+}
+
+/// The CPU time of the calling thread so far \[s\] (the first field of
+/// `/proc/thread-self/schedstat`, ns), NaN where it cannot be read.
+fn thread_cpu() -> f64 {
+    std::fs::read_to_string("/proc/thread-self/schedstat")
+        .ok()
+        .and_then(|s| s.split_whitespace().next()?.parse::<f64>().ok())
+        .map_or(f64::NAN, |ns| ns * 1e-9)
+}
+
+/// Wall and CPU sums of the preparation and of the bare simulation of `pairs`, one
+/// thread: ((prepare, bare) wall, (prepare, bare) CPU, rows not prepared).
+fn bare_times(engine: &Engine, pairs: &[(usize, usize)]) -> ((f64, f64), (f64, f64), usize) {
+    let (mut wall, mut cpu, mut unprepared) = ((0.0, 0.0), (0.0, 0.0), 0);
     for &(run, law) in pairs {
-        let t0 = Instant::now();
+        let (t0, c0) = (Instant::now(), thread_cpu());
         let Ok(mut p) = engine.prepare(run, law) else {
             unprepared += 1;
             continue;
         };
-        let t1 = Instant::now();
+        let (t1, c1) = (Instant::now(), thread_cpu());
         // A diverging run costs its steps up to the stop, in the sweep as here.
         let _ = integrate(&mut p.closed_loop, &p.x0, &p.options, None, &mut |_| {});
-        let t2 = Instant::now();
-        prepare += (t1 - t0).as_secs_f64();
-        bare += (t2 - t1).as_secs_f64();
+        let (t2, c2) = (Instant::now(), thread_cpu());
+        wall.0 += (t1 - t0).as_secs_f64();
+        wall.1 += (t2 - t1).as_secs_f64();
+        cpu.0 += c1 - c0;
+        cpu.1 += c2 - c1;
     }
-    (prepare, bare, unprepared)
+    (wall, cpu, unprepared)
 }
 
 /// Times `pairs` bare and swept at 1 and at `jobs` threads, `repeat` times interleaved;
@@ -84,19 +131,25 @@ pub fn bench(
         bare: f64::INFINITY,
         sweep_1: f64::INFINITY,
         sweep_n: (jobs, f64::INFINITY),
+        cpu: (f64::INFINITY, f64::INFINITY),
+        cpu_bare: (f64::INFINITY, f64::INFINITY),
     };
-    let wall = |j: usize| -> Result<f64, SimError> {
-        let t0 = Instant::now();
+    let wall = |j: usize| -> Result<(f64, f64), SimError> {
+        let (t0, c0) = (Instant::now(), process_cpu());
         engine.run(pairs, j, &|| {})?;
-        Ok(t0.elapsed().as_secs_f64())
+        Ok((t0.elapsed().as_secs_f64(), process_cpu() - c0))
     };
     for _ in 0..repeat.max(1) {
-        let (prepare, bare, unprepared) = bare_times(engine, pairs);
+        let ((prepare, bare), (cpu_prepare, cpu_bare), unprepared) = bare_times(engine, pairs);
         t.prepare = t.prepare.min(prepare);
         t.bare = t.bare.min(bare);
+        t.cpu_bare = (t.cpu_bare.0.min(cpu_prepare), t.cpu_bare.1.min(cpu_bare));
         t.unprepared = unprepared;
-        t.sweep_1 = t.sweep_1.min(wall(1)?);
-        t.sweep_n.1 = t.sweep_n.1.min(wall(jobs)?);
+        let (w1, c1) = wall(1)?;
+        let (wn, cn) = wall(jobs)?;
+        t.sweep_1 = t.sweep_1.min(w1);
+        t.sweep_n.1 = t.sweep_n.1.min(wn);
+        t.cpu = (t.cpu.0.min(c1), t.cpu.1.min(cn));
     }
     Ok(t)
 }

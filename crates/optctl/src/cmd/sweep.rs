@@ -183,6 +183,8 @@ fn bench(file: &Path, shard: (usize, usize), jobs: usize, repeat: usize) -> Resu
          prepare        {:.3} ms/row ({:.2} % of the simulation)\n\
          jobs 1         {:.3} ms/row, {:.2} rows/s, overhead {:.2} % beyond the simulation\n\
          jobs {}         {:.3} ms/row, {:.2} rows/s, {:.2}x the throughput of 1 job\n\
+         cpu time       bare {:.3} s + prepare {:.3} s; sweep {:.2} s at 1 job, {:.2} s at {} \
+         jobs (process, all threads); overhead {:.2} % in CPU time\n\
          loadavg        {} -> {}\n",
         t.rows,
         t.rows / engine.sweep().laws.len().max(1),
@@ -200,6 +202,12 @@ fn bench(file: &Path, shard: (usize, usize), jobs: usize, repeat: usize) -> Resu
         ms(t.sweep_n.1),
         rows / t.sweep_n.1,
         t.speedup(),
+        t.cpu_bare.1,
+        t.cpu_bare.0,
+        t.cpu.0,
+        t.cpu.1,
+        t.sweep_n.0,
+        100.0 * t.cpu_overhead(),
         load_start.trim(),
         load_end.trim(),
     ))
