@@ -1,17 +1,26 @@
-//! Waypoint references: a clamped cubic spline through `(t_k, q_k)` per joint, at rest at
-//! the first and last waypoint (C2 in position, continuous acceleration), read from CSV.
+//! Waypoint references through `(t_k, q_k)` per joint, at rest (zero velocity and zero
+//! acceleration) at the first and last waypoint, C2 throughout, read from CSV.
+//!
+//! Algorithm. The clamped cubic spline (zero end slopes; second derivatives `s_k` by the
+//! tridiagonal Thomas algorithm) gives every knot a velocity `v_k` and an acceleration
+//! `a_k = s_k`; the end accelerations are then set to zero. Each segment is the quintic
+//! Hermite polynomial that meets `(q, v, a)` at both of its knots. Where both knots keep
+//! the cubic's values the quintic is that cubic (a cubic meets the six conditions, and
+//! they fix the quintic), so the interior is the C2 cubic spline; the first and last
+//! segments blend into rest with zero acceleration, so the torque has no jump at either
+//! end.
 
 use crate::error::CtrlError;
 use crate::reference::{RefSample, Reference};
 
-/// A clamped cubic spline per joint through waypoints (zero end velocities).
+/// Per joint, a C2 spline through waypoints at rest at both ends (see the module docs).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Waypoints {
     times: Vec<f64>,
     /// Positions, `points[k][i]` = joint i at waypoint k.
     points: Vec<Vec<f64>>,
-    /// Second derivatives at the knots, same layout as `points`.
-    second: Vec<Vec<f64>>,
+    /// Quintic coefficients `c_0..c_5` in `t - t_k`, `coef[k][i]` for segment k, joint i.
+    coef: Vec<Vec<[f64; 6]>>,
 }
 
 impl Waypoints {
@@ -44,56 +53,97 @@ impl Waypoints {
                 return err(format!("waypoint times must increase strictly (row {k})"));
             }
         }
-        let second = (0..n)
-            .map(|i| {
-                clamped_second_derivatives(&times, &points.iter().map(|r| r[i]).collect::<Vec<_>>())
-            })
-            .collect::<Vec<_>>();
-        // Transpose to [k][i].
-        let second = (0..times.len())
-            .map(|k| (0..n).map(|i| second[i][k]).collect())
-            .collect();
+        let m = times.len();
+        let mut coef = vec![vec![[0.0; 6]; n]; m - 1];
+        for i in 0..n {
+            let y: Vec<f64> = points.iter().map(|r| r[i]).collect();
+            let (v, a) = knot_velocities_and_accelerations(&times, &y);
+            for (k, seg) in coef.iter_mut().enumerate() {
+                let h = times[k + 1] - times[k];
+                seg[i] = quintic_hermite(h, (y[k], v[k], a[k]), (y[k + 1], v[k + 1], a[k + 1]));
+            }
+        }
         Ok(Self {
             times,
             points,
-            second,
+            coef,
         })
     }
 
-    /// Parses CSV text: one row per waypoint, `t, q_1, ..., q_n`; blank lines and lines
-    /// starting with `#` are skipped, and a first line that does not parse as numbers is
-    /// taken as a header. `source` names the file in errors.
+    /// Parses CSV text: one row per waypoint, `t, q_1, ..., q_n`. The separator is
+    /// detected from the first row (`;` if it has one, else a tab, else `,`) and holds for
+    /// every row; a decimal comma (`0,5` in a `;` file) is refused with a hint. Blank lines
+    /// and lines starting with `#` are skipped; a first row with a field that is not a
+    /// number is the header, and must have as many columns as the rows. `source` names the
+    /// file in errors, which give the line.
     pub fn from_csv(text: &str, source: &str) -> Result<Self, CtrlError> {
+        let at = |line: usize, m: String| CtrlError::Trajectory(format!("{source}:{line}: {m}"));
+        let mut rows = text
+            .lines()
+            .enumerate()
+            .map(|(k, l)| (k + 1, l.trim()))
+            .filter(|(_, l)| !l.is_empty() && !l.starts_with('#'))
+            .peekable();
+        let sep = rows.peek().map_or(',', |(_, l)| separator(l));
+        let split = |l: &'_ str| -> Vec<String> { l.split(sep).map(|c| c.trim().into()).collect() };
+        let mut header: Option<(usize, usize)> = None;
         let mut times = Vec::new();
-        let mut points = Vec::new();
-        for (lineno, line) in text.lines().enumerate() {
-            let line = line.trim();
-            if line.is_empty() || line.starts_with('#') {
+        let mut points: Vec<Vec<f64>> = Vec::new();
+        let mut width = None;
+        for (k, (lineno, line)) in rows.enumerate() {
+            let fields = split(line);
+            let parsed: Vec<Option<f64>> = fields.iter().map(|c| c.parse().ok()).collect();
+            if k == 0 && parsed.iter().any(Option::is_none) {
+                header = Some((lineno, fields.len()));
                 continue;
             }
-            let parsed: Result<Vec<f64>, _> =
-                line.split(',').map(|c| c.trim().parse::<f64>()).collect();
-            match parsed {
-                Ok(v) if v.len() >= 2 => {
-                    times.push(v[0]);
-                    points.push(v[1..].to_vec());
-                }
-                Ok(_) => {
-                    return Err(CtrlError::Trajectory(format!(
-                        "{source}:{}: a waypoint row needs a time and at least one joint value",
-                        lineno + 1
-                    )));
-                }
-                Err(_)
-                    if times.is_empty() && points.is_empty() && lineno == first_data_line(text) => {
-                }
-                Err(e) => {
-                    return Err(CtrlError::Trajectory(format!(
-                        "{source}:{}: {e}: '{line}'",
-                        lineno + 1
-                    )));
-                }
+            if let Some(i) = parsed.iter().position(Option::is_none) {
+                let hint = if sep == ';' && fields[i].contains(',') {
+                    " (the separator is ';': write decimals with '.')"
+                } else {
+                    ""
+                };
+                return Err(at(
+                    lineno,
+                    format!(
+                        "column {}: '{}' is not a number{hint} (separator '{}'): '{line}'",
+                        i + 1,
+                        fields[i],
+                        sep.escape_default()
+                    ),
+                ));
             }
+            let v: Vec<f64> = parsed.into_iter().flatten().collect();
+            if v.len() < 2 {
+                return Err(at(
+                    lineno,
+                    "a waypoint row needs a time and at least one joint value".into(),
+                ));
+            }
+            let (w_line, w) = *width.get_or_insert((lineno, v.len()));
+            if v.len() != w {
+                return Err(at(
+                    lineno,
+                    format!(
+                        "{} columns, line {w_line} has {w} (separator '{}')",
+                        v.len(),
+                        sep.escape_default()
+                    ),
+                ));
+            }
+            times.push(v[0]);
+            points.push(v[1..].to_vec());
+        }
+        if let (Some((h_line, hw)), Some((_, w))) = (header, width)
+            && hw != w
+        {
+            return Err(at(
+                h_line,
+                format!(
+                    "the header has {hw} columns, the rows {w} (separator '{}')",
+                    sep.escape_default()
+                ),
+            ));
         }
         Self::new(times, points).map_err(|e| match e {
             CtrlError::Trajectory(m) => CtrlError::Trajectory(format!("{source}: {m}")),
@@ -102,13 +152,46 @@ impl Waypoints {
     }
 }
 
-fn first_data_line(text: &str) -> usize {
-    text.lines()
-        .position(|l| {
-            let l = l.trim();
-            !l.is_empty() && !l.starts_with('#')
-        })
-        .unwrap_or(0)
+/// The separator of a CSV row: `;` if it has one, else a tab if it has one, else `,`.
+fn separator(row: &str) -> char {
+    [';', '\t']
+        .into_iter()
+        .find(|c| row.contains(*c))
+        .unwrap_or(',')
+}
+
+/// Knot velocities and accelerations of the clamped cubic spline through `(t, y)` (zero
+/// end slopes), with the end accelerations then set to zero.
+fn knot_velocities_and_accelerations(t: &[f64], y: &[f64]) -> (Vec<f64>, Vec<f64>) {
+    let mut s = clamped_second_derivatives(t, y);
+    let m = t.len();
+    let mut v = vec![0.0; m];
+    for k in 1..m - 1 {
+        let h = t[k + 1] - t[k];
+        v[k] = (y[k + 1] - y[k]) / h - h * (2.0 * s[k] + s[k + 1]) / 6.0;
+    }
+    s[0] = 0.0;
+    s[m - 1] = 0.0;
+    (v, s)
+}
+
+/// Coefficients `c_0..c_5` in `tau = t - t_k` of the quintic on `[0, h]` with position,
+/// velocity and acceleration `(q0, v0, a0)` at 0 and `(q1, v1, a1)` at h.
+fn quintic_hermite(
+    h: f64,
+    (q0, v0, a0): (f64, f64, f64),
+    (q1, v1, a1): (f64, f64, f64),
+) -> [f64; 6] {
+    let d = q1 - q0;
+    let (h2, h3) = (h * h, h * h * h);
+    [
+        q0,
+        v0,
+        a0 / 2.0,
+        (20.0 * d - (8.0 * v1 + 12.0 * v0) * h - (3.0 * a0 - a1) * h2) / (2.0 * h3),
+        (-30.0 * d + (14.0 * v1 + 16.0 * v0) * h + (3.0 * a0 - 2.0 * a1) * h2) / (2.0 * h3 * h),
+        (12.0 * d - 6.0 * (v1 + v0) * h + (a1 - a0) * h2) / (2.0 * h3 * h2),
+    ]
 }
 
 /// Second derivatives of the clamped cubic spline (zero end slopes) by the tridiagonal
@@ -162,16 +245,13 @@ impl Reference for Waypoints {
         }
         // Binary search for the interval [t_k, t_{k+1}).
         let k = self.times.partition_point(|&tk| tk <= t) - 1;
-        let h = self.times[k + 1] - self.times[k];
-        let (a, b) = ((self.times[k + 1] - t) / h, (t - self.times[k]) / h);
-        for i in 0..out.q.len() {
-            let (y0, y1) = (self.points[k][i], self.points[k + 1][i]);
-            let (s0, s1) = (self.second[k][i], self.second[k + 1][i]);
+        let tau = t - self.times[k];
+        for (i, c) in self.coef[k].iter().enumerate() {
             out.q[i] =
-                a * y0 + b * y1 + ((a * a * a - a) * s0 + (b * b * b - b) * s1) * h * h / 6.0;
-            out.qd[i] =
-                (y1 - y0) / h + (-(3.0 * a * a - 1.0) * s0 + (3.0 * b * b - 1.0) * s1) * h / 6.0;
-            out.qdd[i] = a * s0 + b * s1;
+                c[0] + tau * (c[1] + tau * (c[2] + tau * (c[3] + tau * (c[4] + tau * c[5]))));
+            out.qd[i] = c[1]
+                + tau * (2.0 * c[2] + tau * (3.0 * c[3] + tau * (4.0 * c[4] + tau * 5.0 * c[5])));
+            out.qdd[i] = 2.0 * c[2] + tau * (6.0 * c[3] + tau * (12.0 * c[4] + tau * 20.0 * c[5]));
         }
     }
 }
