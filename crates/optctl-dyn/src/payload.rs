@@ -7,6 +7,11 @@
 //! parameters `[m, m cx, m cy, m cz, Ixx, Ixy, Iyy, Ixz, Iyz, Izz]` (layout of
 //! [`Model::params`]).
 //!
+//! A payload may sit on any URDF link: a link attached by fixed joints (a flange such as
+//! UR5's `tool0`, fixed to `wrist_3_link`) is lumped into the moving body `b` it hangs
+//! from, its position moved by the fixed joints' composed offset `bX_l`
+//! ([`LinkFrames`]): `c_b = R c + t` ([`payload_site`]).
+//!
 //! ```
 //! use optctl_dyn::Model;
 //!
@@ -22,6 +27,7 @@ use nalgebra::{Matrix3, Vector3};
 use thiserror::Error;
 
 use crate::error::ModelError;
+use crate::forward_kinematics::LinkFrames;
 use crate::model::Model;
 use crate::spatial::Inertia;
 
@@ -35,6 +41,28 @@ pub enum PayloadError {
         body: String,
         /// The model's body names, comma separated.
         bodies: String,
+    },
+    /// A link fixed to the base: a mass there does not move and is no payload.
+    #[error(
+        "link '{link}' is fixed to the base '{base}': it does not move, so a payload there has \
+         no dynamics; put it on a link of a moving body"
+    )]
+    FixedToBase {
+        /// The requested link.
+        link: String,
+        /// The base link.
+        base: String,
+    },
+    /// The link is neither a body nor a link fixed to one (its placement could not be
+    /// read from the URDF).
+    #[error("unknown link '{link}' (bodies: {bodies}; links fixed to them: {fixed})")]
+    UnknownLink {
+        /// The requested link.
+        link: String,
+        /// The model's body names, comma separated.
+        bodies: String,
+        /// The links attached to bodies by fixed joints, or why they could not be read.
+        fixed: String,
     },
     /// The loaded body is not physically consistent (e.g. a negative mass).
     #[error(transparent)]
@@ -66,6 +94,44 @@ pub fn lump_into(theta: &mut [f64; 10], inertia: &Inertia<f64>) {
     }
 }
 
+/// The body that carries a payload on URDF link `link` at `com` (the link's frame), and the
+/// payload's position in that body's joint frame: `c_b = R c + t` with `(R, t)` the offset
+/// `bX_l` of the link in its body ([`LinkFrames::offset`], the product of the fixed
+/// joints' `<origin>`s; the identity for a body's own link).
+pub fn payload_site(
+    model: &Model,
+    frames: &LinkFrames,
+    link: &str,
+    com: [f64; 3],
+) -> Result<(usize, [f64; 3]), PayloadError> {
+    let k = frames
+        .index(link)
+        .ok_or_else(|| PayloadError::UnknownLink {
+            link: link.into(),
+            bodies: model.body_names().join(", "),
+            fixed: fixed_links(frames).join(", "),
+        })?;
+    let Some(b) = frames.body(k) else {
+        return Err(PayloadError::FixedToBase {
+            link: link.into(),
+            base: model.base_name().into(),
+        });
+    };
+    let c = frames.offset(k).act_point(&Vector3::from(com));
+    Ok((b, [c.x, c.y, c.z]))
+}
+
+/// The links attached to a moving body by fixed joints.
+fn fixed_links(frames: &LinkFrames) -> Vec<String> {
+    (0..frames.len())
+        .filter(|&k| {
+            frames.body(k).is_some()
+                && frames.parent(k).and_then(|p| frames.body(p)) == frames.body(k)
+        })
+        .map(|k| frames.names()[k].clone())
+        .collect()
+}
+
 impl Model<f64> {
     /// Index of the body named `body`, or [`PayloadError::UnknownBody`].
     pub fn body_index(&self, body: &str) -> Result<usize, PayloadError> {
@@ -78,8 +144,9 @@ impl Model<f64> {
             })
     }
 
-    /// A copy of this model with a point mass `mass` at `com` (the body's joint frame)
-    /// lumped into `body`: its parameters plus [`point_mass`], checked as
+    /// A copy of this model with a point mass `mass` at `com` (the link's frame) lumped
+    /// into `body` (a body, or a link fixed to one: [`Model::payload_site`]): its
+    /// parameters plus [`point_mass`], checked as
     /// [`Model::with_params`] checks them.
     pub fn with_payload(
         &self,
@@ -87,12 +154,41 @@ impl Model<f64> {
         mass: f64,
         com: [f64; 3],
     ) -> Result<Model<f64>, PayloadError> {
-        let b = self.body_index(body)?;
+        let (b, com) = self.payload_site(body, com, &mut None)?;
         let mut theta = self.params();
         let mut t = self.inertia(b).to_params();
         lump_into(&mut t, &point_mass(mass, com));
         theta[10 * b..10 * b + 10].copy_from_slice(&t);
         Ok(self.with_params(&theta)?)
+    }
+
+    /// The body carrying a payload on link `link` and its position there (see
+    /// [`payload_site`]): a body's own link directly; for any other link, the link
+    /// placements are read once from the URDF file the model was loaded from
+    /// ([`Model::source`]) into `frames`.
+    pub fn payload_site(
+        &self,
+        link: &str,
+        com: [f64; 3],
+        frames: &mut Option<LinkFrames>,
+    ) -> Result<(usize, [f64; 3]), PayloadError> {
+        if let Ok(b) = self.body_index(link) {
+            return Ok((b, com));
+        }
+        let f = match frames {
+            Some(f) => f,
+            None => {
+                let read = LinkFrames::from_urdf_file(self, self.source()).map_err(|e| {
+                    PayloadError::UnknownLink {
+                        link: link.into(),
+                        bodies: self.body_names().join(", "),
+                        fixed: format!("not read: {e}"),
+                    }
+                })?;
+                frames.insert(read)
+            }
+        };
+        payload_site(self, f, link, com)
     }
 }
 
@@ -140,7 +236,7 @@ mod tests {
         assert_eq!(loaded.inertia(5).to_params(), model.inertia(5).to_params());
         assert!(matches!(
             model.with_payload("no_such_link", 1.0, [0.0; 3]),
-            Err(PayloadError::UnknownBody { .. })
+            Err(PayloadError::UnknownLink { .. })
         ));
         assert!(matches!(
             model.with_payload("panda_link7", -100.0, [0.0; 3]),
