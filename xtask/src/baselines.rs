@@ -328,14 +328,13 @@ impl Setup {
             None,
         )
         .map_err(|e| err(e.to_string()))?;
-        let qd0 = self
+        let (q0, qd0) = self
             .scenario
             .initial
-            .qd
-            .clone()
-            .unwrap_or(vec![0.0; self.design.n]);
+            .check(self.design.n)
+            .map_err(|e| err(e.to_string()))?;
         let x0 = cl
-            .initial_state(&self.scenario.initial.q, &qd0, &th0)
+            .initial_state(&q0, &qd0, &th0)
             .map_err(|e| err(e.to_string()))?;
         let res = simulate(&mut cl, &x0, &self.options, None).map_err(|e| err(e.to_string()))?;
         let s = &res.summary;

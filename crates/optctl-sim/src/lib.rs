@@ -37,8 +37,8 @@ pub use ode::OdeSystem;
 pub use radau5::Radau5;
 pub use rk4::Rk4;
 pub use scenario::{
-    AdaptiveSetup, BuiltModel, ControllerSpec, ModelSpec, Models, PAPER_FIG3, PAPER_FIG4, Prepared,
-    ReferenceSpec, Scenario,
+    AdaptiveSetup, BuiltModel, ControllerSpec, ModelSpec, Models, PAPER_FIG3, PAPER_FIG4, PerJoint,
+    Prepared, ReferenceSpec, Scenario,
 };
 pub use simulate::{
     Integrator, LogRow, Progress, RunEnd, SimOptions, SimResult, Summary, integrate, simulate,

@@ -17,6 +17,7 @@
 
 mod baselines;
 mod controller;
+mod inherit;
 mod integrator;
 mod model;
 mod perturb;
@@ -31,6 +32,7 @@ use optctl_ctrl::params::edit_distance;
 use serde::Deserialize;
 
 pub use controller::{AdaptiveSetup, AdaptiveSpec, ControllerSpec};
+pub use inherit::inherit_table;
 pub use integrator::{IntegratorSpec, Method};
 pub use model::{
     BoxModel, BuiltModel, Coriolis, Mimic, ModelSpec, Payload, SimModel, TwoLinkSpec, UrdfSpec,
@@ -93,11 +95,11 @@ fn default_log_rate() -> f64 {
 #[derive(Debug, Clone, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct Initial {
-    /// q(0), one value per joint \[rad or m\].
-    pub q: Vec<f64>,
-    /// qdot(0) (zeros when absent).
+    /// q(0) \[rad or m\]: one number for every joint, or one per joint.
+    pub q: PerJoint,
+    /// qdot(0) (zeros when absent): one number for every joint, or one per joint.
     #[serde(default)]
-    pub qd: Option<Vec<f64>>,
+    pub qd: Option<PerJoint>,
     /// Added to q(0) of the plant (one number for all joints or one per joint); the
     /// reference and the classical laws' linearization point stay where they were.
     #[serde(default)]
@@ -143,8 +145,18 @@ fn table_at(text: &str, at: usize) -> Option<String> {
 impl Scenario {
     /// Parses TOML text; `file` names the source in errors, which give the line, the
     /// table and, for a misspelt key or kind, the closest valid one.
+    /// `[controller.model]` inherits the keys of `[plant]` it does not give
+    /// ([`inherit_table`]).
     pub fn parse(text: &str, file: &str) -> Result<Self, SimError> {
-        toml::from_str(text).map_err(|e| {
+        let read = || -> Result<Self, toml::de::Error> {
+            let mut doc = toml::de::DeTable::parse(text)?;
+            inherit::inherit_document(doc.get_mut());
+            Self::deserialize(toml::de::Deserializer::from(doc)).map_err(|mut e| {
+                e.set_input(Some(text));
+                e
+            })
+        };
+        read().map_err(|e| {
             let table = e
                 .span()
                 .and_then(|s| table_at(text, s.start))

@@ -62,8 +62,8 @@ fn compare(s: &Scenario, hand: &dyn Fn(&Scenario) -> HandLaw) {
         None,
     )
     .unwrap();
-    let qd0 = s.initial.qd.clone().unwrap_or(vec![0.0; n]);
-    let x0 = cl.initial_state(&s.initial.q, &qd0, &th0).unwrap();
+    let (q0, qd0) = s.initial.check(n).unwrap();
+    let x0 = cl.initial_state(&q0, &qd0, &th0).unwrap();
     let b = simulate(&mut cl, &x0, &p.options, None).unwrap();
     assert_eq!(a.summary.j_final.to_bits(), b.summary.j_final.to_bits());
     assert_eq!(a.log.last().unwrap().q, b.log.last().unwrap().q);
@@ -271,7 +271,7 @@ fn a_sweep_varies_the_plant_only_and_its_rows_do_not_depend_on_jobs_or_shards() 
     // Run 2 = (m2 = 12, q0 = 1.0) under "optimal": the controller keeps m2 = 10.
     let mut s = Scenario::parse(PAPER_FIG4, "t").unwrap();
     s.duration = 1.0;
-    s.initial.q[0] = 1.0;
+    s.initial.q = optctl_sim::PerJoint::Each(vec![1.0, std::f64::consts::FRAC_PI_2]);
     let c = "[controller]\nlaw = \"optimal\"\n[controller.model]\nmodel = \"paper-two-link\"\ncoriolis = \"paper\"\nm2 = 10.0";
     let tc: toml::Table = toml::from_str(c).unwrap();
     s.controller = tc["controller"].clone().try_into().unwrap();

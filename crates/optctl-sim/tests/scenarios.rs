@@ -97,7 +97,9 @@ fn torque_limits_clip_and_are_counted() {
     };
     s.integrator.torque_limits = true;
     // Start far from the reference so the law asks for more than the Panda's 12 N m wrist limit.
-    s.initial.q[6] += 1.5;
+    let (mut q0, _) = s.initial.check(7).unwrap();
+    q0[6] += 1.5;
+    s.initial.q = optctl_sim::PerJoint::Each(q0);
     s.duration = 0.5;
     let mut p = s.prepare(fixtures(), "panda").unwrap();
     let r = simulate(&mut p.closed_loop, &p.x0, &p.options, None).unwrap();
@@ -280,7 +282,7 @@ fn unknown_kinds_are_parse_errors() {
     assert_eq!(
         s.reference,
         optctl_sim::ReferenceSpec::Hold {
-            q: Some(vec![0.0, 0.0])
+            q: Some(optctl_sim::PerJoint::Each(vec![0.0, 0.0]))
         }
     );
     let s = Scenario::parse(&PAPER_FIG3.replace("law = \"optimal\"\n", ""), "f.toml").unwrap();

@@ -251,6 +251,7 @@ fn rk4_log_times_do_not_drift() {
     let mut s = Scenario::parse(PAPER_FIG3, "fig3").unwrap();
     s.integrator.method = serde_json::from_value(serde_json::json!("rk4")).unwrap();
     s.integrator.h = Some(1e-4);
+    (s.integrator.rtol, s.integrator.atol) = (None, None);
     let mut p = s.prepare(Path::new("."), "fig3").unwrap();
     let r = simulate(&mut p.closed_loop, &p.x0, &p.options, None).unwrap();
     assert_eq!(r.log.len(), 1001);

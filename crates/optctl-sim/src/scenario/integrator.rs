@@ -24,6 +24,18 @@ pub enum Method {
     Rk4,
 }
 
+impl Method {
+    /// The scenario spelling.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Method::Auto => "auto",
+            Method::Dopri5 => "dopri5",
+            Method::Radau5 => "radau5",
+            Method::Rk4 => "rk4",
+        }
+    }
+}
+
 /// Integration settings.
 #[derive(Debug, Clone, Deserialize, Default, PartialEq)]
 #[serde(deny_unknown_fields)]
@@ -59,8 +71,37 @@ pub struct IntegratorSpec {
 }
 
 impl IntegratorSpec {
-    /// The method with its settings.
+    /// The method with its settings. A key of the other kind of method is an error naming
+    /// it, the method and the keys that method takes: `h` belongs to `"rk4"`, `rtol`,
+    /// `atol`, `h_max` to the adaptive methods.
     pub fn integrator(&self) -> Result<Integrator, SpecError> {
+        let adaptive = [
+            ("rtol", self.rtol),
+            ("atol", self.atol),
+            ("h_max", self.h_max),
+        ];
+        let foreign = match self.method {
+            Method::Rk4 => adaptive.iter().find(|(_, v)| v.is_some()).map(|(k, _)| {
+                (
+                    *k,
+                    "h",
+                    "of the adaptive methods \"auto\", \"dopri5\", \"radau5\"",
+                )
+            }),
+            _ => self
+                .h
+                .map(|_| ("h", "rtol, atol, h_max", "of method = \"rk4\"")),
+        };
+        if let Some((key, takes, owner)) = foreign {
+            return Err(SpecError::new(
+                format!("integrator.{key}"),
+                format!(
+                    "not a key of method = \"{}\", which takes {takes} (and the common keys); \
+                     {key} is a key {owner}",
+                    self.method.as_str()
+                ),
+            ));
+        }
         let d = Tolerances::default();
         let tol = Tolerances {
             rtol: self.rtol.unwrap_or(d.rtol),

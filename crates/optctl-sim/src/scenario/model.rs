@@ -147,15 +147,17 @@ impl Mimic {
     }
 }
 
-/// A point mass `mass` at `com` (body joint frame) added to `body`.
+/// A point mass `mass` at `com` (the link's frame) added to `body`: a body, or a link
+/// fixed to one, lumped into that body with the fixed joints' offset
+/// ([`optctl_dyn::payload::payload_site`]).
 #[derive(Debug, Clone, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct Payload {
-    /// Body (URDF link, or `link1` / `link2`) carrying the mass.
+    /// URDF link (a body or a link fixed to one), or `link1` / `link2`, carrying the mass.
     pub body: String,
     /// Mass \[kg\].
     pub mass: f64,
-    /// Position in the body's joint frame \[m\] (default the origin).
+    /// Position in the link's frame \[m\] (default the origin).
     #[serde(default)]
     pub com: [f64; 3],
 }
@@ -366,13 +368,14 @@ impl UrdfSpec {
                 theta[i] *= f;
             }
         }
+        let mut frames = None;
         for pl in &self.payload {
-            let b = model
-                .body_index(&pl.body)
+            let (b, com) = model
+                .payload_site(&pl.body, pl.com, &mut frames)
                 .map_err(|e| SpecError::new("payload", e.to_string()))?;
             let mut t = [0.0; 10];
             t.copy_from_slice(&theta[10 * b..10 * b + 10]);
-            lump_into(&mut t, &point_mass(pl.mass, pl.com));
+            lump_into(&mut t, &point_mass(pl.mass, com));
             theta[10 * b..10 * b + 10].copy_from_slice(&t);
         }
         model

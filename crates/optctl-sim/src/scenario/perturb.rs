@@ -220,7 +220,7 @@ impl Scenario {
 
     /// q(0) of the plant: `initial.q` plus `initial.q_offset`.
     pub fn plant_q0(&self, n: usize) -> Result<Vec<f64>, SpecError> {
-        let mut q = self.initial.q.clone();
+        let mut q = self.initial.q.resolve(n, "initial.q", false)?;
         if let Some(off) = &self.initial.q_offset {
             let off = off.resolve(n, "initial.q_offset", false)?;
             for (a, b) in q.iter_mut().zip(off) {

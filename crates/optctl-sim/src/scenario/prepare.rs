@@ -162,16 +162,13 @@ impl Scenario {
     ) -> Result<Prepared, SimError> {
         let bad = |e: SpecError| e.in_file(file);
         let n = check_sizes(models).map_err(bad)?;
-        let qd0 = self
+        let (q_init, qd0) = self
             .initial
             .check(n)
             .map_err(|e| bad(mimic_hint(e, &models.plant)))?;
         let m0 = || {
             let mut m = nalgebra::DMatrix::zeros(n, n);
-            models
-                .controller
-                .dynamics()
-                .mass_matrix(&self.initial.q, &mut m);
+            models.controller.dynamics().mass_matrix(&q_init, &mut m);
             m
         };
         let design = self
@@ -204,7 +201,7 @@ impl Scenario {
             theta_true.clone(),
             limits,
         )?;
-        self.check_derived(models, &qd0).map_err(bad)?;
+        self.check_derived(models, &q_init, &qd0).map_err(bad)?;
         cl.set_perturbation(self.perturbation(n).map_err(bad)?);
         let q0 = self.plant_q0(n).map_err(bad)?;
         let x0 = cl.initial_state(&q0, &qd0, &th0)?;
@@ -247,8 +244,7 @@ impl Scenario {
     /// controller's model at most sqrt(f64::MAX) in magnitude, so that the quadratic cost
     /// (16) of a torque is finite (an absurd gravity or payload is refused here, before
     /// any step).
-    fn check_derived(&self, models: &Models, qd0: &[f64]) -> Result<(), SpecError> {
-        let q0 = &self.initial.q;
+    fn check_derived(&self, models: &Models, q0: &[f64], qd0: &[f64]) -> Result<(), SpecError> {
         let sections = [
             ("plant", &self.plant, &models.plant),
             (
@@ -351,20 +347,13 @@ fn check_sizes(models: &Models) -> Result<usize, SpecError> {
 }
 
 impl Initial {
-    /// Checks q(0), qd(0) against `n` joints; returns qd(0) (zeros when absent).
-    pub fn check(&self, n: usize) -> Result<Vec<f64>, SpecError> {
-        let qd0 = self.qd.clone().unwrap_or(vec![0.0; n]);
-        for (name, v) in [("initial.q", &self.q), ("initial.qd", &qd0)] {
-            if v.len() != n {
-                return Err(SpecError::new(
-                    name,
-                    format!("{} values, the plant has {n} joints", v.len()),
-                ));
-            }
-            if let Some(i) = v.iter().position(|x| !x.is_finite()) {
-                return Err(SpecError::new(format!("{name}[{i}]"), "not finite"));
-            }
-        }
-        Ok(qd0)
+    /// q(0) and qd(0) (zeros when absent) for `n` joints, checked: n finite values each.
+    pub fn check(&self, n: usize) -> Result<(Vec<f64>, Vec<f64>), SpecError> {
+        let q0 = self.q.resolve(n, "initial.q", false)?;
+        let qd0 = match &self.qd {
+            Some(qd) => qd.resolve(n, "initial.qd", false)?,
+            None => vec![0.0; n],
+        };
+        Ok((q0, qd0))
     }
 }

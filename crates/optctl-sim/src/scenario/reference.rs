@@ -1,11 +1,13 @@
 //! The `[reference]` section, tagged by `type` (default `"hold"`): explicit trajectories
 //! q_r(t), spline waypoints from a CSV file, or the reference model (4) driven by a step.
+//! Every per-joint vector is a [`PerJoint`]: one number for every joint, or a list.
 
 use std::path::Path;
 
 use optctl_ctrl::{CtrlError, Reference, ReferenceModel, Trajectory, Waypoints};
 use serde::{Deserialize, Deserializer};
 
+use super::perturb::PerJoint;
 use super::weights::MatrixSpec;
 use crate::error::SpecError;
 
@@ -17,7 +19,7 @@ pub enum ReferenceSpec {
     Hold {
         /// Held position q_r \[rad or m per joint\].
         #[serde(default)]
-        q: Option<Vec<f64>>,
+        q: Option<PerJoint>,
     },
     /// q_r jumps from `before` (zeros) to `after` at `t_step` (0).
     Step {
@@ -26,29 +28,29 @@ pub enum ReferenceSpec {
         t_step: f64,
         /// q_r before `t_step`.
         #[serde(default)]
-        before: Option<Vec<f64>>,
+        before: Option<PerJoint>,
         /// q_r from `t_step` on.
-        after: Vec<f64>,
+        after: PerJoint,
     },
     /// offset + amplitude sin(2 pi f t + phase) per joint.
     Sine {
         /// Per-joint offset (zeros when absent).
         #[serde(default)]
-        offset: Option<Vec<f64>>,
+        offset: Option<PerJoint>,
         /// Per-joint amplitude.
-        amplitude: Vec<f64>,
+        amplitude: PerJoint,
         /// Per-joint frequency f \[Hz\].
-        freq_hz: Vec<f64>,
+        freq_hz: PerJoint,
         /// Per-joint phase \[rad\] (zeros when absent).
         #[serde(default)]
-        phase: Option<Vec<f64>>,
+        phase: Option<PerJoint>,
     },
     /// Minimum-jerk move from q0 at t0 (0) to q1 at t1.
     Quintic {
         /// Start position.
-        q0: Vec<f64>,
+        q0: PerJoint,
         /// End position.
-        q1: Vec<f64>,
+        q1: PerJoint,
         /// Start time \[s\].
         #[serde(default)]
         t0: f64,
@@ -74,16 +76,16 @@ pub enum ReferenceSpec {
         #[serde(rename = "K_r", default)]
         kr: Option<MatrixSpec>,
         /// Reference signal r of (4) after the step.
-        r: Vec<f64>,
+        r: PerJoint,
         /// Time of the step of r \[s\].
         #[serde(default)]
         t_step: f64,
         /// r before `t_step` (zeros when absent).
         #[serde(default)]
-        before: Option<Vec<f64>>,
+        before: Option<PerJoint>,
         /// Initial q_r(0) of the model (zeros when absent); qdot_r(0) = 0.
         #[serde(default)]
-        q: Option<Vec<f64>>,
+        q: Option<PerJoint>,
     },
 }
 
@@ -98,8 +100,14 @@ pub(crate) fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<ReferenceSp
     super::tagged::with_default_tag(d, "type", "hold")
 }
 
-fn or_zeros(v: &Option<Vec<f64>>, n: usize) -> Vec<f64> {
-    v.clone().unwrap_or(vec![0.0; n])
+/// The n values of `key`, finite.
+fn each(v: &PerJoint, n: usize, key: &str) -> Result<Vec<f64>, SpecError> {
+    v.resolve(n, key, false)
+}
+
+/// The n values of `key`, zeros when absent.
+fn or_zeros(v: &Option<PerJoint>, n: usize, key: &str) -> Result<Vec<f64>, SpecError> {
+    v.as_ref().map_or(Ok(vec![0.0; n]), |v| each(v, n, key))
 }
 
 fn wrap(e: CtrlError) -> SpecError {
@@ -111,15 +119,17 @@ impl ReferenceSpec {
     /// `None` for the waypoint and reference-model kinds.
     pub fn trajectory(&self, n: usize) -> Result<Option<Trajectory>, SpecError> {
         let traj = match self {
-            ReferenceSpec::Hold { q } => Trajectory::Hold { q: or_zeros(q, n) },
+            ReferenceSpec::Hold { q } => Trajectory::Hold {
+                q: or_zeros(q, n, "q")?,
+            },
             ReferenceSpec::Step {
                 t_step,
                 before,
                 after,
             } => Trajectory::Step {
                 t_step: *t_step,
-                before: or_zeros(before, n),
-                after: after.clone(),
+                before: or_zeros(before, n, "before")?,
+                after: each(after, n, "after")?,
             },
             ReferenceSpec::Sine {
                 offset,
@@ -127,14 +137,14 @@ impl ReferenceSpec {
                 freq_hz,
                 phase,
             } => Trajectory::Sine {
-                offset: or_zeros(offset, n),
-                amplitude: amplitude.clone(),
-                freq_hz: freq_hz.clone(),
-                phase: or_zeros(phase, n),
+                offset: or_zeros(offset, n, "offset")?,
+                amplitude: each(amplitude, n, "amplitude")?,
+                freq_hz: each(freq_hz, n, "freq_hz")?,
+                phase: or_zeros(phase, n, "phase")?,
             },
             ReferenceSpec::Quintic { q0, q1, t0, t1 } => Trajectory::Quintic {
-                q0: q0.clone(),
-                q1: q1.clone(),
+                q0: each(q0, n, "q0")?,
+                q1: each(q1, n, "q1")?,
                 t0: *t0,
                 t1: *t1,
             },
@@ -188,12 +198,13 @@ impl ReferenceSpec {
                 };
                 let r = Trajectory::Step {
                     t_step: *t_step,
-                    before: or_zeros(before, n),
-                    after: r.clone(),
+                    before: or_zeros(before, n, "before")?,
+                    after: each(r, n, "r")?,
                 };
                 r.validate().map_err(wrap)?;
-                let rm = ReferenceModel::new(kd, kp, kr, Box::new(r), or_zeros(q, n), vec![0.0; n])
-                    .map_err(wrap)?;
+                let q0 = or_zeros(q, n, "q")?;
+                let rm =
+                    ReferenceModel::new(kd, kp, kr, Box::new(r), q0, vec![0.0; n]).map_err(wrap)?;
                 Ok(Box::new(rm))
             }
             _ => self

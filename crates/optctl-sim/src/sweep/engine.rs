@@ -5,6 +5,8 @@
 //! from (sweep seed, run index) alone, so rows do not depend on the number of jobs or the
 //! sharding. The base scenario's models are built once and shared (a URDF is read once);
 //! a run with a varied plant applies its changes to the shared, unmodified URDF model.
+//! `controller.model` inherits from the base scenario's plant before the run's values are
+//! set, so a `plant.` key changes the plant only.
 //! A run that cannot be built or diverges is a row with its reason.
 
 use std::collections::HashMap;
@@ -19,7 +21,7 @@ use super::design::{design, run_seed};
 use super::metrics::{Accumulator, Metrics};
 use super::spec::{Segment, Sweep, set_path};
 use crate::error::SimError;
-use crate::scenario::{BuiltModel, ModelSpec, Models, Prepared, Scenario};
+use crate::scenario::{BuiltModel, ModelSpec, Models, Prepared, Scenario, inherit_table};
 use crate::simulate::{LogRow, SimResult, integrate, simulate};
 
 /// One row of `runs.csv`: a run under one law.
@@ -79,7 +81,9 @@ impl Engine {
             .vary
             .iter()
             .any(|v| matches!(v.path.first(), Some(Segment::Key(k)) if k == "plant"));
-        let base_scenario = table_to_scenario(sweep.base.clone()).ok();
+        let mut base = sweep.base.clone();
+        inherit_table(&mut base);
+        let base_scenario = table_to_scenario(base).ok();
         let base_models = base_scenario
             .as_ref()
             .and_then(|s| s.build_models(&sweep.base_dir).ok());
@@ -183,6 +187,8 @@ impl Engine {
                  scenario"
             ));
         }
+        // `controller.model` inherits from the base plant, before any `plant.` key is set.
+        inherit_table(&mut t);
         let seed = (run_seed(self.sweep.seed, run as u64) >> 1) as i64;
         for section in ["noise", "disturbance"] {
             if let Some(toml::Value::Table(s)) = t.get_mut(section) {
