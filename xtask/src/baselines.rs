@@ -202,9 +202,8 @@ impl Setup {
                 "1 % of each joint's sine amplitude".to_string(),
             ),
             _ => {
-                let e0 = scenario
-                    .initial
-                    .q
+                let (q0, _) = scenario.initial.check(n).map_err(|e| err(e.to_string()))?;
+                let e0 = q0
                     .iter()
                     .zip(&r0.q)
                     .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));

@@ -25,6 +25,8 @@ fn a_payload_on_tool0_is_the_payload_on_wrist_3_at_the_composed_offset() {
     let (mass, c) = (1.5, [0.01, -0.02, 0.1]);
     let on_tool0 = model.with_payload("tool0", mass, c).unwrap();
     // The composed offset by hand: Rx(a) c + t.
+    // The URDF's literal (rounded pi/2), not FRAC_PI_2.
+    #[allow(clippy::approx_constant)]
     let a: f64 = -1.57079632679;
     let (s, co) = a.sin_cos();
     let cb = [c[0], 0.0823 + co * c[1] - s * c[2], s * c[1] + co * c[2]];

@@ -311,6 +311,8 @@ fn a_payload_on_a_link_fixed_to_a_body_builds_from_a_scenario() {
              [weights]\nQ = 100.0\nR = 0.01\n[initial]\nq = 0.3\n"
         )
     };
+    // The URDF's literal (rounded pi/2), not FRAC_PI_2.
+    #[allow(clippy::approx_constant)]
     let a: f64 = -1.57079632679;
     let (s, c) = a.sin_cos();
     let cb = format!("[0.0, {}, {}]", 0.0823 - s * 0.1, c * 0.1);
