@@ -230,6 +230,15 @@ pub enum ModelError {
         /// Number of values.
         values: usize,
     },
+    /// A rotor armature vector that does not fit the model: wrong length, or a value that
+    /// is negative or not finite (naming the joint).
+    #[error("{file}: armature: {reason}")]
+    Armature {
+        /// Source file.
+        file: String,
+        /// What is wrong, naming the joint.
+        reason: String,
+    },
     /// A parameter index beyond the model's parameter vector.
     #[error("parameter index {index} is out of range (the model has {count} parameters)")]
     ParamIndex {

@@ -21,6 +21,7 @@
 #![warn(missing_docs)]
 
 pub mod algorithms;
+pub mod armature;
 pub mod base_params;
 pub mod builder;
 pub mod coriolis_variant;

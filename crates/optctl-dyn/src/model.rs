@@ -84,6 +84,8 @@ pub struct Model<T: Scalar = f64> {
     pub(crate) gravity: Vector3<T>,
     pub(crate) limits: Vec<JointLimits>,
     pub(crate) friction: Vec<JointFriction>,
+    /// Rotor armature per coordinate (empty: none; see [`crate::armature`]).
+    pub(crate) armature: Vec<f64>,
     pub(crate) coupling: Coupling<T>,
     pub(crate) warnings: Vec<ModelWarning>,
 }
@@ -330,6 +332,7 @@ impl Model<f64> {
             gravity: Vector3::new(0.0, 0.0, -9.81),
             limits,
             friction: bodies.iter().map(|b| b.friction).collect(),
+            armature: Vec::new(),
             warnings: Vec::new(),
             coupling,
         })
@@ -362,6 +365,7 @@ impl Model<f64> {
             gravity: self.gravity.map(c),
             limits: self.limits.clone(),
             friction: self.friction.clone(),
+            armature: self.armature.clone(),
             coupling: self.coupling.cast(),
             warnings: self.warnings.clone(),
         }

@@ -1,6 +1,7 @@
 //! [`Dynamics`] for a URDF model: the model and its `f64` workspace together.
 
 use crate::algorithms::{self, AllTermsInput, RneaMdotAdjoint, RneaMdotInput};
+use crate::armature;
 use crate::coriolis_variant::CoriolisVariant;
 use crate::data::Data;
 use crate::dynamics::Dynamics;
@@ -83,9 +84,10 @@ impl UrdfDynamics {
     pub fn potential_energy(&mut self, q: &[f64]) -> f64 {
         algorithms::potential_energy(&self.model, &mut self.data, q)
     }
-    /// Kinetic energy `1/2 qd' M(q) qd`.
+    /// Kinetic energy `1/2 qd' (M(q) + A) qd` (`A` the rotor armature, [`crate::armature`]).
     pub fn kinetic_energy(&mut self, q: &[f64], qd: &[f64]) -> f64 {
         algorithms::kinetic_energy(&self.model, &mut self.data, q, qd)
+            + armature::kinetic_energy(self.model.armature(), qd)
     }
     /// Applies a parameter override to the model (see
     /// [`crate::LinearInParameters::set_param_values`]).
@@ -100,9 +102,9 @@ impl UrdfDynamics {
         }
         Ok(())
     }
-    /// `out = M(q) acc + 1/2 Mdot(q, qd) (qd - z) + G(q)`: eq (1)'s terms of the paper's
-    /// `C = 1/2 Mdot` model (`acc = 0` or `z = 0` for the bias and inverse dynamics), in
-    /// `data.m`, `data.mdot`, `data.g`.
+    /// `out = (M(q) + A) acc + 1/2 Mdot(q, qd) (qd - z) + G(q)`: eq (1)'s terms of the
+    /// paper's `C = 1/2 Mdot` model (`acc = 0` or `z = 0` for the bias and inverse
+    /// dynamics; `A` the armature), in `data.m` (without `A`), `data.mdot`, `data.g`.
     fn half_mdot_terms(&mut self, q: &[f64], qd: &[f64], acc: &[f64], z: &[f64], out: &mut [f64]) {
         let (model, data) = (&self.model, &mut self.data);
         algorithms::mass_matrix_derivative(model, data, q, qd);
@@ -115,6 +117,7 @@ impl UrdfDynamics {
             }
             out[i] = s;
         }
+        armature::add_times(model.armature(), acc, out);
     }
 }
 
@@ -127,6 +130,7 @@ impl Dynamics for UrdfDynamics {
     }
     fn mass_matrix(&mut self, q: &[f64], m: &mut DMatrix<f64>) {
         m.copy_from(algorithms::crba(&self.model, &mut self.data, q));
+        armature::add_to_matrix(self.model.armature(), m);
     }
     fn coriolis_matrix(&mut self, q: &[f64], qd: &[f64], c: &mut DMatrix<f64>) {
         let (model, data) = (&self.model, &mut self.data);
@@ -165,7 +169,8 @@ impl Dynamics for UrdfDynamics {
     fn inverse_dynamics(&mut self, q: &[f64], qd: &[f64], qdd: &[f64], tau: &mut [f64]) {
         match self.coriolis {
             CoriolisVariant::Exact => {
-                tau.copy_from_slice(algorithms::rnea(&self.model, &mut self.data, q, qd, qdd))
+                tau.copy_from_slice(algorithms::rnea(&self.model, &mut self.data, q, qd, qdd));
+                armature::add_times(self.model.armature(), qdd, tau);
             }
             CoriolisVariant::PaperHalfMdot => {
                 let mut zero = std::mem::take(&mut self.data.qdd);
@@ -183,6 +188,9 @@ impl Dynamics for UrdfDynamics {
         qdd: &mut [f64],
     ) -> Result<(), DynError> {
         let x = match self.coriolis {
+            CoriolisVariant::Exact if self.model.has_armature() => {
+                armature::forward_dynamics(&self.model, &mut self.data, q, qd, tau)?
+            }
             CoriolisVariant::Exact => {
                 algorithms::forward_dynamics(&self.model, &mut self.data, q, qd, tau)?
             }
@@ -199,6 +207,7 @@ impl Dynamics for UrdfDynamics {
                 }
                 self.data.tau = rhs;
                 self.data.qdd = b;
+                armature::add_to_matrix(self.model.armature(), &mut self.data.m);
                 algorithms::solve_mass_matrix(&self.model, &mut self.data)?
             }
         };
@@ -211,28 +220,24 @@ impl Dynamics for UrdfDynamics {
         out: &mut algorithms::AllTerms,
     ) -> Result<(), DynError> {
         match self.coriolis {
-            CoriolisVariant::Exact => Ok(algorithms::all_terms(
-                &self.model,
-                out,
-                x.q,
-                x.qd,
-                x.tau,
-                x.z,
-            )?),
+            CoriolisVariant::Exact => {
+                algorithms::all_terms(&self.model, out, x.q, x.qd, x.tau, x.z)?;
+                if self.model.has_armature() {
+                    armature::complete_all_terms(&self.model, out)?;
+                }
+                Ok(())
+            }
             CoriolisVariant::PaperHalfMdot => crate::dynamics::compose_all_terms(self, x, out),
         }
     }
     fn inverse_dynamics_mdot(&mut self, x: &RneaMdotInput<'_>, tau: &mut [f64]) {
         let (q, qd, a, z) = (x.q, x.qd, x.a, x.z);
         match self.coriolis {
-            CoriolisVariant::Exact => tau.copy_from_slice(algorithms::rnea_mdot(
-                &self.model,
-                &mut self.data,
-                q,
-                qd,
-                a,
-                z,
-            )),
+            CoriolisVariant::Exact => {
+                let model = &self.model;
+                tau.copy_from_slice(algorithms::rnea_mdot(model, &mut self.data, q, qd, a, z));
+                armature::add_times(model.armature(), a, tau);
+            }
             CoriolisVariant::PaperHalfMdot => self.half_mdot_terms(q, qd, a, z, tau),
         }
     }
@@ -265,10 +270,13 @@ impl UrdfDynamics {
             for (g, &c) in grad.iter_mut().zip(cols) {
                 *g = (0..z.len()).map(|i| y[(i, c)] * z[i]).sum();
             }
+            armature::add_times(self.model.armature(), a, tau);
             return Ok(());
         }
         let pass = RneaMdotAdjoint::new(&self.model, &mut self.data, x);
         tau.copy_from_slice(pass.torque());
-        pass.adjoint(cols, grad)
+        pass.adjoint(cols, grad)?;
+        armature::add_times(self.model.armature(), a, tau);
+        Ok(())
     }
 }

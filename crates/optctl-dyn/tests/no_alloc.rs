@@ -156,3 +156,43 @@ fn forward_dynamics_reports_a_singular_inertia_matrix() {
             .is_err()
     );
 }
+
+#[test]
+fn the_armature_terms_do_not_allocate() {
+    use optctl_dyn::algorithms::{AllTerms, AllTermsInput, RneaMdotInput};
+    use optctl_dyn::{CoriolisVariant, LinearInParameters};
+    let base = fixture("fixtures/panda_arm.urdf");
+    let n = base.dof();
+    let model = base.with_armature(vec![0.1; n]).unwrap();
+    let q: Vec<f64> = (0..n).map(|i| 0.3 * i as f64 - 0.5).collect();
+    let qd: Vec<f64> = (0..n).map(|i| 0.7 - 0.2 * i as f64).collect();
+    let a: Vec<f64> = (0..n).map(|i| 0.1 * i as f64).collect();
+    for variant in [CoriolisVariant::Exact, CoriolisVariant::PaperHalfMdot] {
+        let mut d = UrdfDynamics::new(model.clone()).with_coriolis(variant);
+        let (mut m, mut v, mut terms) = (DMatrix::zeros(n, n), vec![0.0; n], AllTerms::new(n));
+        let cols: Vec<usize> = (0..10).collect();
+        let mut grad = vec![0.0; cols.len()];
+        let x = RneaMdotInput {
+            q: &q,
+            qd: &qd,
+            a: &a,
+            z: &qd,
+        };
+        let input = AllTermsInput {
+            q: &q,
+            qd: &qd,
+            tau: &a,
+            z: &qd,
+        };
+        let count = allocations(|| {
+            d.mass_matrix(&q, &mut m);
+            d.inverse_dynamics(&q, &qd, &a, &mut v);
+            assert!(d.forward_dynamics(&q, &qd, &a, &mut v).is_ok());
+            assert!(d.all_terms(&input, &mut terms).is_ok());
+            d.inverse_dynamics_mdot(&x, &mut v);
+            assert!(d.inverse_dynamics_mdot_adjoint(&x, &cols, &mut v, &mut grad).is_ok());
+            assert!(d.kinetic_energy(&q, &qd) > 0.0);
+        });
+        assert_eq!(count, 0, "{variant:?}: the armature terms allocated");
+    }
+}

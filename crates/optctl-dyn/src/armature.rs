@@ -1,0 +1,158 @@
+//! Rotor armature: the reflected inertia `a_c >= 0` of the motor and gearing of each
+//! coordinate `c` (Pinocchio's `model.armature`, MuJoCo's joint `armature`). It adds the
+//! constant diagonal `A = diag(a)` to the joint-space inertia of eq (1):
+//!
+//! `(M(q) + A) qdd + C(q, qd) qd + G(q) = tau`.
+//!
+//! `A` does not depend on `q`, so `C`, `G` and `Mdot` are unchanged, `Mdot - 2C` stays
+//! skew-symmetric, and every term that multiplies `M` gains the same diagonal: the RNEA
+//! `tau += A qdd`, the CRBA `M += A`, the forward dynamics `qdd = (M + A)^-1 (tau - C qd -
+//! G)`, the kinetic energy `+ 1/2 qd' A qd` and the operator of the laws (37) and (48)
+//! `M a + C qd + G - 1/2 Mdot z += A a`. The torque is linear in `a` (the column of `a_c`
+//! in the regressor is `qdd_c`, resp. `a_c` of the law's operator).
+//!
+//! The rigid-body recursions of [`crate::algorithms`] compute the terms without armature;
+//! [`crate::UrdfDynamics`] adds the term after each of them with the functions below, and
+//! only when [`Model::has_armature`] (a model without armature pays nothing).
+//!
+//! ```
+//! use optctl_dyn::{Dynamics, Model, UrdfDynamics};
+//!
+//! let urdf = concat!(env!("CARGO_MANIFEST_DIR"), "/../../fixtures/panda_arm.urdf");
+//! let model = Model::from_urdf_file(urdf)?;
+//! let geared = model.with_armature(vec![0.1; 7])?;
+//! let (mut plain, mut with_a) = (UrdfDynamics::new(model), UrdfDynamics::new(geared));
+//! let q = [0.1, -0.3, 0.2, -1.5, 0.0, 1.2, 0.4];
+//! let (mut m0, mut m1) = (optctl_dyn::nalgebra::DMatrix::zeros(7, 7), optctl_dyn::nalgebra::DMatrix::zeros(7, 7));
+//! plain.mass_matrix(&q, &mut m0);
+//! with_a.mass_matrix(&q, &mut m1);
+//! assert!(((m1 - m0) - optctl_dyn::nalgebra::DMatrix::identity(7, 7) * 0.1).amax() < 1e-15);
+//! # Ok::<(), optctl_dyn::ModelError>(())
+//! ```
+
+use crate::algorithms::forward::tree_cholesky_solve;
+use crate::algorithms::{self, AllTerms, NotPositiveDefinite};
+use crate::data::Data;
+use crate::error::ModelError;
+use crate::model::Model;
+use crate::scalar::Scalar;
+use nalgebra::DMatrix;
+
+impl<T: Scalar> Model<T> {
+    /// Rotor armature `a_c` per coordinate (reflected motor inertia, kg m^2 or kg), empty
+    /// when the model has none. See [`crate::armature`].
+    pub fn armature(&self) -> &[f64] {
+        &self.armature
+    }
+    /// Whether the model has a rotor armature (a nonzero diagonal `A` in `M + A`).
+    pub fn has_armature(&self) -> bool {
+        !self.armature.is_empty()
+    }
+}
+
+impl Model<f64> {
+    /// A copy of this model with the rotor armature `armature` (one value per coordinate,
+    /// in the order of [`Model::joint_names`]): `M(q) + diag(armature)` in every term (see
+    /// [`crate::armature`]). All zeros gives a model without armature. Errors when the
+    /// length is not `dof()` or a value is negative or not finite (naming the joint).
+    pub fn with_armature(&self, armature: Vec<f64>) -> Result<Model<f64>, ModelError> {
+        let bad = |reason: String| ModelError::Armature {
+            file: self.source.clone(),
+            reason,
+        };
+        let n = self.dof();
+        if armature.len() != n {
+            return Err(bad(format!(
+                "{} values given, the model has {n} coordinates ({})",
+                armature.len(),
+                self.joint_names().join(", ")
+            )));
+        }
+        if let Some(c) = armature.iter().position(|a| !(a.is_finite() && *a >= 0.0)) {
+            return Err(bad(format!(
+                "joint '{}': {} is not a finite value >= 0",
+                self.joint_names()[c],
+                armature[c]
+            )));
+        }
+        let mut out = self.clone();
+        out.armature = if armature.iter().all(|a| *a == 0.0) {
+            Vec::new()
+        } else {
+            armature
+        };
+        Ok(out)
+    }
+}
+
+/// `m += diag(armature)` (the CRBA's `M + A`); nothing for an empty armature.
+#[inline]
+pub(crate) fn add_to_matrix(armature: &[f64], m: &mut DMatrix<f64>) {
+    for (c, a) in armature.iter().enumerate() {
+        m[(c, c)] += a;
+    }
+}
+
+/// `tau += diag(armature) x` (the RNEA's `A qdd`, the law operator's `A a`); nothing for an
+/// empty armature.
+#[inline]
+pub(crate) fn add_times(armature: &[f64], x: &[f64], tau: &mut [f64]) {
+    for ((t, a), x) in tau.iter_mut().zip(armature).zip(x) {
+        *t += a * x;
+    }
+}
+
+/// The armature's kinetic energy `1/2 qd' A qd` (zero for an empty armature).
+#[inline]
+pub(crate) fn kinetic_energy(armature: &[f64], qd: &[f64]) -> f64 {
+    0.5 * armature.iter().zip(qd).map(|(a, v)| a * v * v).sum::<f64>()
+}
+
+/// Forward dynamics with armature `qdd = (M + A)^-1 (tau - C qd - G)`: the bias by the RNEA
+/// with `qdd = 0`, `M` by the CRBA, `M + A` and the tree-sparse Cholesky solve. The same
+/// operations as [`algorithms::forward_dynamics`] with `A` added before the factorization.
+/// Result in `data.qdd`, `M + A` in `data.m`.
+pub(crate) fn forward_dynamics<'a>(
+    model: &Model<f64>,
+    data: &'a mut Data<f64>,
+    q: &[f64],
+    qd: &[f64],
+    tau: &[f64],
+) -> Result<&'a [f64], NotPositiveDefinite> {
+    algorithms::bias(model, data, q, qd);
+    for (i, t) in tau.iter().enumerate() {
+        data.qdd[i] = t - data.tau[i];
+    }
+    algorithms::crba(model, data, q);
+    add_to_matrix(&model.armature, &mut data.m);
+    algorithms::solve_mass_matrix(model, data)
+}
+
+/// Completes an [`algorithms::all_terms`] pass for the armature: `out.m += A` and
+/// `out.qdd = (M + A)^-1 (tau - C qd - G)`, the right-hand side recovered from the pass
+/// as `M qdd` (`qdd` the pass's `M^-1 (tau - C qd - G)`; its residual is that of a
+/// backward-stable Cholesky solve). `G` and `Mdot z` do not change. No allocation: the
+/// Cholesky factor's storage holds `M qdd` on the way.
+pub(crate) fn complete_all_terms(
+    model: &Model<f64>,
+    out: &mut AllTerms,
+) -> Result<(), NotPositiveDefinite> {
+    let n = model.dof();
+    // Moved out (an empty matrix and vector allocate nothing) so the factor's storage can
+    // be borrowed beside them.
+    let mut m = std::mem::replace(&mut out.m, DMatrix::zeros(0, 0));
+    let mut qdd = std::mem::take(&mut out.qdd);
+    let (chol, _) = out.scratch_and_mdot_z();
+    for i in 0..n {
+        chol[(i, 0)] = (0..n).map(|j| m[(i, j)] * qdd[j]).sum();
+    }
+    for (i, x) in qdd.iter_mut().enumerate() {
+        *x = chol[(i, 0)];
+    }
+    add_to_matrix(&model.armature, &mut m);
+    chol.copy_from(&m);
+    let solved = tree_cholesky_solve(model.coordinate_parents(), chol, &mut qdd);
+    out.m = m;
+    out.qdd = qdd;
+    solved
+}

@@ -1,0 +1,217 @@
+//! Rotor armature (`Model::with_armature`, `M + diag(a)` in every term): the RNEA, CRBA and
+//! forward dynamics agree with Pinocchio 4.1's `model.armature` (JSON written by
+//! scripts/gen_armature_fixture.py) to 1e-12 relative; the one-pass `all_terms`, the
+//! kinetic energy, the law's operator and its adjoint agree with the terms formed from the
+//! matrices, for both Coriolis variants; bad armature vectors are refused naming the joint.
+
+use nalgebra::{DMatrix, DVector};
+use optctl_dyn::algorithms::{AllTerms, AllTermsInput, RneaMdotInput};
+use optctl_dyn::{CoriolisVariant, Dynamics, LinearInParameters, Model, ModelError, UrdfDynamics};
+use serde_json::Value;
+use std::path::PathBuf;
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn panda() -> Model {
+    Model::from_urdf_file(root().join("fixtures/panda_arm.urdf")).unwrap()
+}
+
+fn vec_of(v: &Value) -> Vec<f64> {
+    v.as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect()
+}
+
+/// max |a - b| / max |b|.
+fn rel(a: &[f64], b: &[f64]) -> f64 {
+    let err = a
+        .iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max);
+    let scale = b.iter().map(|y| y.abs()).fold(0.0, f64::max);
+    err / scale
+}
+
+#[test]
+fn rnea_crba_and_forward_dynamics_match_pinocchio_armature() {
+    let doc: Value = serde_json::from_str(
+        &std::fs::read_to_string(root().join("fixtures/pinocchio/panda_arm_armature.json"))
+            .unwrap(),
+    )
+    .unwrap();
+    let base = panda();
+    let names: Vec<&str> = doc["joint_names"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| s.as_str().unwrap())
+        .collect();
+    assert_eq!(names, base.joint_names());
+    let armature = vec_of(&doc["armature"]);
+    let mut dynamics = UrdfDynamics::new(base.with_armature(armature.clone()).unwrap());
+    let mut plain = UrdfDynamics::new(base);
+    let n = 7;
+    let (mut tau, mut qdd) = (vec![0.0; n], vec![0.0; n]);
+    let mut m = DMatrix::zeros(n, n);
+    let mut worst = [0.0f64; 3];
+    let states = doc["states"].as_array().unwrap();
+    assert_eq!(states.len(), 12);
+    for s in states {
+        let (q, qd, a) = (vec_of(&s["q"]), vec_of(&s["qd"]), vec_of(&s["qdd"]));
+        dynamics.inverse_dynamics(&q, &qd, &a, &mut tau);
+        worst[0] = worst[0].max(rel(&tau, &vec_of(&s["tau"])));
+        dynamics.mass_matrix(&q, &mut m);
+        let theirs: Vec<f64> = s["M"].as_array().unwrap().iter().flat_map(vec_of).collect();
+        // Row-major from JSON; M is symmetric.
+        worst[1] = worst[1].max(rel(m.as_slice(), &theirs));
+        dynamics
+            .forward_dynamics(&q, &qd, &vec_of(&s["tau_aba"]), &mut qdd)
+            .unwrap();
+        worst[2] = worst[2].max(rel(&qdd, &vec_of(&s["qdd_aba"])));
+        // The armature is really in the fixture: without it the torques differ by A qdd.
+        plain.inverse_dynamics(&q, &qd, &a, &mut tau);
+        let expected: Vec<f64> = (0..n).map(|i| armature[i] * a[i]).collect();
+        let diff: Vec<f64> = (0..n).map(|i| vec_of(&s["tau"])[i] - tau[i]).collect();
+        assert!(rel(&diff, &expected) < 1e-10, "{diff:?} vs {expected:?}");
+    }
+    for (what, w) in ["rnea", "crba", "aba"].iter().zip(worst) {
+        assert!(w < 1e-12, "{what}: relative error {w:e}");
+    }
+}
+
+fn state(n: usize, k: f64) -> Vec<f64> {
+    (0..n).map(|i| (0.7 * i as f64 + k).sin()).collect()
+}
+
+/// The law's operator, the kinetic energy and the one-pass terms from the matrices
+/// `M + A`, `C`, `G`, `Mdot` of the same model.
+fn check_against_matrices(mut d: UrdfDynamics, armature: &[f64]) {
+    let n = d.dof();
+    let (q, qd, a, z) = (state(n, 0.3), state(n, 1.1), state(n, 2.0), state(n, -0.4));
+    let tau = state(n, 0.9).iter().map(|x| 10.0 * x).collect::<Vec<_>>();
+    let (mut m, mut c, mut mdot) = (
+        DMatrix::zeros(n, n),
+        DMatrix::zeros(n, n),
+        DMatrix::zeros(n, n),
+    );
+    let mut g = vec![0.0; n];
+    d.mass_matrix(&q, &mut m);
+    d.coriolis_matrix(&q, &qd, &mut c);
+    d.mass_matrix_derivative(&q, &qd, &mut mdot);
+    d.gravity(&q, &mut g);
+    let v = |x: &[f64]| DVector::from_column_slice(x);
+    // M carries A on its diagonal; Mdot and G do not (A is constant).
+    let mut m_rigid = m.clone();
+    for i in 0..n {
+        m_rigid[(i, i)] -= armature[i];
+    }
+    let law = &m * v(&a) + &c * v(&qd) + v(&g) - 0.5 * &mdot * v(&z);
+    let mut out = vec![0.0; n];
+    d.inverse_dynamics_mdot(
+        &RneaMdotInput {
+            q: &q,
+            qd: &qd,
+            a: &a,
+            z: &z,
+        },
+        &mut out,
+    );
+    assert!(rel(&out, law.as_slice()) < 1e-12, "law operator");
+    // The adjoint's torque is the same operator.
+    let cols: Vec<usize> = (0..d.num_params()).step_by(7).collect();
+    let mut grad = vec![0.0; cols.len()];
+    let x = RneaMdotInput {
+        q: &q,
+        qd: &qd,
+        a: &a,
+        z: &z,
+    };
+    d.inverse_dynamics_mdot_adjoint(&x, &cols, &mut out, &mut grad)
+        .unwrap();
+    assert!(rel(&out, law.as_slice()) < 1e-12, "adjoint torque");
+    // Forward dynamics inverts (M + A) qdd + C qd + G.
+    let qdd_ref = m
+        .clone()
+        .cholesky()
+        .unwrap()
+        .solve(&(v(&tau) - &c * v(&qd) - v(&g)));
+    let mut qdd = vec![0.0; n];
+    d.forward_dynamics(&q, &qd, &tau, &mut qdd).unwrap();
+    assert!(rel(&qdd, qdd_ref.as_slice()) < 1e-10, "forward dynamics");
+    // The one-pass terms.
+    let mut terms = AllTerms::new(n);
+    let input = AllTermsInput {
+        q: &q,
+        qd: &qd,
+        tau: &tau,
+        z: &z,
+    };
+    d.all_terms(&input, &mut terms).unwrap();
+    assert!(rel(&terms.qdd, qdd_ref.as_slice()) < 1e-10, "all_terms qdd");
+    assert!(rel(terms.m.as_slice(), m.as_slice()) < 1e-14, "all_terms M");
+    assert!(rel(&terms.g, &g) < 1e-14, "all_terms G");
+    assert!(
+        rel(&terms.mdot_z, (&mdot * v(&z)).as_slice()) < 1e-12,
+        "all_terms Mdot z"
+    );
+    // Kinetic energy 1/2 qd' (M + A) qd.
+    let ke = 0.5 * v(&qd).dot(&(&m * v(&qd)));
+    assert!((d.kinetic_energy(&q, &qd) - ke).abs() < 1e-12 * ke);
+    assert!(m_rigid.iter().zip(m.iter()).any(|(x, y)| x != y));
+}
+
+#[test]
+fn every_term_carries_the_armature_for_both_coriolis_variants() {
+    let armature = [0.3, 0.25, 0.2, 0.15, 0.1, 0.05, 0.02];
+    let model = panda().with_armature(armature.to_vec()).unwrap();
+    check_against_matrices(UrdfDynamics::new(model.clone()), &armature);
+    let half = UrdfDynamics::new(model).with_coriolis(CoriolisVariant::PaperHalfMdot);
+    check_against_matrices(half, &armature);
+}
+
+#[test]
+fn armature_on_a_coupled_mimic_model_is_per_coordinate() {
+    let path = root().join("fixtures/urdf-extra/mimic_tree.urdf");
+    let Ok(model) = Model::from_urdf_file(&path) else {
+        panic!("{} must load", path.display());
+    };
+    let n = model.dof();
+    let armature: Vec<f64> = (0..n).map(|i| 0.01 * (i + 1) as f64).collect();
+    check_against_matrices(
+        UrdfDynamics::new(model.with_armature(armature.clone()).unwrap()),
+        &armature,
+    );
+}
+
+#[test]
+fn bad_armature_vectors_are_refused_naming_the_joint() {
+    let model = panda();
+    let err = model.with_armature(vec![0.1; 6]).unwrap_err();
+    assert!(matches!(err, ModelError::Armature { .. }));
+    assert!(
+        err.to_string().contains("6 values given, the model has 7"),
+        "{err}"
+    );
+    let mut a = vec![0.1; 7];
+    a[3] = -0.5;
+    let err = model.with_armature(a.clone()).unwrap_err().to_string();
+    assert!(
+        err.contains("joint 'panda_joint4'") && err.contains("-0.5"),
+        "{err}"
+    );
+    a[3] = f64::NAN;
+    let err = model.with_armature(a).unwrap_err().to_string();
+    assert!(
+        err.contains("joint 'panda_joint4'") && err.contains("NaN"),
+        "{err}"
+    );
+    // All zeros is no armature at all: the same numbers as the model without it.
+    let zero = model.with_armature(vec![0.0; 7]).unwrap();
+    assert!(!zero.has_armature() && zero.armature().is_empty());
+    assert!(model.with_armature(vec![0.2; 7]).unwrap().has_armature());
+}
