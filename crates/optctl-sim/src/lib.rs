@@ -11,6 +11,7 @@ pub mod closed_loop;
 pub mod diagnosis;
 pub mod dopri5;
 pub mod error;
+pub mod friction;
 pub mod lu;
 pub mod ode;
 pub mod output;

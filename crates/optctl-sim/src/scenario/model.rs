@@ -1,7 +1,9 @@
 //! Model sections (`[plant]`, `[controller.model]`): the paper's analytic two-link arm
 //! (eqs 53-56) or a URDF, each with scaled parameters and point-mass payloads, tagged by
 //! `model = "paper-two-link" | "urdf"`. A built model shares its URDF model (`Arc`), so
-//! every law and run built from it reads the file once.
+//! every law and run built from it reads the file once. A URDF model may add the joint
+//! friction of its `<dynamics>` elements ([`crate::friction`]) and a rotor armature
+//! ([`optctl_dyn::armature`]).
 
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -16,6 +18,7 @@ use serde::Deserialize;
 
 use crate::closed_loop::PlantModel;
 use crate::error::SpecError;
+use crate::friction::{DEFAULT_COULOMB_VELOCITY, Friction, WithFriction};
 
 /// A model: the paper's analytic arm or a URDF, optionally with changed parameters.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
@@ -118,6 +121,70 @@ pub struct UrdfSpec {
     /// controller's model must agree.
     #[serde(default)]
     pub mimic: Mimic,
+    /// Joint friction: "none" (default) or "urdf" (the `<dynamics damping friction>` of
+    /// each joint, viscous plus smoothed Coulomb, [`crate::friction`]). In the plant it
+    /// acts on the motion; in the controller's model the laws compensate it.
+    #[serde(default)]
+    pub friction: FrictionMode,
+    /// The Coulomb velocity of the smoothed sign \[rad/s or m/s\] (default
+    /// [`DEFAULT_COULOMB_VELOCITY`]); only with `friction = "urdf"`.
+    #[serde(default)]
+    pub coulomb_velocity: Option<f64>,
+    /// Rotor armature \[kg m^2 or kg\]: one number for every coordinate, a list (one per
+    /// coordinate) or a table by joint name (joints not named: 0).
+    #[serde(default)]
+    pub armature: Option<Armature>,
+}
+
+/// `friction`: whether a URDF model has joint friction.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum FrictionMode {
+    /// No friction (the rigid-body terms of eq (1) alone).
+    #[default]
+    None,
+    /// The URDF `<dynamics damping friction>` of each joint.
+    Urdf,
+}
+
+/// `armature`: the rotor armature per coordinate.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(untagged)]
+pub enum Armature {
+    /// The same value for every coordinate.
+    All(f64),
+    /// One value per coordinate, in the model's joint order.
+    Each(Vec<f64>),
+    /// Values by joint name (coordinates not named get 0).
+    ByName(BTreeMap<String, f64>),
+}
+
+impl Armature {
+    /// The armature vector of `model` (one value per coordinate). Errors name the joint.
+    pub fn resolve(&self, model: &Model) -> Result<Vec<f64>, SpecError> {
+        let names = model.joint_names();
+        let n = names.len();
+        match self {
+            Armature::All(a) => Ok(vec![*a; n]),
+            Armature::Each(v) => Ok(v.clone()),
+            Armature::ByName(t) => {
+                let mut out = vec![0.0; n];
+                for (name, a) in t {
+                    let Some(c) = model.joint_index(name) else {
+                        let why = if model.all_joint_names().contains(name) {
+                            "is a mimic joint: give the armature of the joint it follows"
+                                .to_string()
+                        } else {
+                            format!("is not a joint of the model ({})", names.join(", "))
+                        };
+                        return Err(SpecError::new(format!("armature.{name}"), why));
+                    };
+                    out[c] = *a;
+                }
+                Ok(out)
+            }
+        }
+    }
 }
 
 /// How a URDF's `<mimic>` joints are read (see [`optctl_dyn::mimic`]).
@@ -168,12 +235,14 @@ enum Source {
 }
 
 /// A model section turned into a model, with the per-joint effort limits (infinite where
-/// the model has none) and joint kinds. Cloning shares the URDF model.
+/// the model has none) and joint kinds, and the joint friction when the section asks
+/// for it. Cloning shares the URDF model.
 #[derive(Debug, Clone)]
 pub struct BuiltModel {
     source: Source,
     limits: Vec<f64>,
     prismatic: Vec<bool>,
+    friction: Option<Friction>,
 }
 
 /// A model usable as plant or controller model, copyable when boxed: implemented for
@@ -215,7 +284,19 @@ impl BuiltModel {
             source: Source::Urdf(model),
             limits,
             prismatic,
+            friction: None,
         }
+    }
+
+    /// The same model with joint friction ([`crate::friction`]; `None`: without).
+    pub fn with_friction(mut self, friction: Option<Friction>) -> Self {
+        self.friction = friction;
+        self
+    }
+
+    /// The joint friction of the model, if any.
+    pub fn friction(&self) -> Option<&Friction> {
+        self.friction.as_ref()
     }
 
     /// The analytic two-link arm with constants `p` (no effort limits, two revolute joints).
@@ -224,14 +305,20 @@ impl BuiltModel {
             source: Source::TwoLink(p, variant),
             limits: vec![f64::INFINITY; 2],
             prismatic: vec![false; 2],
+            friction: None,
         }
     }
 
-    /// A fresh model with its own workspace (the URDF model is copied, not re-read).
+    /// A fresh model with its own workspace (the URDF model is copied, not re-read), with
+    /// its joint friction if it has one.
     pub fn dynamics(&self) -> BoxModel {
-        match &self.source {
-            Source::TwoLink(p, v) => Box::new(TwoLinkArm::new(*p, *v)),
-            Source::Urdf(m) => Box::new(UrdfDynamics::new(Model::clone(m))),
+        match (&self.source, &self.friction) {
+            (Source::TwoLink(p, v), _) => Box::new(TwoLinkArm::new(*p, *v)),
+            (Source::Urdf(m), None) => Box::new(UrdfDynamics::new(Model::clone(m))),
+            (Source::Urdf(m), Some(f)) => Box::new(WithFriction::new(
+                UrdfDynamics::new(Model::clone(m)),
+                f.clone(),
+            )),
         }
     }
 
@@ -340,13 +427,52 @@ impl UrdfSpec {
             .strict(self.strict);
         let model = Model::from_urdf_file_with(base.join(&self.urdf), &options)
             .map_err(|e| SpecError::new("", e.to_string()))?;
-        Ok(BuiltModel::from_model(Arc::new(self.apply(&model)?)))
+        self.build_from(&model)
     }
 
-    /// `model` with this section's gravity, scale factors and payloads (for a URDF model
-    /// loaded elsewhere; `strict` applies to loading only).
+    /// The built model of this section from a URDF model loaded elsewhere: [`UrdfSpec::apply`]
+    /// and the joint friction of `friction` / `coulomb_velocity`.
+    pub fn build_from(&self, model: &Model) -> Result<BuiltModel, SpecError> {
+        let model = self.apply(model)?;
+        let friction = self.friction(&model)?;
+        Ok(BuiltModel::from_model(Arc::new(model)).with_friction(friction))
+    }
+
+    /// The joint friction of `friction = "urdf"` (`None` for `"none"`, or when no joint has
+    /// damping or friction).
+    pub fn friction(&self, model: &Model) -> Result<Option<Friction>, SpecError> {
+        let v = self.coulomb_velocity.unwrap_or(DEFAULT_COULOMB_VELOCITY);
+        match self.friction {
+            FrictionMode::None if self.coulomb_velocity.is_some() => Err(SpecError::new(
+                "coulomb_velocity",
+                "is used only with friction = \"urdf\"",
+            )),
+            FrictionMode::None => Ok(None),
+            FrictionMode::Urdf if !(v > 0.0 && v.is_finite()) => Err(SpecError::new(
+                "coulomb_velocity",
+                format!("{v} must be positive and finite"),
+            )),
+            FrictionMode::Urdf => {
+                let f = Friction::from_model(model, v);
+                Ok((!f.is_empty()).then_some(f))
+            }
+        }
+    }
+
+    /// `model` with this section's gravity, scale factors, payloads and armature (for a
+    /// URDF model loaded elsewhere; `strict` applies to loading only).
     pub fn apply(&self, model: &Model) -> Result<Model, SpecError> {
         let mut model = model.clone();
+        if let Some(a) = &self.armature {
+            model = model
+                .with_armature(a.resolve(&model)?)
+                .map_err(|e| match e {
+                    optctl_dyn::ModelError::Armature { reason, .. } => {
+                        SpecError::new("armature", reason)
+                    }
+                    e => SpecError::new("armature", e.to_string()),
+                })?;
+        }
         if let Some(g) = self.gravity {
             if g.iter().any(|x| !x.is_finite()) {
                 return Err(SpecError::new("gravity", "must be finite"));

@@ -209,9 +209,7 @@ impl Engine {
         let dir = &self.sweep.base_dir;
         match spec {
             ModelSpec::Urdf(u) => match self.raw.get(&raw_key(u, dir)) {
-                Some(raw) => Ok(BuiltModel::from_model(Arc::new(
-                    u.apply(raw).map_err(|e| e.under("plant").to_string())?,
-                ))),
+                Some(raw) => u.build_from(raw).map_err(|e| e.under("plant").to_string()),
                 None => spec.build(dir).map_err(|e| e.to_string()),
             },
             ModelSpec::PaperTwoLink(_) => spec.build(dir).map_err(|e| e.to_string()),
