@@ -413,7 +413,24 @@ fn closed_loop_and_integrator_steps_do_not_allocate() {
         std::fs::read_to_string(fixtures.join("panda-sine-payload.toml")).expect("fixture");
     let cases = [
         ("panda optimal", PANDA_OPTIMAL.to_string()),
-        ("panda adaptive (panda-sine-payload)", payload),
+        ("panda adaptive (panda-sine-payload)", payload.clone()),
+        // Joint friction and rotor armature in the plant and (by default) the law's model;
+        // in the adaptive case in the plant alone.
+        (
+            "panda optimal, friction and armature",
+            PANDA_OPTIMAL.replace(
+                "urdf = \"panda_arm.urdf\"",
+                "urdf = \"panda_arm.urdf\"\nfriction = \"urdf\"\narmature = 0.1",
+            ),
+        ),
+        (
+            "panda adaptive, plant friction and armature",
+            payload.replacen(
+                "urdf = \"panda_arm.urdf\"",
+                "urdf = \"panda_arm.urdf\"\nfriction = \"urdf\"\narmature = 0.1",
+                1,
+            ),
+        ),
         ("paper Fig. 3", PAPER_FIG3.to_string()),
         ("paper Fig. 4", PAPER_FIG4.to_string()),
     ];
