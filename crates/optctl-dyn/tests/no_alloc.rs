@@ -190,7 +190,10 @@ fn the_armature_terms_do_not_allocate() {
             assert!(d.forward_dynamics(&q, &qd, &a, &mut v).is_ok());
             assert!(d.all_terms(&input, &mut terms).is_ok());
             d.inverse_dynamics_mdot(&x, &mut v);
-            assert!(d.inverse_dynamics_mdot_adjoint(&x, &cols, &mut v, &mut grad).is_ok());
+            assert!(
+                d.inverse_dynamics_mdot_adjoint(&x, &cols, &mut v, &mut grad)
+                    .is_ok()
+            );
             assert!(d.kinetic_energy(&q, &qd) > 0.0);
         });
         assert_eq!(count, 0, "{variant:?}: the armature terms allocated");
