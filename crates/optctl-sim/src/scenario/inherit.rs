@@ -1,7 +1,8 @@
 //! `[controller.model]` starts from `[plant]` as written and overrides only the keys it
 //! gives. Algorithm: when the controller's section names no `model` kind, or the plant's,
 //! every key of the plant section it does not give is copied into it (`urdf`, `gravity`,
-//! `mimic`, `strict`, `scale`, `payload`, the two-link constants, ...: whole values, a
+//! `mimic`, `strict`, `scale`, `payload`, `friction`, `armature`, the two-link constants,
+//! ...: whole values (`coulomb_velocity` only with the plant's `friction`), a
 //! table such as `scale` is replaced, not merged); a section of another kind is written
 //! whole and inherits nothing. The merge is done once, on the file's tables, before the
 //! sections are read, so it never sees a perturbed plant: a sweep merges the base
@@ -25,7 +26,13 @@ where
     if model_kind.is_some() && model_kind != plant_kind {
         return;
     }
+    // `coulomb_velocity` belongs to the plant's friction: a section that sets its own
+    // `friction` (e.g. "none", for an uncompensated loop) does not inherit it.
+    let own_friction = model.contains_key("friction");
     for (k, v) in plant.iter() {
+        if own_friction && k.borrow() == "coulomb_velocity" {
+            continue;
+        }
         if !model.contains_key(k.borrow()) {
             model.insert(k.clone(), v.clone());
         }
