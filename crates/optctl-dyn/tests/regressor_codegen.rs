@@ -1,11 +1,13 @@
 //! Generated straight-line regressors: compiled with rustc (no dependencies, `-D
-//! warnings`) they agree with the numeric regressors to 1e-12 relative; the Panda files
-//! committed under benches/generated/ are current and agree too.
+//! warnings`) they agree with the numeric regressors to 1e-12 relative (the UR5 to
+//! `SNAP_TOLERANCE`: its rounded right angles are snapped in the symbolic model); the
+//! Panda files committed under benches/generated/ are current and agree too.
 
 use nalgebra::DMatrix;
 use optctl_core::rng::{Lcg64, Rng64};
 use optctl_dyn::regressor::{
-    RegressorKind, regressor_paper, regressor_slotine_li, regressor_standard, symbolic_regressor,
+    RegressorKind, SNAP_TOLERANCE, regressor_paper, regressor_slotine_li, regressor_standard,
+    symbolic_regressor,
 };
 use optctl_dyn::symbolic::with_fresh_arena;
 use optctl_dyn::{CoriolisVariant, Data, Model};
@@ -64,9 +66,10 @@ fn array_literal(v: &[f64]) -> String {
     format!("[{}]", items.join(", "))
 }
 
-fn assert_close(got: &DMatrix<f64>, want: &DMatrix<f64>, what: &str) -> f64 {
+/// The relative error of `got`, asserted below `tol` x max |want|.
+fn assert_close(got: &DMatrix<f64>, want: &DMatrix<f64>, tol: f64, what: &str) -> f64 {
     let err = (got - want).amax() / want.amax();
-    assert!(err <= 1e-12, "{what}: relative error {err:e}");
+    assert!(err <= tol, "{what}: relative error {err:e}");
     err
 }
 
@@ -125,7 +128,7 @@ fn generated_code_compiles_and_matches_the_numeric_regressor() {
     for (c, (kind, want)) in wanted.iter().enumerate() {
         let off = c * n * 10 * n;
         let g = DMatrix::from_fn(n, 10 * n, |i, j| got[off + i * 10 * n + j]);
-        let e = assert_close(&g, want, &format!("{file} {kind}"));
+        let e = assert_close(&g, want, SNAP_TOLERANCE, &format!("{file} {kind}"));
         println!("{file} {kind}: generated vs numeric {e:.1e}");
     }
 }
@@ -179,7 +182,12 @@ fn committed_panda_code_is_current_and_matches() {
                 ),
             }
             let g = DMatrix::from_fn(7, 70, |i, j| out[i][j]);
-            assert_close(&g, &numeric(&model, kind, &x), &format!("panda {kind}"));
+            assert_close(
+                &g,
+                &numeric(&model, kind, &x),
+                1e-12,
+                &format!("panda {kind}"),
+            );
         }
     }
 }

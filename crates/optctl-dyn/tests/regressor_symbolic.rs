@@ -5,8 +5,8 @@ use nalgebra::DMatrix;
 use optctl_core::rng::{Lcg64, Rng64};
 use optctl_dyn::RneaMdotInput;
 use optctl_dyn::regressor::{
-    RegressorInput, RegressorKind, paper_two_link_symbolic, paper_two_link_urdf, regressor,
-    symbolic_regressor,
+    RegressorInput, RegressorKind, SNAP_TOLERANCE, paper_two_link_symbolic, paper_two_link_urdf,
+    regressor, symbolic_regressor,
 };
 use optctl_dyn::{CoriolisVariant, Data, LinearInParameters, Model, TwoLinkArm, TwoLinkParams};
 use std::path::PathBuf;
@@ -49,6 +49,19 @@ fn numeric(
     y
 }
 
+/// How far the symbolic regressor of `file` may be from the numeric one, relative to
+/// max |Y|: rounding (1e-12) where the URDF's angles are exact to the last digit, and
+/// [`SNAP_TOLERANCE`] for the UR5, whose `rpy = 1.57079632679` leaves a cosine of
+/// 4.9e-12 that the symbolic model snaps to 0 (so that no coefficient of that size is
+/// printed).
+fn tolerance(file: &str) -> f64 {
+    if file.contains("ur5") {
+        SNAP_TOLERANCE
+    } else {
+        1e-12
+    }
+}
+
 fn check_urdf(file: &str) {
     let model = Model::from_urdf_file(root().join(file)).unwrap();
     let n = model.dof();
@@ -57,16 +70,19 @@ fn check_urdf(file: &str) {
         for coriolis in [CoriolisVariant::Exact, CoriolisVariant::PaperHalfMdot] {
             let s = symbolic_regressor(&model, kind, coriolis);
             assert_eq!((s.nrows(), s.ncols()), (n, model.num_params()));
+            let mut worst = 0.0f64;
             for _ in 0..3 {
                 let x = inputs(&mut rng, kind, n);
                 let refs: Vec<&[f64]> = x.iter().map(Vec::as_slice).collect();
                 let got = s.eval(&refs).unwrap();
                 let want = numeric(&model, kind, coriolis, &x);
                 let err = (&got - &want).amax() / want.amax();
-                assert!(err < 1e-12, "{file} {kind} {coriolis:?}: {err:e}");
+                assert!(err < tolerance(file), "{file} {kind} {coriolis:?}: {err:e}");
+                worst = worst.max(err);
             }
             println!(
-                "{file} {kind} {coriolis:?}: {} of {} entries nonzero, {:?}",
+                "{file} {kind} {coriolis:?}: {} of {} entries nonzero, symbolic vs numeric \
+                 {worst:.1e} x max |Y|, {:?}",
                 s.nonzero().len(),
                 n * model.num_params(),
                 s.rust_function("y").program().unwrap().ops()

@@ -41,20 +41,19 @@ struct StatesFile {
     unknown: BTreeMap<String, IgnoredAny>,
 }
 
-/// The joint vectors a command reads from each sample.
+/// The joint vectors a command reads from each sample: `q` first, which every sample
+/// must hold, then the rates and accelerations, zeros when absent (the same default in
+/// every command that reads a states file).
 pub struct Fields<'a> {
-    /// The field names, in the order the command reads them.
+    /// The field names, in the order the command reads them; the first is required.
     pub names: &'a [&'a str],
-    /// How many of `names`, from the first, each sample must hold; the others may be
-    /// absent.
-    pub required: usize,
     /// What the fields are the inputs of (`--kind paper`), for the messages.
     pub of: Option<String>,
 }
 
 /// One checked sample: per name of [`Fields::names`], its values (as many as the robot
-/// has joints, all finite), or `None` for an absent optional field.
-pub type Sample = Vec<Option<Vec<f64>>>;
+/// has joints, all finite; zeros for an absent field after the first).
+pub type Sample = Vec<Vec<f64>>;
 
 /// Reads the states file at `path` and checks every sample against `fields` for a robot
 /// whose joints (coordinates), in model order, are `joints`; `mimic` are its coupled mimic
@@ -130,7 +129,7 @@ pub fn read(
                 let bad = |why: String| CliError::input(format!("{file}: sample {k}: {why}"));
                 let mut sample = check_sample(s, fields, n).map_err(bad)?;
                 if let Some(order) = &order {
-                    for v in sample.iter_mut().flatten() {
+                    for v in &mut sample {
                         let mut x = vec![0.0; n];
                         for (f, &i) in order.iter().enumerate() {
                             x[i] = v[f];
@@ -204,15 +203,15 @@ fn check_sample(mut s: RawSample, fields: &Fields<'_>, n: usize) -> Result<Sampl
     let mut out = Vec::with_capacity(fields.names.len());
     for (i, f) in fields.names.iter().enumerate() {
         let v = match s.remove(*f) {
-            None if i < fields.required => {
+            None if i == 0 => {
                 let who = fields.of.as_deref().unwrap_or("each sample");
                 return Err(format!(
-                    "{f} is missing ({who} needs {})",
-                    fields.names[..fields.required].join(", ")
+                    "{f} is missing ({who} needs {f}; {} default to zeros)",
+                    fields.names[1..].join(", ")
                 ));
             }
             None => {
-                out.push(None);
+                out.push(vec![0.0; n]);
                 continue;
             }
             Some(Shaped::Other(_)) => return Err(format!("{f} is not an array")),
@@ -233,7 +232,7 @@ fn check_sample(mut s: RawSample, fields: &Fields<'_>, n: usize) -> Result<Sampl
                 Shaped::Other(e) => Err(format!("{f}[{j}] = {e} is not a finite number")),
             })
             .collect::<Result<Vec<f64>, String>>()?;
-        out.push(Some(x));
+        out.push(x);
     }
     Ok(out)
 }

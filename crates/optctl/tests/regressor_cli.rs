@@ -302,9 +302,9 @@ fn bad_input_is_exit_code_2_with_file_sample_and_field() {
     for (name, text, extra, needle) in [
         (
             "r_missing.json",
-            r#"{"samples": [{"q": [0, 0], "qd": [0, 0]}]}"#,
+            r#"{"samples": [{"qd": [0, 0], "qdd": [0, 0]}]}"#,
             &[][..],
-            "sample 0: qdd is missing (--kind standard needs q, qd, qdd)",
+            "sample 0: q is missing (--kind standard needs q; qd, qdd default to zeros)",
         ),
         (
             "r_length.json",

@@ -29,4 +29,6 @@ pub use partition::{ParamPartition, PartitionError};
 pub use recursive::{RegressorInput, regressor};
 pub use slotine_li::regressor_slotine_li;
 pub use standard::regressor_standard;
-pub use symbolic::{RegressorKind, SymbolicRegressor, UnknownKind, symbolic_regressor};
+pub use symbolic::{
+    RegressorKind, SNAP_TOLERANCE, SymbolicRegressor, UnknownKind, symbolic_regressor,
+};

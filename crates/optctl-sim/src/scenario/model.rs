@@ -33,8 +33,10 @@ pub enum ModelSpec {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Coriolis {
-    /// C = 1/2 Mdot, as printed in eq (55).
+    /// C = 1/2 Mdot, as printed in eq (55); also spelled `"half-mdot"`, as on the
+    /// command line.
     #[default]
+    #[serde(alias = "half-mdot")]
     Paper,
     /// The Christoffel C.
     Exact,
@@ -70,7 +72,7 @@ fn default_l2() -> f64 {
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct TwoLinkSpec {
-    /// "paper" (C = 1/2 Mdot, as printed) or "exact".
+    /// "paper" or "half-mdot" (C = 1/2 Mdot, as printed) or "exact".
     #[serde(default)]
     pub coriolis: Coriolis,
     /// Mass of link 1 \[kg\].

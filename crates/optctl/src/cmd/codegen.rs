@@ -1,11 +1,12 @@
 //! `optctl codegen ROBOT --out FILE.rs [--kind standard|slotine-li|paper] [--name NAME]
-//! [--coriolis exact|half-mdot]`: the regressor as a dependency-free Rust function of
+//! [--coriolis exact|half-mdot|paper]`: the regressor as a dependency-free Rust function of
 //! straight-line code (common subexpressions computed once), from the symbolic regressor.
 //!
 //! The function is `pub fn NAME(q: &[f64; n], qd: &[f64; n], <kind inputs>, y: &mut [[f64;
 //! p]; n])` with the kind's inputs `qdd` (standard), `v, a` (slotine-li) or `a, z, t_11:
 //! &[f64; 1]` (paper); `y[i][j]` is joint i, parameter j (layout of the model's parameter
-//! vector).
+//! vector). Its doc comment ends with the index map: one line per joint index (its joint's
+//! name, variables and row) and per parameter index (its name).
 
 use std::path::PathBuf;
 

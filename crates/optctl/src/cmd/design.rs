@@ -26,7 +26,8 @@ use crate::output::{json_text, rows, write_stdout};
 pub struct DesignArgs {
     /// The robot (URDF).
     pub urdf: PathBuf,
-    /// The pose q0 of M0 = M(q0), comma separated (zeros when absent).
+    /// The pose q0 of M0 = M(q0), comma separated, one value per joint or one for all
+    /// (zeros when absent).
     #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
     pub q0: Option<Vec<f64>>,
     /// Rate of q~ on the surface z1 = 0 [1/s].
@@ -120,9 +121,14 @@ pub fn time_constants_text(names: &[String], rates: &LoopRates) -> String {
     out
 }
 
-/// The pose `q0` (zeros when absent), checked against the robot.
+/// The pose `q0`, checked against the robot: one value per joint, or one value for every
+/// joint (a number broadcasts, as in scenarios' matrices); zeros when absent.
 pub fn pose(q0: Option<&[f64]>, n: usize, names: &[String]) -> Result<Vec<f64>, CliError> {
-    let q = q0.map_or(vec![0.0; n], <[f64]>::to_vec);
+    let q = match q0 {
+        None => vec![0.0; n],
+        Some(&[x]) => vec![x; n],
+        Some(q) => q.to_vec(),
+    };
     if q.len() != n {
         return Err(CliError::input(format!(
             "--q0 has {} values, the robot has {n} joints ({})",

@@ -65,10 +65,8 @@ const FIELDS: [&str; 3] = ["q", "qd", "qdd"];
 /// Run `optctl dynamics`.
 pub fn run(args: &DynamicsArgs) -> Result<(), CliError> {
     let model = args.model.load(&args.urdf)?;
-    let n = model.dof();
     let fields = states::Fields {
         names: &FIELDS,
-        required: 1,
         of: None,
     };
     let states = states::read(
@@ -79,9 +77,8 @@ pub fn run(args: &DynamicsArgs) -> Result<(), CliError> {
     )?;
     let mut data = Data::new(&model);
     let mut samples = Vec::with_capacity(states.len());
-    let zeros = vec![0.0; n];
     for (k, s) in states.iter().enumerate() {
-        let [q, qd, qdd] = [0, 1, 2].map(|i| s[i].as_deref().unwrap_or(&zeros));
+        let [q, qd, qdd] = [0, 1, 2].map(|i| s[i].as_slice());
         let tau = rnea(&model, &mut data, q, qd, qdd).to_vec();
         let g = gravity(&model, &mut data, q).to_vec();
         let m = rows(crba(&model, &mut data, q));

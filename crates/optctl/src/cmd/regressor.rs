@@ -1,5 +1,5 @@
 //! `optctl regressor ROBOT (--states FILE | --symbolic) [--kind standard|slotine-li|paper]
-//! [--t11 X] [--unknown NAMES] [--json] [--latex] [--simplify] [--coriolis exact|half-mdot]`:
+//! [--t11 X] [--unknown NAMES] [--json] [--latex] [--simplify] [--coriolis exact|half-mdot|paper]`:
 //! the regressor `Y` with `Y theta` = the rigid-body terms (standard: `M qdd + C qd + G`;
 //! Slotine-Li: `M a + C(q, qd) v + G`; paper, eq 47: `M a - 1/2 Mdot z + t11 (C qd + G)`),
 //! numerically at the states of a JSON file or as closed-form expressions.
@@ -54,12 +54,14 @@ impl KindArg {
     }
 }
 
-/// Which Coriolis matrix the velocity terms use.
+/// Which Coriolis matrix the velocity terms use. The spellings are those of a scenario's
+/// `coriolis` key too: `exact`, and `half-mdot` or its alias `paper`.
 #[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
 pub enum CoriolisArg {
     /// The Christoffel-consistent Coriolis matrix (Mdot = C + C').
     Exact,
-    /// C = 1/2 Mdot, as in the paper's example (eq 55).
+    /// C = 1/2 Mdot, as in the paper's example (eq 55); also spelled `paper`.
+    #[value(alias = "paper")]
     HalfMdot,
 }
 
@@ -75,14 +77,16 @@ pub struct RegressorArgs {
     /// States file (JSON): `{"joints": [..], "samples": [{...}]}` with, per sample, `q`,
     /// `qd` and `qdd` (standard), `q`, `qd`, `v`, `a` (slotine-li) or `q`, `qd`, `a`, `z`
     /// (paper), one value per joint in the order of `joints` (the robot's joint names, each
-    /// once, mapped by name) or, without `joints`, in the model's joint order.
+    /// once, mapped by name) or, without `joints`, in the model's joint order; a missing
+    /// vector other than `q` means zeros, as in `optctl dynamics`.
     #[arg(long, conflicts_with = "symbolic")]
     pub states: Option<PathBuf>,
     /// The scalar t11 of T11 = t11 I (required by --kind paper with --states).
     #[arg(long, allow_negative_numbers = true)]
     pub t11: Option<f64>,
     /// Print the regressor entries as closed-form expressions in the variables q0.., qd0..,
-    /// and qdd0.. / v0.., a0.. / a0.., z0.., t_11 (0-based joint index).
+    /// and qdd0.. / v0.., a0.. / a0.., z0.., t_11 (0-based joint index), after a header
+    /// that maps every joint index to its joint and every parameter index to its name.
     #[arg(long)]
     pub symbolic: bool,
     /// With --symbolic: print LaTeX (one `... &= ... \\` line per entry) instead of text.
@@ -266,6 +270,9 @@ fn symbolic(
             .collect::<Vec<_>>()
             .join(", ")
     );
+    for l in s.index_map(false) {
+        let _ = writeln!(out, "{c} {l}");
+    }
     let name = |j: usize| &s.param_names[j];
     let line = |out: &mut String, lhs_text: String, lhs_tex: String, e: &Sym| {
         if args.latex {
@@ -400,13 +407,9 @@ fn numeric(
     let names = fields(kind);
     let fields = states::Fields {
         names: &names,
-        required: names.len(),
         of: Some(format!("--kind {kind}")),
     };
-    let samples: Vec<Vec<Vec<f64>>> = states::read(states, &fields, &joints, &mimic)?
-        .into_iter()
-        .map(|s| s.into_iter().flatten().collect())
-        .collect();
+    let samples = states::read(states, &fields, &joints, &mimic)?;
     let part = if args.unknown.is_empty() {
         None
     } else {

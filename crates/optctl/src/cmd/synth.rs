@@ -35,7 +35,8 @@ pub struct SynthArgs {
     /// z1 = 0, eig Q11^-1 K; fast: z1, eig M^-1 R^-1). Gives n for scalar Q and R.
     #[arg(long)]
     pub urdf: Option<PathBuf>,
-    /// The pose of the time constants, comma separated (zeros when absent; with --urdf).
+    /// The pose of the time constants, comma separated, one value per joint or one for
+    /// all (zeros when absent; with --urdf).
     #[arg(
         long,
         value_delimiter = ',',
