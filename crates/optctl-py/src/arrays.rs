@@ -18,6 +18,11 @@ use numpy::{
 use pyo3::prelude::*;
 use std::os::raw::c_int;
 
+use crate::errors::model_err;
+
+/// An argument as Python passes it: an array, or anything numpy converts to one.
+pub type In<'py> = Bound<'py, PyAny>;
+
 /// A float64 array argument.
 pub struct Arg<'py> {
     /// The argument's name in messages (`q`, `qd`, `Q`, ...).
@@ -210,6 +215,16 @@ pub fn check_finite(name: &str, v: &[f64], state: Option<usize>) -> Result<(), S
             Some(k) => format!("{name}[{k}, {i}] = {} is not finite", v[i]),
         }),
     }
+}
+
+/// The argument `obj` called `name` as a new vector of `n` finite values (a `ModelError`
+/// naming the argument and its shape otherwise): the one reader of 1-D arguments that are
+/// kept (parameters, estimates, gravity).
+pub fn vector_arg(obj: &Bound<'_, PyAny>, name: &'static str, n: usize) -> PyResult<Vec<f64>> {
+    let a = Arg::extract(obj, name).map_err(model_err)?;
+    let mut s = vec![0.0; n];
+    let v = a.vector(n, &mut s).map_err(model_err)?;
+    Ok(v.to_vec())
 }
 
 /// A new 1-D array holding `v`.

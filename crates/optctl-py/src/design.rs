@@ -81,8 +81,18 @@ pub fn synthesize(
 /// (28), the optimal feedback `u* = -gain x~` (eqs 23, 31) and the residual of eq (22) /
 /// (32).
 #[pyclass(module = "optctl", name = "Design", frozen)]
+#[derive(Clone)]
 pub struct PyDesign {
     pub(crate) design: Design,
+}
+
+impl PyDesign {
+    /// A copy of `design` for Python.
+    pub fn of(design: &Design) -> Self {
+        PyDesign {
+            design: design.clone(),
+        }
+    }
 }
 
 #[pymethods]

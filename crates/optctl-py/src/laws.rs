@@ -8,7 +8,7 @@ use numpy::PyArray1;
 use optctl_ctrl::select_parameters;
 use pyo3::prelude::*;
 
-use crate::arrays::{Arg, vector_out};
+use crate::arrays::{Arg, In, vector_arg, vector_out};
 use crate::design::{PyDesign, design_of, matrix_out};
 use crate::errors::{ctrl_err, model_err, synth_err};
 use crate::law_core::{AdaptiveCore, BuildError, OptimalCore, Sample};
@@ -20,7 +20,7 @@ const NAMES: [&str; 5] = ["q", "qd", "q_r", "qd_r", "qdd_r"];
 
 /// Reads the five vectors of a sample (length n each) and calls `f` with them.
 fn with_sample<'py, R>(
-    objs: [&Bound<'py, PyAny>; 5],
+    objs: [&In<'py>; 5],
     n: usize,
     scratch: &mut [Vec<f64>; 5],
     f: impl FnOnce(&Sample<'_>) -> PyResult<R>,
@@ -52,8 +52,15 @@ fn scratch(n: usize) -> [Vec<f64>; 5] {
 #[pyclass(module = "optctl", name = "OptimalLaw")]
 pub struct PyOptimalLaw {
     core: OptimalCore,
+    /// The design (T11, T12, K, ...).
+    #[pyo3(get)]
+    design: PyDesign,
+    /// The controller's model.
+    #[pyo3(get)]
     model: Py<PyModel>,
-    n: usize,
+    /// Number of joints n.
+    #[pyo3(get)]
+    dof: usize,
     scratch: [Vec<f64>; 5],
 }
 
@@ -73,9 +80,10 @@ impl PyOptimalLaw {
         let design = design_of(Some(n), Q, R, S)?;
         let core = OptimalCore::new(&m, design).map_err(ctrl_err)?;
         Ok(PyOptimalLaw {
+            design: PyDesign::of(core.design()),
             core,
             model: model.unbind(),
-            n,
+            dof: n,
             scratch: scratch(n),
         })
     }
@@ -85,16 +93,19 @@ impl PyOptimalLaw {
     fn torque<'py>(
         &mut self,
         py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-        qd: &Bound<'py, PyAny>,
-        q_r: &Bound<'py, PyAny>,
-        qd_r: &Bound<'py, PyAny>,
-        qdd_r: &Bound<'py, PyAny>,
+        q: &In<'py>,
+        qd: &In<'py>,
+        q_r: &In<'py>,
+        qd_r: &In<'py>,
+        qdd_r: &In<'py>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let core = &mut self.core;
-        with_sample([q, qd, q_r, qd_r, qdd_r], self.n, &mut self.scratch, |x| {
-            core.torque(x).map(|t| vector_out(py, t)).map_err(ctrl_err)
-        })
+        with_sample(
+            [q, qd, q_r, qd_r, qdd_r],
+            self.dof,
+            &mut self.scratch,
+            |x| core.torque(x).map(|t| vector_out(py, t)).map_err(ctrl_err),
+        )
     }
 
     /// z1 = T11 qd~ + T12 q~ (12) at the last call (None before the first).
@@ -108,28 +119,11 @@ impl PyOptimalLaw {
     fn V(&mut self) -> Option<f64> {
         self.core.lyapunov()
     }
-    /// The design (T11, T12, K, ...).
-    #[getter]
-    fn design(&self) -> PyDesign {
-        PyDesign {
-            design: self.core.design().clone(),
-        }
-    }
-    /// The controller's model.
-    #[getter]
-    fn model(&self, py: Python<'_>) -> Py<PyModel> {
-        self.model.clone_ref(py)
-    }
-    /// Number of joints n.
-    #[getter]
-    fn dof(&self) -> usize {
-        self.n
-    }
 
     fn __repr__(&self) -> String {
         format!(
             "OptimalLaw(dof={}, scalar_t11={:?})",
-            self.n,
+            self.dof,
             self.core.design().scalar_t11
         )
     }
@@ -150,19 +144,26 @@ impl PyOptimalLaw {
 #[pyclass(module = "optctl", name = "AdaptiveLaw")]
 pub struct PyAdaptiveLaw {
     pub(crate) core: AdaptiveCore,
+    /// The design (T11, T12, K, ...).
+    #[pyo3(get)]
+    design: PyDesign,
+    /// The controller's model (with its URDF values; the law's copy carries thetahat).
+    #[pyo3(get)]
     model: Py<PyModel>,
-    n: usize,
+    /// Number of joints n.
+    #[pyo3(get)]
+    dof: usize,
     scratch: [Vec<f64>; 5],
 }
 
 impl PyAdaptiveLaw {
     fn sample<'py, R>(
         &mut self,
-        objs: [&Bound<'py, PyAny>; 5],
+        objs: [&In<'py>; 5],
         f: impl FnOnce(&mut AdaptiveCore, &Sample<'_>) -> PyResult<R>,
     ) -> PyResult<R> {
         let core = &mut self.core;
-        with_sample(objs, self.n, &mut self.scratch, |x| f(core, x))
+        with_sample(objs, self.dof, &mut self.scratch, |x| f(core, x))
     }
 }
 
@@ -193,11 +194,7 @@ impl PyAdaptiveLaw {
             .map_err(synth_err)?;
         let th0 = match thetahat0 {
             None => None,
-            Some(obj) => {
-                let a = Arg::extract(obj, "thetahat0").map_err(model_err)?;
-                let mut s = vec![0.0; p];
-                Some(a.vector(p, &mut s).map_err(model_err)?.to_vec())
-            }
+            Some(obj) => Some(vector_arg(obj, "thetahat0", p)?),
         };
         let core =
             AdaptiveCore::new(&m, design, &names, kt, th0.as_deref()).map_err(|e| match e {
@@ -205,9 +202,10 @@ impl PyAdaptiveLaw {
                 BuildError::Input(s) => model_err(s),
             })?;
         Ok(PyAdaptiveLaw {
+            design: PyDesign::of(core.design()),
             core,
             model: model.unbind(),
-            n,
+            dof: n,
             scratch: scratch(n),
         })
     }
@@ -217,11 +215,11 @@ impl PyAdaptiveLaw {
     fn torque<'py>(
         &mut self,
         py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-        qd: &Bound<'py, PyAny>,
-        q_r: &Bound<'py, PyAny>,
-        qd_r: &Bound<'py, PyAny>,
-        qdd_r: &Bound<'py, PyAny>,
+        q: &In<'py>,
+        qd: &In<'py>,
+        q_r: &In<'py>,
+        qd_r: &In<'py>,
+        qdd_r: &In<'py>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         self.sample([q, qd, q_r, qd_r, qdd_r], |c, x| {
             c.eval(x).map_err(ctrl_err)?;
@@ -234,11 +232,11 @@ impl PyAdaptiveLaw {
     fn thetahat_dot<'py>(
         &mut self,
         py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-        qd: &Bound<'py, PyAny>,
-        q_r: &Bound<'py, PyAny>,
-        qd_r: &Bound<'py, PyAny>,
-        qdd_r: &Bound<'py, PyAny>,
+        q: &In<'py>,
+        qd: &In<'py>,
+        q_r: &In<'py>,
+        qd_r: &In<'py>,
+        qdd_r: &In<'py>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         self.sample([q, qd, q_r, qd_r, qdd_r], |c, x| {
             c.eval(x).map_err(ctrl_err)?;
@@ -255,11 +253,11 @@ impl PyAdaptiveLaw {
         &mut self,
         py: Python<'py>,
         dt: f64,
-        q: &Bound<'py, PyAny>,
-        qd: &Bound<'py, PyAny>,
-        q_r: &Bound<'py, PyAny>,
-        qd_r: &Bound<'py, PyAny>,
-        qdd_r: &Bound<'py, PyAny>,
+        q: &In<'py>,
+        qd: &In<'py>,
+        q_r: &In<'py>,
+        qd_r: &In<'py>,
+        qdd_r: &In<'py>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         if !(dt >= 0.0 && dt.is_finite()) {
             return Err(model_err(format!(
@@ -279,11 +277,8 @@ impl PyAdaptiveLaw {
     }
     #[setter]
     fn set_thetahat(&mut self, value: &Bound<'_, PyAny>) -> PyResult<()> {
-        let p = self.core.thetahat().len();
-        let a = Arg::extract(value, "thetahat").map_err(model_err)?;
-        let mut s = vec![0.0; p];
-        let v = a.vector(p, &mut s).map_err(model_err)?;
-        self.core.set_thetahat(v).map_err(model_err)
+        let v = vector_arg(value, "thetahat", self.core.thetahat().len())?;
+        self.core.set_thetahat(&v).map_err(model_err)
     }
     /// Names of the unknown parameters, in thetahat order.
     #[getter]
@@ -320,34 +315,14 @@ impl PyAdaptiveLaw {
     /// V_X (50) at the last call for the true values `theta` of the unknown parameters:
     /// V + 1/2 (thetahat - theta)' K_theta (thetahat - theta) (None before the first call).
     fn V_X(&mut self, theta: &Bound<'_, PyAny>) -> PyResult<Option<f64>> {
-        let p = self.core.thetahat().len();
-        let a = Arg::extract(theta, "theta").map_err(model_err)?;
-        let mut s = vec![0.0; p];
-        let v = a.vector(p, &mut s).map_err(model_err)?;
-        Ok(self.core.lyapunov_x(v))
-    }
-    /// The design (T11, T12, K, ...).
-    #[getter]
-    fn design(&self) -> PyDesign {
-        PyDesign {
-            design: self.core.design().clone(),
-        }
-    }
-    /// The controller's model (with its URDF values; the law's copy carries thetahat).
-    #[getter]
-    fn model(&self, py: Python<'_>) -> Py<PyModel> {
-        self.model.clone_ref(py)
-    }
-    /// Number of joints n.
-    #[getter]
-    fn dof(&self) -> usize {
-        self.n
+        let v = vector_arg(theta, "theta", self.core.thetahat().len())?;
+        Ok(self.core.lyapunov_x(&v))
     }
 
     fn __repr__(&self) -> String {
         format!(
             "AdaptiveLaw(dof={}, unknown={:?}, t11={})",
-            self.n,
+            self.dof,
             self.core.law().unknown_names(),
             self.t11()
         )

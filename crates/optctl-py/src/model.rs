@@ -10,11 +10,14 @@ use optctl_dyn::{MimicMode, Model, UrdfOptions};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
-use crate::arrays::{Arg, vector_out};
+use crate::arrays::{In, vector_arg, vector_out};
 use crate::batch::evaluate;
 use crate::errors::model_err;
 use crate::kernels::{Kernel, Workspace};
 use crate::partition::PyPartition;
+
+/// A dynamics result: one array, or a batch of them (see [`crate::batch`]).
+type Out<'py> = PyResult<Bound<'py, PyAny>>;
 
 /// The URDF reading options. `strict` refuses what a lenient load accepts with a warning
 /// (inertias violating the triangle inequality).
@@ -62,12 +65,7 @@ impl PyModel {
         PyModel::new(model, self.mimic_mode, self.warnings.clone())
     }
 
-    fn eval<'py>(
-        &self,
-        py: Python<'py>,
-        kernel: Kernel,
-        objs: &[&Bound<'py, PyAny>],
-    ) -> PyResult<Bound<'py, PyAny>> {
+    fn eval<'py>(&self, py: Python<'py>, kernel: Kernel, objs: &[&In<'py>]) -> Out<'py> {
         evaluate(py, &self.model, &self.ws, kernel, objs)
     }
 }
@@ -79,9 +77,7 @@ fn mimic_mode(mimic: &str) -> PyResult<MimicMode> {
 }
 
 fn gravity_of(g: &Bound<'_, PyAny>) -> PyResult<[f64; 3]> {
-    let a = Arg::extract(g, "gravity").map_err(model_err)?;
-    let mut s = [0.0; 3];
-    let v = a.vector(3, &mut s).map_err(model_err)?;
+    let v = vector_arg(g, "gravity", 3)?;
     Ok([v[0], v[1], v[2]])
 }
 
@@ -257,12 +253,8 @@ impl PyModel {
     /// A copy with the inertial parameters `theta` (layout of `params`); each body must be
     /// physically consistent, else `ModelError`.
     fn with_params(&self, theta: &Bound<'_, PyAny>) -> PyResult<Self> {
-        let a = Arg::extract(theta, "theta").map_err(model_err)?;
-        let mut s = vec![0.0; self.model.num_params()];
-        let t = a
-            .vector(self.model.num_params(), &mut s)
-            .map_err(model_err)?;
-        let m = self.model.with_params(t).map_err(model_err)?;
+        let t = vector_arg(theta, "theta", self.model.num_params())?;
+        let m = self.model.with_params(&t).map_err(model_err)?;
         Ok(self.derived(m))
     }
 
@@ -273,53 +265,29 @@ impl PyModel {
     }
 
     /// Inverse dynamics, eq (1): `tau = M(q) qdd + C(q, qd) qd + G(q)` (RNEA).
-    fn rnea<'py>(
-        &self,
-        py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-        qd: &Bound<'py, PyAny>,
-        qdd: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, PyAny>> {
+    fn rnea<'py>(&self, py: Python<'py>, q: &In<'py>, qd: &In<'py>, qdd: &In<'py>) -> Out<'py> {
         self.eval(py, Kernel::Rnea, &[q, qd, qdd])
     }
 
     /// The joint-space inertia matrix `M(q)` of eq (1) (CRBA), shape `(n, n)`.
-    fn mass_matrix<'py>(
-        &self,
-        py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, PyAny>> {
+    fn mass_matrix<'py>(&self, py: Python<'py>, q: &In<'py>) -> Out<'py> {
         self.eval(py, Kernel::MassMatrix, &[q])
     }
 
     /// The Christoffel-consistent Coriolis matrix `C(q, qd)` of eq (1): `Mdot - 2C` is
     /// skew-symmetric and `Mdot = C + C'`.
-    fn coriolis<'py>(
-        &self,
-        py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-        qd: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, PyAny>> {
+    fn coriolis<'py>(&self, py: Python<'py>, q: &In<'py>, qd: &In<'py>) -> Out<'py> {
         self.eval(py, Kernel::Coriolis, &[q, qd])
     }
 
     /// The generalized gravity `G(q)` of eq (1).
-    fn generalized_gravity<'py>(
-        &self,
-        py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, PyAny>> {
+    fn generalized_gravity<'py>(&self, py: Python<'py>, q: &In<'py>) -> Out<'py> {
         self.eval(py, Kernel::Gravity, &[q])
     }
 
     /// The time derivative of the inertia matrix along `qd`, `Mdot(q, qd)` (in V (28) and
     /// the control variable u of eq (11)).
-    fn mdot<'py>(
-        &self,
-        py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-        qd: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, PyAny>> {
+    fn mdot<'py>(&self, py: Python<'py>, q: &In<'py>, qd: &In<'py>) -> Out<'py> {
         self.eval(py, Kernel::Mdot, &[q, qd])
     }
 
@@ -328,10 +296,10 @@ impl PyModel {
     fn forward_dynamics<'py>(
         &self,
         py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-        qd: &Bound<'py, PyAny>,
-        tau: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, PyAny>> {
+        q: &In<'py>,
+        qd: &In<'py>,
+        tau: &In<'py>,
+    ) -> Out<'py> {
         self.eval(py, Kernel::ForwardDynamics, &[q, qd, tau])
     }
 
@@ -339,10 +307,10 @@ impl PyModel {
     fn regressor<'py>(
         &self,
         py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-        qd: &Bound<'py, PyAny>,
-        qdd: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, PyAny>> {
+        q: &In<'py>,
+        qd: &In<'py>,
+        qdd: &In<'py>,
+    ) -> Out<'py> {
         self.eval(py, Kernel::Regressor, &[q, qd, qdd])
     }
 
@@ -350,11 +318,11 @@ impl PyModel {
     fn regressor_slotine_li<'py>(
         &self,
         py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-        qd: &Bound<'py, PyAny>,
-        v: &Bound<'py, PyAny>,
-        a: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, PyAny>> {
+        q: &In<'py>,
+        qd: &In<'py>,
+        v: &In<'py>,
+        a: &In<'py>,
+    ) -> Out<'py> {
         self.eval(py, Kernel::RegressorSlotineLi, &[q, qd, v, a])
     }
 
@@ -364,12 +332,12 @@ impl PyModel {
     fn regressor_paper<'py>(
         &self,
         py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-        qd: &Bound<'py, PyAny>,
-        a: &Bound<'py, PyAny>,
-        z: &Bound<'py, PyAny>,
+        q: &In<'py>,
+        qd: &In<'py>,
+        a: &In<'py>,
+        z: &In<'py>,
         t11: f64,
-    ) -> PyResult<Bound<'py, PyAny>> {
+    ) -> Out<'py> {
         if !t11.is_finite() {
             return Err(model_err(format!("t11 = {t11} is not finite")));
         }

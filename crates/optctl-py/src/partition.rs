@@ -8,7 +8,7 @@ use optctl_dyn::regressor::ParamPartition;
 use pyo3::prelude::*;
 use pyo3::types::{PyString, PyTuple};
 
-use crate::arrays::{Arg, array_out, data_mut, shape_text, vector_out};
+use crate::arrays::{Arg, array_out, data_mut, shape_text, vector_arg, vector_out};
 use crate::errors::{ctrl_err, model_err};
 
 /// Names from a string or a sequence of strings.
@@ -132,11 +132,8 @@ impl PyPartition {
         py: Python<'py>,
         theta_u: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let a = Arg::extract(theta_u, "theta_u").map_err(model_err)?;
-        let u = self.part.unknown().len();
-        let mut s = vec![0.0; u];
-        let t = a.vector(u, &mut s).map_err(model_err)?;
-        Ok(vector_out(py, &self.part.assemble(t)))
+        let t = vector_arg(theta_u, "theta_u", self.part.unknown().len())?;
+        Ok(vector_out(py, &self.part.assemble(&t)))
     }
 
     fn __repr__(&self) -> String {
