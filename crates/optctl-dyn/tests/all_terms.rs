@@ -1,6 +1,7 @@
-//! The all-terms pass against the single algorithms: bias, G, M and qdd bit for bit,
-//! `Mdot z` against the matrix `Mdot` times `z`, on chains, a branched tree with a
-//! prismatic joint and the analytic two-link arm (the trait's default).
+//! The all-terms pass against the single algorithms: bias, M and qdd bit for bit, G to
+//! rounding (it comes from the composite inertias), `Mdot z` against the matrix `Mdot`
+//! times `z`, on chains, a branched tree with a prismatic joint and the analytic two-link
+//! arm (the trait's default).
 
 use nalgebra::DMatrix;
 use optctl_core::rng::{Lcg64, Rng64};
@@ -35,7 +36,17 @@ fn check_model(name: &str) {
             .to_vec();
         let mdot = mass_matrix_derivative(&model, &mut data, &q, &qd).clone();
         assert_eq!(terms.m, m, "{name}: M");
-        assert_eq!(terms.g, g, "{name}: G");
+        // G from the composite inertias: the gravity recursion's value to rounding.
+        let gscale = g.iter().fold(1.0f64, |a, x| a.max(x.abs()));
+        for i in 0..n {
+            let err = (terms.g[i] - g[i]).abs();
+            assert!(
+                err < 1e-13 * gscale,
+                "{name}: G[{i}] = {} vs {} (error {err:e})",
+                terms.g[i],
+                g[i]
+            );
+        }
         assert_eq!(terms.qdd, qdd, "{name}: qdd");
         // qdd solves M qdd = tau - bias.
         let res = &m * nalgebra::DVector::from_column_slice(&qdd);

@@ -46,9 +46,8 @@ pub struct AllTerms {
     a: Vec<Motion<f64>>,
     /// RNEA body forces, summed over the subtree in the backward pass.
     f: Vec<Force<f64>>,
-    /// Gravity accelerations (linear only) and forces.
+    /// Gravity accelerations (linear only).
     ag: Vec<Vector3<f64>>,
-    fg: Vec<Force<f64>>,
     /// Bias torques `C(q, qd) qd + G(q)`.
     bias: Vec<f64>,
     /// Twists `V_i` of the joint rates `z` and their rates `e_i = Jdot_i z`.
@@ -92,7 +91,6 @@ impl AllTerms {
             a: Vec::new(),
             f: Vec::new(),
             ag: Vec::new(),
-            fg: Vec::new(),
             vz: Vec::new(),
             ez: Vec::new(),
             fz: Vec::new(),
@@ -124,7 +122,6 @@ impl AllTerms {
             a: vec![Motion::zero(); n],
             f: vec![Force::zero(); n],
             ag: vec![Vector3::zeros(); n],
-            fg: vec![Force::zero(); n],
             vz: vec![Motion::zero(); n],
             ez: vec![Motion::zero(); n],
             fz: vec![Force::zero(); n],
@@ -151,23 +148,25 @@ impl AllTerms {
 ///
 /// - forward pass per body (parent `p`, `S_i` the joint subspace): the RNEA bias
 ///   recursion `v_i = iXp v_p + S_i qd_i`, `a_i = iXp a_p + v_i x S_i qd_i` (`a_0 = -g`),
-///   `f_i = I_i a_i + v_i x* I_i v_i`; the gravity recursion `a^g_i = iRp a^g_p`,
-///   `f^g_i = (h_i x a^g_i, m_i a^g_i)`; and for `Mdot z` the twists of the rates `z`,
+///   `f_i = I_i a_i + v_i x* I_i v_i`; the gravity acceleration `a^g_i = iRp a^g_p`
+///   (linear only); and for `Mdot z` the twists of the rates `z`,
 ///   `V_i = iXp V_p + S_i z_i`, their rates `e_i = iXp e_p + V_i x S_i qd_i` (`= Jdot_i z`)
 ///   and `k_i = I_i e_i + v_i x* I_i V_i`, `h_i = I_i V_i`;
-/// - backward pass, leaves first, with the subtree sums `F_p += pXi* F_i` of `f`, `f^g`,
-///   `k`, `h` and the composite inertias `Ic_p += pXi Ic_i`: `bias_i = S_i' f_i`,
-///   `G_i = S_i' f^g_i`, `(Mdot z)_i = S_i' k_i + (v_i x S_i)' h_i` (the derivative of
+/// - backward pass, leaves first, with the subtree sums `F_p += pXi* F_i` of `f`, `k`,
+///   `h` and the composite inertias `Ic_p += pXi Ic_i`: `bias_i = S_i' f_i`,
+///   `G_i = S_i' Ic_i (0, a^g_i)` (gravity is one uniform spatial acceleration, so the
+///   subtree's gravity force `sum_k iXk* I_k kXi a^g_i` is `Ic_i a^g_i`),
+///   `(Mdot z)_i = S_i' k_i + (v_i x S_i)' h_i` (the derivative of
 ///   `(M z)_i = S_i' sum_k iXk* I_k V_k` in body coordinates, where `I_k` is constant), and
 ///   the CRBA columns `M_ji = S_j' jXi* Ic_i S_i` (Featherstone, RBDA Table 6.2);
 /// - `qdd = M^-1 (tau - bias)` by the tree-sparse Cholesky factorization of that `M`
 ///   (RBDA sec. 6.5).
 ///
-/// `bias`, `G`, `M` and `qdd` carry the floating-point operations of
-/// [`rnea`](super::rnea()) (with `qdd = 0`), [`gravity`](super::gravity()),
-/// [`crba`](super::crba()) and [`forward_dynamics`](super::forward_dynamics()) in the
-/// same order, so they equal those results bit for bit. Costs about one RNEA, one CRBA,
-/// one Cholesky solve and one more force recursion; no allocation.
+/// `bias`, `M` and `qdd` carry the floating-point operations of
+/// [`rnea`](super::rnea()) (with `qdd = 0`), [`crba`](super::crba()) and
+/// [`forward_dynamics`](super::forward_dynamics()) in the same order, so they equal those
+/// results bit for bit; `G` equals [`gravity`](super::gravity()) to rounding. Costs about
+/// one RNEA, one CRBA, one Cholesky solve and one more force recursion; no allocation.
 ///
 /// Errors when `M(q)` is numerically not positive definite (`qdd` is then unspecified; the
 /// other results are valid). Panics if a slice length differs from `model.dof()` or
@@ -215,41 +214,38 @@ fn pass<const C: bool>(
         lin: g0,
     };
     for i in 0..n {
-        let joint = &model.joints[i];
-        let qi = if C { w.jq[i] } else { q[i] };
-        let x = joint.transform_sc(qi, w.sin[i], w.cos[i]);
-        let inertia = &model.inertias[i];
-        let qdi = model.joint_rate::<C>(qd, i);
-        let vj = joint.motion(qdi);
-        let vzj = joint.motion(model.joint_rate::<C>(z, i));
-        let (v, a, ap, vz, ez) = match model.parents[i] {
-            Some(p) => {
-                let v = x.inv_act_motion(&w.v[p]) + vj;
-                let a = x.inv_act_motion(&w.a[p]) + joint.cross_motion(&v, qdi);
-                let vz = x.inv_act_motion(&w.vz[p]) + vzj;
-                let ez = x.inv_act_motion(&w.ez[p]) + joint.cross_motion(&vz, qdi);
-                (v, a, w.ag[p], vz, ez)
-            }
-            // V = S z is parallel to S qd: e = 0.
-            None => (vj, x.inv_act_motion(&a0), g0, vzj, Motion::zero()),
-        };
-        let h = inertia.mul_motion(&v);
-        w.f[i] = inertia.mul_motion(&a) + v.cross_force(&h);
-        let ag = mat_tr_vec(&x.rot, &ap);
-        w.fg[i] = Force {
-            ang: cross(&inertia.h, &ag),
-            lin: ag * inertia.mass,
-        };
-        let hz = inertia.mul_motion(&vz);
-        w.fz[i] = inertia.mul_motion(&ez) + v.cross_force(&hz);
-        w.hz[i] = hz;
-        w.ycrb[i] = *inertia;
-        w.li_x[i] = x;
-        w.v[i] = v;
-        w.a[i] = a;
-        w.ag[i] = ag;
-        w.vz[i] = vz;
-        w.ez[i] = ez;
+        with_static_joint!(&model.joints[i], |joint| {
+            let qi = if C { w.jq[i] } else { q[i] };
+            let x = joint.transform_sc(qi, w.sin[i], w.cos[i]);
+            let inertia = &model.inertias[i];
+            let qdi = model.joint_rate::<C>(qd, i);
+            let vj = joint.motion(qdi);
+            let vzj = joint.motion(model.joint_rate::<C>(z, i));
+            let (v, a, ap, vz, ez) = match model.parents[i] {
+                Some(p) => {
+                    let v = x.inv_act_motion(&w.v[p]) + vj;
+                    let a = x.inv_act_motion(&w.a[p]) + joint.cross_motion(&v, qdi);
+                    let vz = x.inv_act_motion(&w.vz[p]) + vzj;
+                    let ez = x.inv_act_motion(&w.ez[p]) + joint.cross_motion(&vz, qdi);
+                    (v, a, w.ag[p], vz, ez)
+                }
+                // V = S z is parallel to S qd: e = 0.
+                None => (vj, x.inv_act_motion(&a0), g0, vzj, Motion::zero()),
+            };
+            let h = inertia.mul_motion(&v);
+            w.f[i] = inertia.mul_motion(&a) + v.cross_force(&h);
+            let ag = mat_tr_vec(&x.rot, &ap);
+            let hz = inertia.mul_motion(&vz);
+            w.fz[i] = inertia.mul_motion(&ez) + v.cross_force(&hz);
+            w.hz[i] = hz;
+            w.ycrb[i] = *inertia;
+            w.li_x[i] = x;
+            w.v[i] = v;
+            w.a[i] = a;
+            w.ag[i] = ag;
+            w.vz[i] = vz;
+            w.ez[i] = ez;
+        });
     }
     // The CRBA's chain carry (see `crba`): the same additions in the same order.
     let mut carried: Option<Inertia<f64>> = None;
@@ -258,39 +254,44 @@ fn pass<const C: bool>(
     model.begin::<C>(&mut w.mdot_z);
     model.begin_matrix::<C>(&mut w.m);
     for i in (0..n).rev() {
-        let joint = &model.joints[i];
-        let x = w.li_x[i];
-        let (f, fg, fz, hz) = (w.f[i], w.fg[i], w.fz[i], w.hz[i]);
-        model.put::<C>(&mut w.bias, i, joint.project(&f));
-        model.put::<C>(&mut w.g, i, joint.project(&fg));
-        let mdot_z = joint.project(&fz) + joint.cross_motion(&w.v[i], 1.0).dot(&hz);
-        model.put::<C>(&mut w.mdot_z, i, mdot_z);
-        let mut yc = w.ycrb[i];
-        if let Some(c) = carried.take() {
-            yc += c;
-            w.ycrb[i] = yc;
-        }
-        if let Some(p) = model.parents[i] {
-            w.f[p] += x.act_force(&f);
-            w.fg[p] += x.act_force(&fg);
-            w.fz[p] += x.act_force(&fz);
-            w.hz[p] += x.act_force(&hz);
-            let yp = x.act_inertia(&yc);
-            if p + 1 == i {
-                carried = Some(yp);
-            } else {
-                w.ycrb[p] += yp;
+        with_static_joint!(&model.joints[i], |joint| {
+            let x = w.li_x[i];
+            let (f, fz, hz) = (w.f[i], w.fz[i], w.hz[i]);
+            model.put::<C>(&mut w.bias, i, joint.project(&f));
+            let mdot_z = joint.project(&fz) + joint.cross_motion(&w.v[i], 1.0).dot(&hz);
+            model.put::<C>(&mut w.mdot_z, i, mdot_z);
+            let mut yc = w.ycrb[i];
+            if let Some(c) = carried.take() {
+                yc += c;
+                w.ycrb[i] = yc;
             }
-        }
-        let mut fs = joint.inertia_times_subspace(&yc);
-        model.put_entry::<C>(&mut w.m, i, i, joint.project(&fs));
-        let mut j = i;
-        while let Some(p) = model.parents[j] {
-            fs = w.li_x[j].act_force(&fs);
-            j = p;
-            let mij = model.joints[j].project(&fs);
-            model.put_symmetric::<C>(&mut w.m, i, j, mij);
-        }
+            let ag = w.ag[i];
+            let fg = Force {
+                ang: cross(&yc.h, &ag),
+                lin: ag * yc.mass,
+            };
+            model.put::<C>(&mut w.g, i, joint.project(&fg));
+            if let Some(p) = model.parents[i] {
+                w.f[p] += x.act_force(&f);
+                w.fz[p] += x.act_force(&fz);
+                w.hz[p] += x.act_force(&hz);
+                let yp = x.act_inertia(&yc);
+                if p + 1 == i {
+                    carried = Some(yp);
+                } else {
+                    w.ycrb[p] += yp;
+                }
+            }
+            let mut fs = joint.inertia_times_subspace(&yc);
+            model.put_entry::<C>(&mut w.m, i, i, joint.project(&fs));
+            let mut j = i;
+            while let Some(p) = model.parents[j] {
+                fs = w.li_x[j].act_force(&fs);
+                j = p;
+                let mij = model.joints[j].project(&fs);
+                model.put_symmetric::<C>(&mut w.m, i, j, mij);
+            }
+        });
     }
     for i in 0..nc {
         w.qdd[i] = tau[i] - w.bias[i];

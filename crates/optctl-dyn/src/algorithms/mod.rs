@@ -59,6 +59,32 @@ macro_rules! dispatch_coupled {
 }
 pub(crate) use dispatch_coupled;
 
+/// Evaluates `$body` with `$j` bound to a copy of the joint `$joint` whose kind and axis
+/// are literals in each arm (axis `X`, `Y` or `Z`; any other axis keeps its runtime
+/// value), so that after inlining every `match` of the joint's methods inside `$body`
+/// folds away: one branch per body instead of one per joint operation (the same
+/// arithmetic, so the same results).
+macro_rules! with_static_joint {
+    ($joint:expr, |$j:ident| $body:expr) => {
+        with_static_joint!(@arms $joint, $j, $body,
+            [Revolute X] [Revolute Y] [Revolute Z] [Prismatic X] [Prismatic Y] [Prismatic Z])
+    };
+    (@arms $joint:expr, $j:ident, $body:expr, $([$k:ident $a:ident])*) => {{
+        use $crate::joint::{Axis, Joint, JointKind};
+        let joint = *$joint;
+        match (joint.kind, joint.axis) {
+            $((JointKind::$k, Axis::$a) => {
+                let $j = &Joint { kind: JointKind::$k, axis: Axis::$a, ..joint };
+                $body
+            })*
+            _ => {
+                let $j = &joint;
+                $body
+            }
+        }
+    }};
+}
+
 pub mod all_terms;
 pub mod bias;
 pub mod coriolis;

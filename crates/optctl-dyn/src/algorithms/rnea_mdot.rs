@@ -3,7 +3,7 @@
 //! regressors and its adjoint product `Y' z`.
 
 use super::check_len;
-use super::kinematics::{joint_sin_cos, joint_transform};
+use super::kinematics::joint_sin_cos;
 use crate::data::Data;
 use crate::error::{DynError, ModelError, check_length};
 use crate::model::Model;
@@ -226,55 +226,58 @@ fn pass<T: Scalar, const ADJOINT: bool, const C: bool>(
         lin: -model.gravity,
     };
     for i in 0..n {
-        let joint = &model.joints[i];
-        let x = joint_transform::<_, C>(model, data, q, i);
-        let (qdi, zi) = (model.joint_rate::<C>(qd, i), model.joint_rate::<C>(z, i));
-        let s = qdi - zi * half;
-        let vj = joint.motion(qdi);
-        let uj = joint.motion(s);
-        let ws = &mut data.rnea_mdot;
-        // beta = b - v x u by its own recursion (see the docs of `rnea_mdot`).
-        let (v, u, mut b) = match model.parents[i] {
-            Some(p) => {
-                let v = x.inv_act_motion(&data.v[p]) + vj;
-                let up = x.inv_act_motion(&ws.u[p]);
-                let b = x.inv_act_motion(&ws.beta[p]) + joint.cross_motion(&up, qdi);
-                (v, up + uj, b)
-            }
-            // v = S qd is parallel to u = S s: beta = b.
-            None => (vj, uj, x.inv_act_motion(&a0)),
-        };
-        b += joint.motion(model.joint_rate::<C>(a, i));
-        let inertia = &model.inertias[i];
-        if ADJOINT {
-            let dv = joint.cross_motion(&v, zi);
-            ws.dv[i] = match model.parents[i] {
-                Some(p) => x.inv_act_motion(&ws.dv[p]) + dv,
-                None => dv,
+        with_static_joint!(&model.joints[i], |joint| {
+            let qi = if C { data.jq[i] } else { q[i] };
+            let x = joint.transform_sc(qi, data.sin[i], data.cos[i]);
+            let (qdi, zi) = (model.joint_rate::<C>(qd, i), model.joint_rate::<C>(z, i));
+            let s = qdi - zi * half;
+            let vj = joint.motion(qdi);
+            let uj = joint.motion(s);
+            let ws = &mut data.rnea_mdot;
+            // beta = b - v x u by its own recursion (see the docs of `rnea_mdot`).
+            let (v, u, mut b) = match model.parents[i] {
+                Some(p) => {
+                    let v = x.inv_act_motion(&data.v[p]) + vj;
+                    let up = x.inv_act_motion(&ws.u[p]);
+                    let b = x.inv_act_motion(&ws.beta[p]) + joint.cross_motion(&up, qdi);
+                    (v, up + uj, b)
+                }
+                // v = S qd is parallel to u = S s: beta = b.
+                None => (vj, uj, x.inv_act_motion(&a0)),
             };
-        }
-        let iu = inertia.mul_motion(&u);
-        ws.h[i] = inertia.mul_motion(&(v - u));
-        data.f[i] = inertia.mul_motion(&b) + v.cross_force(&iu);
-        data.li_x[i] = x;
-        data.v[i] = v;
-        ws.u[i] = u;
-        ws.beta[i] = b;
+            b += joint.motion(model.joint_rate::<C>(a, i));
+            let inertia = &model.inertias[i];
+            if ADJOINT {
+                let dv = joint.cross_motion(&v, zi);
+                ws.dv[i] = match model.parents[i] {
+                    Some(p) => x.inv_act_motion(&ws.dv[p]) + dv,
+                    None => dv,
+                };
+            }
+            let iu = inertia.mul_motion(&u);
+            ws.h[i] = inertia.mul_motion(&(v - u));
+            data.f[i] = inertia.mul_motion(&b) + v.cross_force(&iu);
+            data.li_x[i] = x;
+            data.v[i] = v;
+            ws.u[i] = u;
+            ws.beta[i] = b;
+        });
     }
     model.begin::<C>(&mut data.tau);
     for i in (0..n).rev() {
-        let joint = &model.joints[i];
-        let f: Force<T> = data.f[i];
-        let h: Force<T> = data.rnea_mdot.h[i];
-        let tau = joint.project(&f) - joint.cross_motion(&data.v[i], T::one()).dot(&h);
-        model.put::<C>(&mut data.tau, i, tau);
-        if let Some(p) = model.parents[i] {
-            let x = &data.li_x[i];
-            let fp = x.act_force(&f);
-            let hp = x.act_force(&h);
-            data.f[p] += fp;
-            data.rnea_mdot.h[p] += hp;
-        }
+        with_static_joint!(&model.joints[i], |joint| {
+            let f: Force<T> = data.f[i];
+            let h: Force<T> = data.rnea_mdot.h[i];
+            let tau = joint.project(&f) - joint.cross_motion(&data.v[i], T::one()).dot(&h);
+            model.put::<C>(&mut data.tau, i, tau);
+            if let Some(p) = model.parents[i] {
+                let x = &data.li_x[i];
+                let fp = x.act_force(&f);
+                let hp = x.act_force(&h);
+                data.f[p] += fp;
+                data.rnea_mdot.h[p] += hp;
+            }
+        });
     }
 }
 
