@@ -22,7 +22,8 @@ pub enum Trajectory {
         /// q_r from the switch on.
         after: Vec<f64>,
     },
-    /// Per joint `q_r = offset + amplitude sin(2 pi freq t + phase)`.
+    /// Per joint `q_r = offset + amplitude sin(2 pi freq t + phase)` (sine and cosine
+    /// together by [`optctl_dyn::trig::sin_cos_f64`], within 1 ulp of `f64::sin_cos`).
     Sine {
         /// Mean position per joint.
         offset: Vec<f64>,
@@ -135,7 +136,7 @@ impl Reference for Trajectory {
             } => {
                 for i in 0..offset.len() {
                     let w = 2.0 * std::f64::consts::PI * freq_hz[i];
-                    let (s, c) = (w * t + phase[i]).sin_cos();
+                    let (s, c) = optctl_dyn::trig::sin_cos_f64(w * t + phase[i]);
                     out.q[i] = offset[i] + amplitude[i] * s;
                     out.qd[i] = amplitude[i] * w * c;
                     out.qdd[i] = -amplitude[i] * w * w * s;
