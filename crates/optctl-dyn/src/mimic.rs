@@ -80,17 +80,6 @@ pub struct MimicJoint {
     pub offset: f64,
 }
 
-/// Where the kinematics of a coupled model take a joint's sine and cosine from.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub(crate) enum JointTrig {
-    /// Its coordinate's (multiplier 1, offset 0: the coordinate's own joint included).
-    Same,
-    /// Its coordinate's with the sine negated (multiplier -1, offset 0).
-    Negated,
-    /// Its own, of `multiplier q + offset`.
-    Own,
-}
-
 /// The map from a model's coordinates to its joints (`q_i = mult_i q_{coord_i} + offset_i`
 /// for body `i`), with the coordinates' names and limits.
 #[derive(Clone, Debug)]
@@ -100,8 +89,16 @@ pub(crate) struct Coupling<T: Scalar = f64> {
     /// Per body: the coordinate of its joint, the multiplier on it and the offset (one
     /// entry, so that each lookup in the recursions is one load).
     pub(crate) map: Vec<(usize, T, T)>,
-    /// Per body: where the kinematics take `sin q_i`, `cos q_i` from.
-    pub(crate) trig: Vec<JointTrig>,
+    /// The revolute joints whose sine and cosine are not `(mult_i sin q_c, cos q_c)` of
+    /// their coordinate's (a multiplier other than 1 or -1, an offset, or a coordinate
+    /// that slides): the kinematics evaluate them from `q_i` itself.
+    pub(crate) own_trig: Vec<usize>,
+    /// Storage indices (column-major, `dof x dof`) of the entries of `P' X P` that the
+    /// recursions write for a joint matrix `X` (`M`, `C`, `Mdot`): `(c_i, c_j)` and
+    /// `(c_j, c_i)` for every body `j` in the subtree of body `i`. The others stay zero, so
+    /// a coupled pass zeroes only these before accumulating; empty when they are most of
+    /// the matrix (it is then zeroed whole).
+    pub(crate) pattern: Vec<usize>,
     /// The body whose joint is coordinate `c`.
     pub(crate) coord_body: Vec<usize>,
     /// Names of the coordinates (their joints' names).
@@ -111,8 +108,38 @@ pub(crate) struct Coupling<T: Scalar = f64> {
     /// The mimic joints, in body order.
     pub(crate) mimics: Vec<MimicJoint>,
     /// The sparsity of `M` in coordinates for the tree Cholesky factorization: the body
-    /// tree without coupling; with coupling a chain (`c - 1`), i.e. dense.
+    /// tree without coupling; with coupling the elimination tree of `pattern`
+    /// ([`elimination_tree`]).
     pub(crate) parents: Vec<Option<usize>>,
+}
+
+/// The elimination tree of a symmetric `n x n` sparsity pattern (storage indices
+/// `r + c n`) for the factorization `H = L' L` of [`tree_cholesky_solve`]
+/// (crate::algorithms::forward), which eliminates the last index first: the parent of `k`
+/// is the largest `a < k` with `L_ka` structurally nonzero, and eliminating `k` adds the
+/// rest of its row to its parent's (the fill-in), so that every nonzero of row `k` of `L`
+/// lies on the path from `k` to the root (George and Liu, "Computer Solution of Large
+/// Sparse Positive Definite Systems", sec. 5.1; for a body tree without coupling this is
+/// the tree itself, RBDA sec. 6.5).
+fn elimination_tree(n: usize, pattern: &[usize]) -> Vec<Option<usize>> {
+    let mut rows: Vec<Vec<usize>> = vec![Vec::new(); n];
+    for &k in pattern {
+        let (r, c) = (k % n, k / n);
+        if c < r {
+            rows[r].push(c);
+        }
+    }
+    let mut parents = vec![None; n];
+    for k in (0..n).rev() {
+        let mut row = std::mem::take(&mut rows[k]);
+        row.sort_unstable();
+        row.dedup();
+        if let Some(p) = row.pop() {
+            parents[k] = Some(p);
+            rows[p].extend(row);
+        }
+    }
+    parents
 }
 
 impl Coupling<f64> {
@@ -122,6 +149,7 @@ impl Coupling<f64> {
         joint_names: &[String],
         limits: &[JointLimits],
         body_parents: &[Option<usize>],
+        revolute: &[bool],
         specs: &[Option<MimicSpec>],
     ) -> Result<Self, ModelError> {
         let n = joint_names.len();
@@ -213,29 +241,45 @@ impl Coupling<f64> {
             })
             .collect::<Vec<_>>();
         let coupled = !mimics.is_empty();
+        let nc = coord_body.len();
+        let mut pattern = Vec::new();
+        if coupled {
+            let mut seen = vec![false; nc * nc];
+            for j in 0..n {
+                let mut a = Some(j);
+                while let Some(i) = a {
+                    for (r, c) in [(coord[i], coord[j]), (coord[j], coord[i])] {
+                        if !std::mem::replace(&mut seen[r + c * nc], true) {
+                            pattern.push(r + c * nc);
+                        }
+                    }
+                    a = body_parents[i];
+                }
+            }
+            pattern.sort_unstable();
+        }
         let parents = if coupled {
-            (0..coord_body.len()).map(|c| c.checked_sub(1)).collect()
+            elimination_tree(nc, &pattern)
         } else {
             body_parents.to_vec()
         };
+        if 2 * pattern.len() > nc * nc {
+            pattern.clear();
+        }
+        let own_trig = (0..n)
+            .filter(|&i| {
+                coupled
+                    && revolute[i]
+                    && !(offset[i] == 0.0 && mult[i].abs() == 1.0 && revolute[coord_body[coord[i]]])
+            })
+            .collect();
         Ok(Coupling {
             coupled,
             parents,
             names: coord_body.iter().map(|&b| joint_names[b].clone()).collect(),
             map: (0..n).map(|i| (coord[i], mult[i], offset[i])).collect(),
-            trig: (0..n)
-                .map(|i| {
-                    if offset[i] != 0.0 {
-                        JointTrig::Own
-                    } else if mult[i] == 1.0 {
-                        JointTrig::Same
-                    } else if mult[i] == -1.0 {
-                        JointTrig::Negated
-                    } else {
-                        JointTrig::Own
-                    }
-                })
-                .collect(),
+            own_trig,
+            pattern,
             coord_body,
             limits: coord_limits,
             mimics,
@@ -251,7 +295,8 @@ impl Coupling<f64> {
                 .iter()
                 .map(|&(c, m, o)| (c, U::from_f64(m), U::from_f64(o)))
                 .collect(),
-            trig: self.trig.clone(),
+            own_trig: self.own_trig.clone(),
+            pattern: self.pattern.clone(),
             coord_body: self.coord_body.clone(),
             names: self.names.clone(),
             limits: self.limits.clone(),
@@ -305,11 +350,18 @@ impl<T: Scalar> Model<T> {
             out[i] = value;
         }
     }
-    /// Prepares a coordinate matrix to receive [`Model::put_entry`].
+    /// Prepares a coordinate matrix to receive [`Model::put_entry`]: zeroes the entries the
+    /// recursions write (`Coupling::pattern`; the others are never written, hence zero).
     #[inline(always)]
     pub(crate) fn begin_matrix<const C: bool>(&self, out: &mut DMatrix<T>) {
         if C {
-            out.as_mut_slice().fill(T::zero());
+            let s = out.as_mut_slice();
+            if self.coupling.pattern.is_empty() {
+                s.fill(T::zero());
+            }
+            for &k in &self.coupling.pattern {
+                s[k] = T::zero();
+            }
         }
     }
     /// Entry `(i, j)` of a full joint matrix `X` into `out = P' X P`:

@@ -298,7 +298,18 @@ impl Model<f64> {
         let limits: Vec<JointLimits> = bodies.iter().map(|b| b.limits).collect();
         let specs: Vec<_> = bodies.iter().map(|b| b.mimic.clone()).collect();
         let body_parents: Vec<Option<usize>> = bodies.iter().map(|b| b.parent).collect();
-        let coupling = Coupling::resolve(&source, &joint_names, &limits, &body_parents, &specs)?;
+        let revolute: Vec<bool> = bodies
+            .iter()
+            .map(|b| b.joint.kind == JointKind::Revolute)
+            .collect();
+        let coupling = Coupling::resolve(
+            &source,
+            &joint_names,
+            &limits,
+            &body_parents,
+            &revolute,
+            &specs,
+        )?;
         let parents: Vec<Option<usize>> = bodies.iter().map(|b| b.parent).collect();
         let mut subtree_end: Vec<usize> = (1..=n).collect();
         let mut is_leaf = vec![true; n];

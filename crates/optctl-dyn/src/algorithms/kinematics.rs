@@ -4,14 +4,17 @@
 use super::check_len;
 use crate::data::Data;
 use crate::joint::JointKind;
-use crate::mimic::JointTrig;
 use crate::model::Model;
 use crate::scalar::Scalar;
 use crate::spatial::Transform;
 
 /// Fills `data.sin`, `data.cos` with `sin q_i`, `cos q_i` for the revolute joints
 /// ([`Scalar::sin_cos_slice`]: for `f64` all joints, in one pass that pipelines ahead of
-/// the recursions).
+/// the recursions). With coupled mimic joints that pass runs over the coordinates, and one
+/// loop over the bodies reads the one entry `(c, mult, offset)` of each to gather
+/// `q_i = mult q_c + offset` into `data.jq` and `sin q_i = mult sin q_c`,
+/// `cos q_i = cos q_c` (exact for the multipliers 1 and -1 with offset 0 of published
+/// grippers); the other revolute joints (`Coupling::own_trig`) then evaluate their own.
 #[inline(always)]
 pub(crate) fn joint_sin_cos<T: Scalar, const C: bool>(
     model: &Model<T>,
@@ -22,31 +25,21 @@ pub(crate) fn joint_sin_cos<T: Scalar, const C: bool>(
     let joints = &model.joints;
     let revolute = |i: usize| joints[i].kind == JointKind::Revolute;
     if C {
-        // The coordinates' sines and cosines in one pass over q; a joint that follows with
-        // multiplier 1 (or -1) and offset 0 takes its coordinate's, any other its own.
         let coupling = &model.coupling;
         let cb = &coupling.coord_body;
         T::sin_cos_slice(q, &mut data.csin, &mut data.ccos, |c| revolute(cb[c]));
-        for i in 0..model.nbodies() {
-            let (c, m, o) = coupling.map[i];
-            let qi = m * q[c] + o;
-            data.jq[i] = qi;
-            match coupling.trig[i] {
-                JointTrig::Same => {
-                    data.sin[i] = data.csin[c];
-                    data.cos[i] = data.ccos[c];
-                }
-                JointTrig::Negated => {
-                    data.sin[i] = -data.csin[c];
-                    data.cos[i] = data.ccos[c];
-                }
-                JointTrig::Own => {
-                    if revolute(i) {
-                        data.sin[i] = qi.sin();
-                        data.cos[i] = qi.cos();
-                    }
-                }
-            }
+        let n = coupling.map.len();
+        let (jq, sin, cos) = (&mut data.jq[..n], &mut data.sin[..n], &mut data.cos[..n]);
+        let (csin, ccos) = (&data.csin, &data.ccos);
+        for (i, &(c, m, o)) in coupling.map.iter().enumerate() {
+            jq[i] = m * q[c] + o;
+            sin[i] = m * csin[c];
+            cos[i] = ccos[c];
+        }
+        for &i in &coupling.own_trig {
+            let (s, c) = jq[i].sin_and_cos();
+            sin[i] = s;
+            cos[i] = c;
         }
     } else {
         T::sin_cos_slice(q, &mut data.sin, &mut data.cos, revolute);
