@@ -249,7 +249,10 @@ fn the_controllers_model_compensates_the_friction_it_knows() {
         "[controller.model]\nurdf = \"chain.urdf\"",
     )
     .unwrap();
-    assert!((inherited - plain).abs() < 1e-6 * plain, "{inherited} vs {plain}");
+    assert!(
+        (inherited - plain).abs() < 1e-6 * plain,
+        "{inherited} vs {plain}"
+    );
     assert!(uncompensated > 1.05 * plain, "{uncompensated} vs {plain}");
     let _ = std::fs::remove_dir_all(dir);
 }
