@@ -29,7 +29,7 @@ use super::engine::Engine;
 use crate::error::SimError;
 use crate::simulate::integrate;
 
-/// The timings of [`bench`] \[s\] (minimum over the repetitions).
+/// The timings of [`bench()`] \[s\] (minimum over the repetitions).
 #[derive(Debug, Clone, PartialEq)]
 pub struct BenchTimes {
     /// Rows timed.

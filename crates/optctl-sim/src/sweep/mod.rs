@@ -1,7 +1,7 @@
 //! Robustness sweeps: many perturbed closed loops of one base scenario, under several
 //! laws, run in parallel and reduced to one row of metrics each ([`Engine`]); the file
 //! format ([`Sweep`]), the design ([`design`]), the metrics ([`metrics`]), the table and
-//! its statistics ([`table`]), the throughput benchmark ([`bench`]).
+//! its statistics ([`table`]), the throughput benchmark ([`mod@bench`]).
 
 pub mod bench;
 pub mod design;
