@@ -129,7 +129,8 @@ def scenario(duration: float, integrator: str = "rk4") -> dict:
             "law": "adaptive",
             "unknown": UNKNOWN,
             "k_theta": K_THETA,
-            "model": {"model": "urdf", "urdf": str(URDF)},
+            # the model without the payload (it inherits every plant key it does not give)
+            "model": {"model": "urdf", "urdf": str(URDF), "payload": []},
         },
         "weights": {"Q": Q_DIAG, "R": R},
         "reference": {
