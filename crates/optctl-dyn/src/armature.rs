@@ -11,8 +11,9 @@
 //! `M a + C qd + G - 1/2 Mdot z += A a`. The torque is linear in `a` (the column of `a_c`
 //! in the regressor is `qdd_c`, resp. `a_c` of the law's operator).
 //!
-//! The rigid-body recursions of [`crate::algorithms`] compute the terms without armature;
-//! [`crate::UrdfDynamics`] adds the term after each of them with the functions below, and
+//! The rigid-body recursions of [`crate::algorithms`] compute the terms without armature
+//! (except [`algorithms::all_terms`], which adds `A` to `M` before its one solve);
+//! [`crate::UrdfDynamics`] adds the term after the others with the functions below, and
 //! only when [`Model::has_armature`] (a model without armature pays nothing).
 //!
 //! ```
@@ -30,8 +31,7 @@
 //! # Ok::<(), optctl_dyn::ModelError>(())
 //! ```
 
-use crate::algorithms::forward::tree_cholesky_solve;
-use crate::algorithms::{self, AllTerms, NotPositiveDefinite};
+use crate::algorithms::{self, NotPositiveDefinite};
 use crate::data::Data;
 use crate::error::ModelError;
 use crate::model::Model;
@@ -126,33 +126,4 @@ pub(crate) fn forward_dynamics<'a>(
     algorithms::crba(model, data, q);
     add_to_matrix(&model.armature, &mut data.m);
     algorithms::solve_mass_matrix(model, data)
-}
-
-/// Completes an [`algorithms::all_terms`] pass for the armature: `out.m += A` and
-/// `out.qdd = (M + A)^-1 (tau - C qd - G)`, the right-hand side recovered from the pass
-/// as `M qdd` (`qdd` the pass's `M^-1 (tau - C qd - G)`; its residual is that of a
-/// backward-stable Cholesky solve). `G` and `Mdot z` do not change. No allocation: the
-/// Cholesky factor's storage holds `M qdd` on the way.
-pub(crate) fn complete_all_terms(
-    model: &Model<f64>,
-    out: &mut AllTerms,
-) -> Result<(), NotPositiveDefinite> {
-    let n = model.dof();
-    // Moved out (an empty matrix and vector allocate nothing) so the factor's storage can
-    // be borrowed beside them.
-    let mut m = std::mem::replace(&mut out.m, DMatrix::zeros(0, 0));
-    let mut qdd = std::mem::take(&mut out.qdd);
-    let (chol, _) = out.scratch_and_mdot_z();
-    for i in 0..n {
-        chol[(i, 0)] = (0..n).map(|j| m[(i, j)] * qdd[j]).sum();
-    }
-    for (i, x) in qdd.iter_mut().enumerate() {
-        *x = chol[(i, 0)];
-    }
-    add_to_matrix(&model.armature, &mut m);
-    chol.copy_from(&m);
-    let solved = tree_cholesky_solve(model.coordinate_parents(), chol, &mut qdd);
-    out.m = m;
-    out.qdd = qdd;
-    solved
 }

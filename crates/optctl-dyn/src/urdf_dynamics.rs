@@ -222,9 +222,6 @@ impl Dynamics for UrdfDynamics {
         match self.coriolis {
             CoriolisVariant::Exact => {
                 algorithms::all_terms(&self.model, out, x.q, x.qd, x.tau, x.z)?;
-                if self.model.has_armature() {
-                    armature::complete_all_terms(&self.model, out)?;
-                }
                 Ok(())
             }
             CoriolisVariant::PaperHalfMdot => crate::dynamics::compose_all_terms(self, x, out),

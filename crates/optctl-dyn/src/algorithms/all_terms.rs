@@ -160,7 +160,9 @@ impl AllTerms {
 ///   `(M z)_i = S_i' sum_k iXk* I_k V_k` in body coordinates, where `I_k` is constant), and
 ///   the CRBA columns `M_ji = S_j' jXi* Ic_i S_i` (Featherstone, RBDA Table 6.2);
 /// - `qdd = M^-1 (tau - bias)` by the tree-sparse Cholesky factorization of that `M`
-///   (RBDA sec. 6.5).
+///   (RBDA sec. 6.5); for a model with rotor armature `A` ([`crate::armature`]) `M` is
+///   `M + A` in the result and in the solve (the free [`crba`](super::crba()) leaves `A`
+///   out).
 ///
 /// `bias`, `M` and `qdd` carry the floating-point operations of
 /// [`rnea`](super::rnea()) (with `qdd = 0`), [`crba`](super::crba()) and
@@ -296,6 +298,8 @@ fn pass<const C: bool>(
     for i in 0..nc {
         w.qdd[i] = tau[i] - w.bias[i];
     }
+    // The rotor armature A of the model (none for most): M + A before the factorization.
+    crate::armature::add_to_matrix(model.armature(), &mut w.m);
     w.chol.copy_from(&w.m);
     tree_cholesky_solve(model.coordinate_parents(), &mut w.chol, &mut w.qdd)
 }
