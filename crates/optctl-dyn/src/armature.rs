@@ -12,7 +12,7 @@
 //! in the regressor is `qdd_c`, resp. `a_c` of the law's operator).
 //!
 //! The rigid-body recursions of [`crate::algorithms`] compute the terms without armature
-//! (except [`algorithms::all_terms`], which adds `A` to `M` before its one solve);
+//! (except [`algorithms::all_terms()`], which adds `A` to `M` before its one solve);
 //! [`crate::UrdfDynamics`] adds the term after the others with the functions below, and
 //! only when [`Model::has_armature`] (a model without armature pays nothing).
 //!
