@@ -16,8 +16,14 @@ fn reference() -> Value {
 
 const URDF: &str = "fixtures/urdf-extra/branched_mixed.urdf";
 
-/// The model's joint order, as `optctl dynamics --json` prints it.
+/// The model's joint order, as `optctl dynamics --json` prints it (asked once: the tests
+/// run in parallel and would otherwise rewrite the same scratch file while another reads it).
 fn model_joints() -> Vec<String> {
+    static JOINTS: std::sync::OnceLock<Vec<String>> = std::sync::OnceLock::new();
+    JOINTS.get_or_init(ask_model_joints).clone()
+}
+
+fn ask_model_joints() -> Vec<String> {
     let empty = scratch("by_name_empty.json", r#"{"samples": []}"#);
     let o = optctl(&[
         "dynamics",
