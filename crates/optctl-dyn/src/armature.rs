@@ -85,6 +85,64 @@ impl Model<f64> {
     }
 }
 
+/// The names `<joint>.armature` of the armature parameters, one per coordinate (see
+/// [`crate::LinearInParameters::armature_param_names`]).
+pub(crate) fn param_names<T: Scalar>(model: &Model<T>) -> Vec<String> {
+    model
+        .joint_names()
+        .iter()
+        .map(|j| format!("{j}.armature"))
+        .collect()
+}
+
+/// The armature values of every coordinate (zeros for a model without armature).
+pub(crate) fn values(model: &Model<f64>) -> Vec<f64> {
+    let mut out = vec![0.0; model.dof()];
+    out[..model.armature.len()].copy_from_slice(&model.armature);
+    out
+}
+
+/// The override `a_c = value` of one armature parameter, without physical checks (the
+/// estimates of the adaptive law). A model without armature gets its zero vector first
+/// (allocated once; afterwards the override writes in place).
+pub(crate) fn set_value(model: &mut Model<f64>, c: usize, value: f64) {
+    if model.armature.is_empty() {
+        model.armature = vec![0.0; model.dof()];
+    }
+    model.armature[c] = value;
+}
+
+/// A piece of an index list into the parameter vector extended by the armature (`p`
+/// rigid-body parameters, then one per coordinate).
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) enum Segment {
+    /// `cols[range]` are all rigid-body parameters (`< p`).
+    Rigid(std::ops::Range<usize>),
+    /// `cols[at]` is the armature of coordinate `coordinate`.
+    Armature { at: usize, coordinate: usize },
+}
+
+/// Splits `cols` into maximal runs of rigid-body indices and single armature indices, in
+/// order, without allocating (so list-taking rigid-body passes run on each run).
+pub(crate) fn segments(cols: &[usize], p: usize) -> impl Iterator<Item = Segment> + '_ {
+    let mut j = 0;
+    std::iter::from_fn(move || {
+        let c = *cols.get(j)?;
+        if c >= p {
+            j += 1;
+            return Some(Segment::Armature {
+                at: j - 1,
+                coordinate: c - p,
+            });
+        }
+        let start = j;
+        while j < cols.len() && cols[j] < p {
+            j += 1;
+        }
+        Some(Segment::Rigid(start..j))
+    })
+}
+
 /// `m += diag(armature)` (the CRBA's `M + A`); nothing for an empty armature.
 #[inline]
 pub(crate) fn add_to_matrix(armature: &[f64], m: &mut DMatrix<f64>) {

@@ -102,7 +102,24 @@ pub trait LinearInParameters: Dynamics {
     fn body_names(&self) -> &[String];
     /// The model's own parameter values theta, length p.
     fn params(&self) -> &[f64];
-    /// Standard regressor: `M qdd + C qd + G = Y theta`.
+    /// Names `<joint>.armature` of the rotor armature parameters ([`crate::armature`]), one
+    /// per coordinate in the order of [`Dynamics::joint_names`]; empty (the default) for a
+    /// model that has no armature term. They extend theta: index `num_params() + c` is the
+    /// armature `a_c` of coordinate `c` in [`LinearInParameters::set_param_values`],
+    /// [`LinearInParameters::inverse_dynamics_mdot_adjoint`] and the regressors given
+    /// `num_params() + n` columns (the column of `a_c` is `e_c` times the `c`-th entry of
+    /// the vector that multiplies `M`).
+    fn armature_param_names(&self) -> &[String] {
+        &[]
+    }
+    /// The model's armature values, aligned with
+    /// [`LinearInParameters::armature_param_names`] (zeros for a model without armature).
+    fn armature_params(&self) -> &[f64] {
+        &[]
+    }
+    /// Standard regressor: `M qdd + C qd + G = Y theta`. `y` is `n x p`, or `n x (p + n)`
+    /// for a model with [`LinearInParameters::armature_param_names`]: the armature columns
+    /// appended (likewise for the two other regressors).
     fn regressor_standard(&mut self, q: &[f64], qd: &[f64], qdd: &[f64], y: &mut DMatrix<f64>);
     /// Slotine-Li regressor: `M a + C(q, qd) v + G = Y theta`.
     fn regressor_slotine_li(
@@ -199,6 +216,12 @@ macro_rules! forward_dynamics_impls {
             }
             fn params(&self) -> &[f64] {
                 (**self).params()
+            }
+            fn armature_param_names(&self) -> &[String] {
+                (**self).armature_param_names()
+            }
+            fn armature_params(&self) -> &[f64] {
+                (**self).armature_params()
             }
             fn regressor_standard(
                 &mut self,

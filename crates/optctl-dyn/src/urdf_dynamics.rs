@@ -1,7 +1,7 @@
 //! [`Dynamics`] for a URDF model: the model and its `f64` workspace together.
 
 use crate::algorithms::{self, AllTermsInput, RneaMdotAdjoint, RneaMdotInput};
-use crate::armature;
+use crate::armature::{self, Segment};
 use crate::coriolis_variant::CoriolisVariant;
 use crate::data::Data;
 use crate::dynamics::Dynamics;
@@ -20,9 +20,12 @@ use std::path::Path;
 pub struct UrdfDynamics {
     model: Model<f64>,
     data: Data<f64>,
-    /// The model's inertial parameters (layout of [`Model::params`]), kept so
-    /// `LinearInParameters::params` can lend them.
+    /// The model's inertial parameters (layout of [`Model::params`]) followed by its
+    /// armature per coordinate, kept so `LinearInParameters::params` and
+    /// `armature_params` can lend them.
     theta: Vec<f64>,
+    /// `<joint>.armature` per coordinate ([`crate::armature`]).
+    armature_names: Vec<String>,
     coriolis: CoriolisVariant,
     /// Regressor storage (`n x 10 n`) of the adjoint of the `C = 1/2 Mdot` variant (empty
     /// for the Christoffel-consistent one).
@@ -33,8 +36,10 @@ impl UrdfDynamics {
     /// Wraps a model (builds its workspace), with the Christoffel-consistent `C`.
     pub fn new(model: Model<f64>) -> Self {
         let data = Data::new(&model);
-        let theta = model.params();
+        let mut theta = model.params();
+        theta.extend(armature::values(&model));
         UrdfDynamics {
+            armature_names: armature::param_names(&model),
             model,
             data,
             theta,
@@ -66,7 +71,16 @@ impl UrdfDynamics {
     }
     /// The model's inertial parameters theta (layout of [`Model::params`]).
     pub fn params(&self) -> &[f64] {
-        &self.theta
+        &self.theta[..self.model.num_params()]
+    }
+    /// The model's armature per coordinate (zeros without armature), the values of the
+    /// parameters `<joint>.armature` ([`crate::LinearInParameters::armature_param_names`]).
+    pub fn armature_params(&self) -> &[f64] {
+        &self.theta[self.model.num_params()..]
+    }
+    /// The names `<joint>.armature` of the armature parameters, one per coordinate.
+    pub fn armature_param_names(&self) -> &[String] {
+        &self.armature_names
     }
     /// The model.
     pub fn model(&self) -> &Model<f64> {
@@ -90,13 +104,36 @@ impl UrdfDynamics {
             + armature::kinetic_energy(self.model.armature(), qd)
     }
     /// Applies a parameter override to the model (see
-    /// [`crate::LinearInParameters::set_param_values`]).
+    /// [`crate::LinearInParameters::set_param_values`]): indices below `p =
+    /// num_params()` are inertial parameters, `p + c` the armature of coordinate `c`.
     pub(crate) fn override_params(
         &mut self,
         indices: &[usize],
         values: &[f64],
     ) -> Result<(), DynError> {
-        self.model.set_param_values(indices, values)?;
+        let p = self.model.num_params();
+        if indices.iter().all(|&c| c < p) {
+            self.model.set_param_values(indices, values)?;
+        } else {
+            let count = self.theta.len();
+            if values.len() != indices.len() {
+                let (indices, values) = (indices.len(), values.len());
+                return Err(ModelError::OverrideLength { indices, values }.into());
+            }
+            if let Some(&index) = indices.iter().find(|&&c| c >= count) {
+                return Err(ModelError::ParamIndex { index, count }.into());
+            }
+            for seg in armature::segments(indices, p) {
+                match seg {
+                    Segment::Rigid(r) => self
+                        .model
+                        .set_param_values(&indices[r.clone()], &values[r])?,
+                    Segment::Armature { at, coordinate } => {
+                        armature::set_value(&mut self.model, coordinate, values[at])
+                    }
+                }
+            }
+        }
         for (&c, &v) in indices.iter().zip(values) {
             self.theta[c] = v;
         }
@@ -252,9 +289,10 @@ impl UrdfDynamics {
     ) -> Result<(), DynError> {
         let (q, qd, a, z) = (x.q, x.qd, x.a, x.z);
         let np = self.model.num_params();
+        let count = self.theta.len();
         crate::error::check_length("grad", grad, cols.len())?;
-        if let Some(&index) = cols.iter().find(|&&c| c >= np) {
-            return Err(ModelError::ParamIndex { index, count: np }.into());
+        if let Some(&index) = cols.iter().find(|&&c| c >= count) {
+            return Err(ModelError::ParamIndex { index, count }.into());
         }
         if self.coriolis == CoriolisVariant::PaperHalfMdot {
             // tau = Y theta and Y' z from the regressor of the C = 1/2 Mdot model.
@@ -265,14 +303,23 @@ impl UrdfDynamics {
                 *t = (0..np).map(|c| y[(i, c)] * self.theta[c]).sum();
             }
             for (g, &c) in grad.iter_mut().zip(cols) {
-                *g = (0..z.len()).map(|i| y[(i, c)] * z[i]).sum();
+                *g = match c.checked_sub(np) {
+                    None => (0..z.len()).map(|i| y[(i, c)] * z[i]).sum(),
+                    Some(k) => a[k] * z[k],
+                };
             }
             armature::add_times(self.model.armature(), a, tau);
             return Ok(());
         }
         let pass = RneaMdotAdjoint::new(&self.model, &mut self.data, x);
         tau.copy_from_slice(pass.torque());
-        pass.adjoint(cols, grad)?;
+        // Armature column c is e_c a_c: (Y' z) there is a_c z_c.
+        for seg in armature::segments(cols, np) {
+            match seg {
+                Segment::Rigid(r) => pass.adjoint(&cols[r.clone()], &mut grad[r])?,
+                Segment::Armature { at, coordinate } => grad[at] = a[coordinate] * z[coordinate],
+            }
+        }
         armature::add_times(self.model.armature(), a, tau);
         Ok(())
     }

@@ -172,6 +172,12 @@ fn the_armature_terms_do_not_allocate() {
         let (mut m, mut v, mut terms) = (DMatrix::zeros(n, n), vec![0.0; n], AllTerms::new(n));
         let cols: Vec<usize> = (0..10).collect();
         let mut grad = vec![0.0; cols.len()];
+        // Armature parameters mixed with inertial ones (indices p + c).
+        let p = d.num_params();
+        let mixed = [p + 2, 61, 60, p, 5];
+        let mixed_values = [0.2, 0.1, 0.9, 0.05, 0.0];
+        let mut mixed_grad = [0.0; 5];
+        let mut y = DMatrix::zeros(n, p + n);
         let x = RneaMdotInput {
             q: &q,
             qd: &qd,
@@ -195,7 +201,16 @@ fn the_armature_terms_do_not_allocate() {
                     .is_ok()
             );
             assert!(d.kinetic_energy(&q, &qd) > 0.0);
+            assert!(d.set_param_values(&mixed, &mixed_values).is_ok());
+            assert!(
+                d.inverse_dynamics_mdot_adjoint(&x, &mixed, &mut v, &mut mixed_grad)
+                    .is_ok()
+            );
+            d.regressor_standard(&q, &qd, &a, &mut y);
+            d.regressor_slotine_li(&q, &qd, &qd, &a, &mut y);
+            d.regressor_paper(&x, 0.5, &mut y);
         });
         assert_eq!(count, 0, "{variant:?}: the armature terms allocated");
+        assert_eq!(mixed_grad[0], a[2] * qd[2]);
     }
 }

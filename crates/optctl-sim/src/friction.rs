@@ -214,6 +214,12 @@ impl<D: LinearInParameters> LinearInParameters for WithFriction<D> {
     fn params(&self) -> &[f64] {
         self.inner.params()
     }
+    fn armature_param_names(&self) -> &[String] {
+        self.inner.armature_param_names()
+    }
+    fn armature_params(&self) -> &[f64] {
+        self.inner.armature_params()
+    }
     fn regressor_standard(&mut self, q: &[f64], qd: &[f64], qdd: &[f64], y: &mut DMatrix<f64>) {
         self.inner.regressor_standard(q, qd, qdd, y)
     }

@@ -66,6 +66,17 @@ pub enum RegressorInput<'a, T: Scalar> {
     },
 }
 
+impl<'a, T: Scalar> RegressorInput<'a, T> {
+    /// The vector that multiplies `M` (`qdd` of the standard form, `a` of the others): the
+    /// armature columns of [`super::regressor_with_armature`] are its entries.
+    pub fn acceleration(&self) -> &'a [T] {
+        match *self {
+            RegressorInput::Standard { qdd } => qdd,
+            RegressorInput::SlotineLi { a, .. } | RegressorInput::Paper { a, .. } => a,
+        }
+    }
+}
+
 /// How the velocity-dependent terms enter: `C(q, qd) qd`, `C(q, qd) (lambda qd) + 1/2
 /// Mdot u` with `u_k = uq qd_k + uc uvec_k`, or `C(q, qd) w` for a free vector `w`.
 #[derive(Clone, Copy)]
@@ -175,8 +186,6 @@ pub fn regressor<T: Scalar>(
 ) {
     let n = model.dof();
     let nb = model.nbodies();
-    check_len("q", q, n);
-    check_len("qd", qd, n);
     assert!(
         y.nrows() == n && y.ncols() == 10 * nb,
         "regressor output is {} x {}, the model needs {n} x {}",
@@ -184,6 +193,23 @@ pub fn regressor<T: Scalar>(
         y.ncols(),
         10 * nb
     );
+    rigid_columns(model, data, q, qd, input, coriolis, y.as_mut_slice());
+}
+
+/// The `n x 10 nb` regressor of [`regressor`] into the column-major slice `out` (length
+/// `10 n nb`, checked by the callers).
+pub(crate) fn rigid_columns<T: Scalar>(
+    model: &Model<T>,
+    data: &mut Data<T>,
+    q: &[T],
+    qd: &[T],
+    input: RegressorInput<'_, T>,
+    coriolis: CoriolisVariant,
+    out: &mut [T],
+) {
+    let n = model.dof();
+    check_len("q", q, n);
+    check_len("qd", qd, n);
     let (one, zero) = (T::one(), T::zero());
     let exact = coriolis == CoriolisVariant::Exact;
     let (acc, vel, c) = match input {
@@ -233,7 +259,7 @@ pub fn regressor<T: Scalar>(
             (a, vel, t11)
         }
     };
-    dispatch_coupled!(model, run::<T>(model, data, q, qd, acc, vel, c, y))
+    dispatch_coupled!(model, run::<T>(model, data, q, qd, acc, vel, c, out))
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -246,11 +272,10 @@ fn run<T: Scalar, const C: bool>(
     acc: &[T],
     vel: Velocity<'_, T>,
     c: T,
-    y: &mut DMatrix<T>,
+    out: &mut [T],
 ) {
     let n = model.dof();
     let (zero, one, half) = (T::zero(), T::one(), T::from_f64(0.5));
-    let out = y.as_mut_slice();
     out.fill(zero);
     let g = &model.gravity;
     let a0 = Motion {
