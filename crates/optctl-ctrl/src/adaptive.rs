@@ -15,7 +15,7 @@ use optctl_dyn::{LinearInParameters, RneaMdotInput};
 use crate::controller::{ControlInput, ControlOutput, Controller};
 use crate::error::{CtrlError, check_len};
 use crate::optimal::{LawScratch, check_dof};
-use crate::params::select_parameters;
+use crate::params::{extended_param_name, select_model_parameters};
 use crate::reference::RefSample;
 use crate::sparse::Sparse;
 
@@ -46,8 +46,10 @@ pub struct AdaptiveLaw<D: LinearInParameters> {
 
 impl<D: LinearInParameters> AdaptiveLaw<D> {
     /// The law for `design` (T11 must be t11 I), unknown parameters `unknown` (names of
-    /// parameters or bodies, see [`select_parameters`]) and adaptation gain `K_theta`
-    /// (p x p, symmetric positive definite).
+    /// parameters or bodies, or rotor armatures `<joint>.armature`, see
+    /// [`select_model_parameters`]) and adaptation gain `K_theta` (p x p, symmetric
+    /// positive definite). An armature estimate overrides the controller model's armature
+    /// `a_c` (its column of Y is `e_c a_c`, see [`optctl_dyn::armature`]).
     pub fn new(
         design: &Design,
         model: D,
@@ -57,7 +59,7 @@ impl<D: LinearInParameters> AdaptiveLaw<D> {
         let n = model.dof();
         check_dof(design, n)?;
         let t11 = design.scalar_t11.ok_or(CtrlError::NonScalarT11)?;
-        let idx = select_parameters(unknown, model.param_names(), model.body_names())?;
+        let idx = select_model_parameters(unknown, &model)?;
         let p = idx.len();
         if ktheta.shape() != (p, p) {
             return Err(CtrlError::Dimension {
@@ -106,16 +108,18 @@ impl<D: LinearInParameters> AdaptiveLaw<D> {
         })
     }
 
-    /// Indices of the unknown parameters in the model's parameter vector.
+    /// Indices of the unknown parameters in the model's parameter vector (extended by the
+    /// armature: `num_params() + c` is the armature of coordinate `c`).
     pub fn unknown_indices(&self) -> &[usize] {
         &self.unknown
     }
 
     /// Names of the unknown parameters, in thetahat order.
     pub fn unknown_names(&self) -> Vec<String> {
+        let (names, armature) = (self.model.param_names(), self.model.armature_param_names());
         self.unknown
             .iter()
-            .map(|&i| self.model.param_names()[i].clone())
+            .map(|&i| extended_param_name(i, names, armature).to_owned())
             .collect()
     }
 

@@ -31,7 +31,10 @@ pub use controller::{CloneController, ControlInput, ControlOutput, Controller};
 pub use error::CtrlError;
 pub use monitors::{CostRates, Monitor, MonitorValues};
 pub use optimal::OptimalLaw;
-pub use params::select_parameters;
+pub use params::{
+    extended_param_name, select_model_parameters, select_parameters,
+    select_parameters_with_armature,
+};
 pub use reference::{CloneReference, RefSample, Reference};
 pub use reference_model::ReferenceModel;
 pub use trajectory::Trajectory;

@@ -352,10 +352,11 @@ fn direct_regressor_and_adjoint_are_the_paper_regressor() {
                     .map(|&c| (0..n).map(|i| yd[(i, c)] * z1[i]).sum())
                     .collect();
                 close(&grad, &want, &format!("{robot} Y' z"));
-                // Bad column sets are errors, not panics.
+                // Bad column sets are errors, not panics (indices np.. name the armature).
+                let beyond = np + model.armature_param_names().len();
                 assert!(
                     model
-                        .inverse_dynamics_mdot_adjoint(&op, &[np], &mut tau2, &mut grad[..1])
+                        .inverse_dynamics_mdot_adjoint(&op, &[beyond], &mut tau2, &mut grad[..1])
                         .is_err()
                 );
                 assert!(

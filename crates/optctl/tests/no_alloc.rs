@@ -375,6 +375,28 @@ fn control_laws_do_not_allocate() {
                 .is_ok()
         );
     });
+    // Rotor armatures among the unknowns (indices p + c), mixed with inertial ones.
+    let unknown = [
+        "panda_joint2.armature",
+        "panda_link7.m",
+        "panda_joint7.armature",
+    ];
+    let mut geared = AdaptiveLaw::new(&d, dynamics.clone(), &unknown, DMatrix::identity(3, 3))
+        .expect("adaptive law with armature");
+    let thetahat = [0.1, dynamics.params()[np - 10], 0.05];
+    let mut dth = vec![0.0; 3];
+    audit.check("AdaptiveLaw with armature unknowns", |k| {
+        let s = st.get(k);
+        assert!(
+            geared
+                .control(
+                    &ControlInput::new(&s[0], &s[1], &refs[k % refs.len()])
+                        .with_thetahat(&thetahat),
+                    ControlOutput::new(&mut tau, &mut dth)
+                )
+                .is_ok()
+        );
+    });
     audit.finish();
 }
 
@@ -430,6 +452,22 @@ fn closed_loop_and_integrator_steps_do_not_allocate() {
                 "urdf = \"panda_arm.urdf\"\nfriction = \"urdf\"\narmature = 0.1",
                 1,
             ),
+        ),
+        // The armature adapted: plant armature, a controller model without it.
+        (
+            "panda adaptive, armature adapted",
+            payload
+                .replacen(
+                    "urdf = \"panda_arm.urdf\"",
+                    "urdf = \"panda_arm.urdf\"\narmature = 0.1",
+                    1,
+                )
+                .replace(
+                    "unknown = [\"panda_link7\"]",
+                    "unknown = [\"panda_link7\", \"panda_joint1.armature\", \"panda_joint5.armature\"]",
+                )
+                .replace("50.0, 50.0]", "50.0, 50.0, 0.1, 0.1]")
+                .replace("[controller.model]", "[controller.model]\narmature = 0.0"),
         ),
         ("paper Fig. 3", PAPER_FIG3.to_string()),
         ("paper Fig. 4", PAPER_FIG4.to_string()),

@@ -32,7 +32,7 @@ use optctl_dyn::LinearInParameters;
 use crate::baselines::{check_matrix, check_positive, inverses, spd_inverse};
 use crate::controller::{ControlInput, ControlOutput, Controller};
 use crate::error::{CtrlError, check_len};
-use crate::params::select_parameters;
+use crate::params::select_model_parameters;
 
 /// The Slotine-Li adaptive law on a controller model `D`.
 #[derive(Clone, Debug)]
@@ -60,8 +60,11 @@ pub struct SlotineLi<D: LinearInParameters> {
 impl<D: LinearInParameters> SlotineLi<D> {
     /// The law with surface gain `Lambda` (n x n, `-Lambda` Hurwitz for convergence on the
     /// surface), damping `K_D` (n x n, positive definite symmetric part), unknown
-    /// parameters `unknown` (names or body names, see [`select_parameters`]; may be empty)
-    /// and adaptation gain `Gamma` (p x p, symmetric positive definite).
+    /// parameters `unknown` (names or body names, or armatures `<joint>.armature`, see
+    /// [`select_model_parameters`]; may be empty) and adaptation gain `Gamma` (p x p,
+    /// symmetric positive definite). When an armature is unknown or the model has one,
+    /// the regressor carries the armature columns ([`optctl_dyn::armature`]), so the
+    /// model's known armature enters `psi0`.
     pub fn new(
         model: D,
         lambda: DMatrix<f64>,
@@ -73,7 +76,7 @@ impl<D: LinearInParameters> SlotineLi<D> {
         check_matrix("Lambda", &lambda, n, n)?;
         check_matrix("K_D", &kd, n, n)?;
         check_positive("K_D", &kd, false)?;
-        let idx = select_parameters(unknown, model.param_names(), model.body_names())?;
+        let idx = select_model_parameters(unknown, &model)?;
         let p = idx.len();
         check_matrix("Gamma", &gamma, p, p)?;
         let gamma_inv = if p == 0 {
@@ -83,7 +86,17 @@ impl<D: LinearInParameters> SlotineLi<D> {
             spd_inverse("Gamma", &gamma, "a symmetric positive definite matrix")?
         };
         let np = model.num_params();
-        let mut theta_known = DVector::from_column_slice(model.params());
+        let armature = model.armature_params();
+        let with_armature = armature.iter().any(|&a| a != 0.0) || idx.iter().any(|&i| i >= np);
+        let width = if with_armature {
+            np + armature.len()
+        } else {
+            np
+        };
+        let mut theta_known = DVector::from_iterator(
+            width,
+            model.params().iter().chain(armature).take(width).copied(),
+        );
         for &i in &idx {
             theta_known[i] = 0.0;
         }
@@ -99,7 +112,7 @@ impl<D: LinearInParameters> SlotineLi<D> {
             v: vec![0.0; n],
             a: vec![0.0; n],
             tmp: DVector::zeros(n),
-            y: DMatrix::zeros(n, np),
+            y: DMatrix::zeros(n, width),
             psi: DMatrix::zeros(n, p),
             psi0: DVector::zeros(n),
             g: DVector::zeros(p),

@@ -60,7 +60,8 @@ pub struct AdaptiveSpec {
     /// The controller's model; the plant's when absent.
     #[serde(default)]
     pub model: Option<ModelSpec>,
-    /// Unknown parameters (names like `panda_link7.m`, or body names for all 10).
+    /// Unknown parameters (names like `panda_link7.m`, body names for all 10, or rotor
+    /// armatures `<joint>.armature`).
     pub unknown: Vec<String>,
     /// K_theta: a number (times I), a diagonal, or a full matrix.
     pub k_theta: MatrixSpec,
@@ -80,7 +81,8 @@ pub(crate) fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<ControllerS
 pub struct AdaptiveSetup {
     /// The `unknown` list as written (parameter or body names).
     pub unknown: Vec<String>,
-    /// Indices of the adapted parameters in the controller model's theta.
+    /// Indices of the adapted parameters in the controller model's theta, extended by the
+    /// armature (`num_params() + c` for coordinate `c`).
     pub indices: Vec<usize>,
     /// Their names.
     pub names: Vec<String>,
@@ -176,18 +178,17 @@ impl AdaptiveSpec {
                 "law = \"adaptive\" needs a non-empty list",
             ));
         }
-        let cnames = controller.param_names();
-        let ctheta = controller.params();
-        let indices =
-            optctl_ctrl::select_parameters(&self.unknown, cnames, controller.body_names())
-                .map_err(|e| SpecError::new("controller.unknown", e.to_string()))?;
+        let cnames = extended_names(controller);
+        let ctheta = extended_values(controller);
+        let indices = optctl_ctrl::select_model_parameters(&self.unknown, controller)
+            .map_err(|e| SpecError::new("controller.unknown", e.to_string()))?;
         let p = indices.len();
         let k_theta = self
             .k_theta
             .to_matrix(p, "controller.k_theta")
             .map_err(|reason| SpecError::new("", reason))?;
         let names: Vec<String> = indices.iter().map(|&i| cnames[i].clone()).collect();
-        let (plant_names, plant_theta) = (plant.param_names(), plant.params());
+        let (plant_names, plant_theta) = (extended_names(plant), extended_values(plant));
         let theta_true = names
             .iter()
             .map(|nm| {
@@ -228,4 +229,17 @@ impl AdaptiveSpec {
             theta_true,
         })
     }
+}
+
+/// The model's parameter names extended by its armature names (the index space of the
+/// adaptive laws' `unknown`).
+fn extended_names(model: &dyn LinearInParameters) -> Vec<String> {
+    let (rigid, armature) = (model.param_names(), model.armature_param_names());
+    rigid.iter().chain(armature).cloned().collect()
+}
+
+/// The values aligned with [`extended_names`].
+fn extended_values(model: &dyn LinearInParameters) -> Vec<f64> {
+    let (rigid, armature) = (model.params(), model.armature_params());
+    rigid.iter().chain(armature).copied().collect()
 }
