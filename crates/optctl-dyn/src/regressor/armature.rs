@@ -14,10 +14,10 @@ use nalgebra::DMatrix;
 /// its own). `A = diag(a)` adds `A x` to the torque for the vector `x` that multiplies `M`
 /// ([`RegressorInput::acceleration`]: `qdd` of the standard form, `a` of the Slotine-Li
 /// form and of eq (47)), so column `10 nb + c` is `e_c x_c` and the first `10 nb` columns
-/// are those of [`super::regressor`]. `y` is `n x (10 nb + n)`.
+/// are those of [`super::regressor`]. `out` is `n x (10 nb + n)`.
 ///
 /// Overwrites the workspace fields of [`super::regressor`]. Panics if a slice length
-/// differs from `model.dof()` or `y` has another shape (programming errors).
+/// differs from `model.dof()` or `out` has another shape (programming errors).
 pub fn regressor_with_armature<T: Scalar>(
     model: &Model<T>,
     data: &mut Data<T>,
@@ -25,20 +25,20 @@ pub fn regressor_with_armature<T: Scalar>(
     qd: &[T],
     input: RegressorInput<'_, T>,
     coriolis: CoriolisVariant,
-    y: &mut DMatrix<T>,
+    out: &mut DMatrix<T>,
 ) {
     let n = model.dof();
     let p = model.num_params();
     assert!(
-        y.nrows() == n && y.ncols() == p + n,
+        out.nrows() == n && out.ncols() == p + n,
         "regressor output is {} x {}, the model with armature needs {n} x {}",
-        y.nrows(),
-        y.ncols(),
+        out.nrows(),
+        out.ncols(),
         p + n
     );
     let x = input.acceleration();
     crate::algorithms::check_len("acceleration", x, n);
-    let (rigid, armature) = y.as_mut_slice().split_at_mut(n * p);
+    let (rigid, armature) = out.as_mut_slice().split_at_mut(n * p);
     rigid_columns(model, data, q, qd, input, coriolis, rigid);
     armature.fill(T::zero());
     for (c, xc) in x.iter().enumerate() {
