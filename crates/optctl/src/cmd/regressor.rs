@@ -1,5 +1,6 @@
 //! `optctl regressor ROBOT (--states FILE | --symbolic) [--kind standard|slotine-li|paper]
-//! [--t11 X] [--unknown NAMES] [--json] [--latex] [--simplify] [--coriolis exact|half-mdot|paper]`:
+//! [--t11 X] [--unknown NAMES] [--armature] [--json] [--latex] [--simplify]
+//! [--coriolis exact|half-mdot|paper]`:
 //! the regressor `Y` with `Y theta` = the rigid-body terms (standard: `M qdd + C qd + G`;
 //! Slotine-Li: `M a + C(q, qd) v + G`; paper, eq 47: `M a - 1/2 Mdot z + t11 (C qd + G)`),
 //! numerically at the states of a JSON file or as closed-form expressions.
@@ -8,7 +9,8 @@
 //! 53-58: absolute angles, theta = [m1, m2], and by default `C = 1/2 Mdot` as printed in
 //! eq 55; `--coriolis exact` for the Christoffel-consistent `C`). With `--unknown` the
 //! output also holds psi (the unknown columns) and psi0 (the known columns times their
-//! values) of eq (47).
+//! values) of eq (47). With `--armature` (URDF, `--states`) the rotor armature columns
+//! `<joint>.armature` follow the inertial ones (see `optctl_dyn::armature`).
 
 use optctl_dyn::RneaMdotInput;
 use std::fmt::Write as _;
@@ -101,6 +103,12 @@ pub struct RegressorArgs {
     /// psi0 (the other columns times the model's values).
     #[arg(long, value_delimiter = ',')]
     pub unknown: Vec<String>,
+    /// With --states and a URDF robot: append the n rotor armature columns
+    /// `<joint>.armature` (column of joint c: its acceleration entry, qdd_c or a_c, in row
+    /// c) to Y and their names (values: the model's armature, zero for a URDF) to the
+    /// parameters; --unknown may then name them.
+    #[arg(long, conflicts_with = "symbolic")]
+    pub armature: bool,
     /// Coriolis matrix of the velocity terms (default: exact for URDF files, half-mdot for
     /// paper-two-link, as printed in the paper).
     #[arg(long, value_enum)]
@@ -165,13 +173,14 @@ impl Robot {
     }
 }
 
-/// Resolves `--unknown` against the parameter and body names.
+/// Resolves `--unknown` against the parameter, armature and body names.
 fn unknown_indices(
     names: &[String],
     param_names: &[String],
+    armature_names: &[String],
     body_names: &[String],
 ) -> Result<Vec<usize>, CliError> {
-    optctl_ctrl::select_parameters(names, param_names, body_names)
+    optctl_ctrl::select_parameters_with_armature(names, param_names, armature_names, body_names)
         .map_err(|e| CliError::input(format!("--unknown: {e}")))
 }
 
@@ -299,7 +308,7 @@ fn symbolic(
             s.nrows() * s.ncols()
         );
     } else {
-        let idx = unknown_indices(&args.unknown, &s.param_names, &bodies)?;
+        let idx = unknown_indices(&args.unknown, &s.param_names, &[], &bodies)?;
         let part = ParamPartition::new(&theta, &idx).map_err(|e| CliError::input(e.to_string()))?;
         for (c_idx, &j) in part.unknown().iter().enumerate() {
             for i in 0..s.nrows() {
@@ -396,12 +405,23 @@ fn numeric(
         Robot::Urdf(m) => Box::new(UrdfDynamics::new((**m).clone()).with_coriolis(coriolis)),
         Robot::PaperTwoLink(p) => Box::new(TwoLinkArm::new(*p, coriolis)),
     };
-    let (joints, bodies, param_names, theta) = (
+    if args.armature && matches!(robot, Robot::PaperTwoLink(_)) {
+        return Err(CliError::input(
+            "--armature needs a URDF robot (the paper's analytic arm has no armature term)",
+        ));
+    }
+    let armature_names = nm.armature_param_names().to_vec();
+    let (joints, bodies, mut param_names, mut theta) = (
         nm.joint_names().to_vec(),
         nm.body_names().to_vec(),
         nm.param_names().to_vec(),
         nm.params().to_vec(),
     );
+    let rigid = param_names.len();
+    if args.armature {
+        param_names.extend(armature_names.iter().cloned());
+        theta.extend_from_slice(nm.armature_params());
+    }
     let n = joints.len();
     let p = param_names.len();
     let names = fields(kind);
@@ -413,7 +433,12 @@ fn numeric(
     let part = if args.unknown.is_empty() {
         None
     } else {
-        let idx = unknown_indices(&args.unknown, &param_names, &bodies)?;
+        let shown = if args.armature {
+            &armature_names[..]
+        } else {
+            &[]
+        };
+        let idx = unknown_indices(&args.unknown, &param_names[..rigid], shown, &bodies)?;
         Some(ParamPartition::new(&theta, &idx).map_err(|e| CliError::input(e.to_string()))?)
     };
     let mut y = DMatrix::zeros(n, p);
@@ -470,7 +495,14 @@ fn numeric(
     if args.json {
         return json_text(&output);
     }
-    Ok(text_report(&output, kind, coriolis, robot, t11))
+    Ok(text_report(
+        &output,
+        kind,
+        coriolis,
+        robot,
+        t11,
+        args.armature,
+    ))
 }
 
 fn text_report(
@@ -479,6 +511,7 @@ fn text_report(
     coriolis: CoriolisVariant,
     robot: &Robot,
     t11: f64,
+    armature: bool,
 ) -> String {
     let mut s = String::new();
     let _ = writeln!(s, "{kind} regressor: {}", kind.equation());
@@ -487,7 +520,17 @@ fn text_report(
     }
     let _ = writeln!(s, "{}; robot {}", variant_text(coriolis), robot.label());
     let _ = writeln!(s, "joints: {}", out.joints.join(", "));
-    if out.param_names.len() == 10 * out.bodies.len() {
+    let rigid = 10 * out.bodies.len();
+    if armature {
+        let _ = writeln!(
+            s,
+            "{} parameters, per body [m, mcx, mcy, mcz, Ixx, Ixy, Iyy, Ixz, Iyz, Izz]: {}; \
+             then the rotor armature: {}",
+            out.param_names.len(),
+            out.bodies.join(", "),
+            out.param_names[rigid..].join(", ")
+        );
+    } else if out.param_names.len() == rigid {
         let _ = writeln!(
             s,
             "{} parameters, per body [m, mcx, mcy, mcz, Ixx, Ixy, Iyy, Ixz, Iyz, Izz]: {}",
