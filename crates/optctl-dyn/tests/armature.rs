@@ -261,6 +261,17 @@ fn names_and_values_follow_the_coordinates() {
         .collect();
     assert!(mimic.all_joint_names().len() > mimic.dof());
     assert_eq!(d.armature_param_names(), expected);
+    // Coupled: Y_arm theta_arm is the inverse dynamics of the model with that armature.
+    let n = mimic.dof();
+    let a: Vec<f64> = (0..n).map(|c| 0.05 + 0.03 * c as f64).collect();
+    let mut geared = UrdfDynamics::new(mimic.with_armature(a).unwrap());
+    let (q, qd, qdd) = (state(n, 0.2), state(n, 1.3), state(n, -0.7));
+    let mut y = DMatrix::zeros(n, geared.num_params() + n);
+    geared.regressor_standard(&q, &qd, &qdd, &mut y);
+    let mut tau = vec![0.0; n];
+    geared.inverse_dynamics(&q, &qd, &qdd, &mut tau);
+    let e = rel((&y * extended(&geared)).as_slice(), &tau);
+    assert!(e < 1e-12, "coupled mimic: {e:e}");
 }
 
 #[test]
