@@ -135,15 +135,18 @@ pub trait LinearInParameters: Dynamics {
     fn regressor_paper(&mut self, x: &RneaMdotInput<'_>, t11: f64, y: &mut DMatrix<f64>);
     /// A parameter override: the entries `indices` of theta become `values` for every
     /// later evaluation (and [`LinearInParameters::params`]), without physical checks
-    /// (e.g. the estimates `thetahat` of the adaptive law (48)). Fails if the lengths
-    /// differ or an index is not below `num_params()`.
+    /// (e.g. the estimates `thetahat` of the adaptive law (48)); indices from
+    /// `num_params()` on set the armature ([`LinearInParameters::armature_param_names`]).
+    /// Fails if the lengths differ or an index is not below `num_params()` plus the
+    /// number of armature parameters.
     fn set_param_values(&mut self, indices: &[usize], values: &[f64]) -> Result<(), DynError>;
     /// The operator [`Dynamics::inverse_dynamics_mdot`] at `x = (q, qd, a, z)` into `tau`,
     /// and its adjoint product `grad[j] = (Y' z)[cols[j]]` for its regressor
     /// `Y(q, qd, a, z)` (`tau = Y theta`, so `t11 Y(q, qd, a / t11, z / t11)` is the paper
     /// regressor of eq (47)): the gradient `psi' z1` of the adaptive law (49) without
-    /// forming `psi`. Fails if `grad` and `cols` differ in length or an index is not below
-    /// `num_params()`.
+    /// forming `psi` (an armature column `num_params() + c` gives `a_c z_c`). Fails if
+    /// `grad` and `cols` differ in length or an index is not below `num_params()` plus the
+    /// number of armature parameters.
     fn inverse_dynamics_mdot_adjoint(
         &mut self,
         x: &RneaMdotInput<'_>,
