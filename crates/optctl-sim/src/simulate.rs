@@ -358,8 +358,23 @@ pub fn simulate(
     opts: &SimOptions,
     progress: Option<Progress<'_>>,
 ) -> Result<SimResult, SimError> {
+    simulate_observed(cl, x0, opts, progress, &mut |_| {})
+}
+
+/// As [`simulate`], showing each log sample to `observe` as it is logged (the streaming
+/// checks of [`crate::diagnosis::AfterRun`]).
+pub fn simulate_observed(
+    cl: &mut ClosedLoop,
+    x0: &[f64],
+    opts: &SimOptions,
+    progress: Option<Progress<'_>>,
+    observe: &mut dyn FnMut(&LogRow),
+) -> Result<SimResult, SimError> {
     let mut rows = Vec::new();
-    let end = integrate(cl, x0, opts, progress, &mut |r| rows.push(r))?;
+    let end = integrate(cl, x0, opts, progress, &mut |r| {
+        observe(&r);
+        rows.push(r)
+    })?;
     let t_end = end.stopped_at.unwrap_or(opts.t_end);
     let mut summary = summarize(cl, &rows, &end.x, t_end, end.stats);
     summary.integrator = end.integrator;
@@ -369,6 +384,13 @@ pub fn simulate(
         summary,
         stats: end.stats,
     })
+}
+
+/// The number of log samples a run of `opts` that reaches its end logs: those at
+/// k / log_rate for k = 0, 1, ... up to t_end (a sample within 1e-9 samples of t_end
+/// included).
+pub fn log_rows(opts: &SimOptions) -> usize {
+    (opts.t_end * opts.log_rate + 1e-9).floor() as usize + 1
 }
 
 /// As [`simulate`], handing each log sample to `sink` instead of keeping the log (a run
@@ -397,7 +419,7 @@ pub fn integrate(
         buf: vec![0.0; dim],
         dbuf: vec![0.0; dim],
     };
-    let n_logs = (opts.t_end * opts.log_rate + 1e-9).floor() as usize;
+    let n_logs = log_rows(opts) - 1;
     let mut t = 0.0;
     let mut stats = StepStats::default();
     // Segment boundaries: the controller samples (sampled-data mode) or the whole run.

@@ -72,10 +72,10 @@ fn jobs_and_merged_shards_give_byte_identical_runs() {
     sweep(&file, &two, &["--jobs", "2"]);
     let runs = read(&one.join("runs.csv"));
     assert_eq!(runs, read(&two.join("runs.csv")));
-    // 12 runs x 3 laws, a header, no failures.
+    // 12 runs x 3 laws, a header, no failures (`diverged` false, `reason` empty).
     assert_eq!(runs.lines().count(), 37);
     assert!(
-        runs.lines().skip(1).all(|l| l.ends_with(",0,false,")),
+        runs.lines().skip(1).all(|l| l.ends_with(",false,")),
         "{runs}"
     );
     let mut shards = Vec::new();

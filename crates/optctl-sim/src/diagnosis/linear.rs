@@ -201,23 +201,17 @@ fn point(
     let eig = eigenvalues(&jac.a_cl);
     let bk = &jac.a_cl - &jac.a_p;
     let radius = period.map(|h| zoh_radius(&jac.a_p, &bk, h));
-    let max_period = if !with_max_period {
-        None
-    } else if eig.first().is_some_and(|e| e.0 >= 0.0) {
-        Some(0.0)
-    } else {
-        max_stable_period(&jac.a_p, &bk)
+    let mut p = LinearPoint {
+        t,
+        initial,
+        eigenvalues: eig,
+        radius,
+        max_period: None,
     };
-    Ok((
-        LinearPoint {
-            t,
-            initial,
-            eigenvalues: eig,
-            radius,
-            max_period,
-        },
-        jac,
-    ))
+    if with_max_period {
+        p.max_period = scan_period(&p, &jac);
+    }
+    Ok((p, jac))
 }
 
 /// The state at a pose on the reference at time `t`: `x0` with q = q_r(t), qd = qd_r(t).
@@ -245,10 +239,24 @@ pub fn analyze(
     t_end: f64,
     ctx: &RunContext,
 ) -> Result<Stability, SimError> {
+    analyze_with(cl, x0, t_end, ctx, true)
+}
+
+/// As [`analyze`]; with `scan = false` the largest stable periods (the scans of
+/// [`max_stable_period`], most of the cost) are computed only when a
+/// `sampled_data_unstable` warning quotes them, else left `None`: the warnings are those
+/// of [`analyze`] (a sweep row needs the warnings, not the periods).
+pub fn analyze_with(
+    cl: &ClosedLoop,
+    x0: &[f64],
+    t_end: f64,
+    ctx: &RunContext,
+    scan: bool,
+) -> Result<Stability, SimError> {
     let mut cl = cl.clone();
     cl.reset_run();
     let period = ctx.control_period;
-    let (initial, _) = point(&mut cl, 0.0, x0, true, period, true)?;
+    let (mut initial, jac0) = point(&mut cl, 0.0, x0, true, period, scan)?;
     let mut worst: Option<LinearPoint> = None;
     for k in 0..=POSES {
         let t = t_end * k as f64 / POSES as f64;
@@ -259,15 +267,39 @@ pub fn analyze(
         }
     }
     let mut worst = worst.unwrap_or_else(|| initial.clone());
-    // The largest stable period of the worst pose (only there: the scan is the cost).
-    let x = on_reference(&mut cl, worst.t, x0)?;
-    worst = point(&mut cl, worst.t, &x, false, period, true)?.0;
+    let quoted = scan || (period.is_some() && needs_periods(&initial, &worst));
+    if quoted {
+        if !scan {
+            initial.max_period = scan_period(&initial, &jac0);
+        }
+        // The largest stable period of the worst pose (only there: the scan is the cost).
+        let x = on_reference(&mut cl, worst.t, x0)?;
+        worst = point(&mut cl, worst.t, &x, false, period, true)?.0;
+    }
     let warnings = warnings(&initial, &worst, ctx);
     Ok(Stability {
         initial,
         worst,
         warnings,
     })
+}
+
+/// Whether [`warnings`] quotes the largest stable periods: no continuous instability and
+/// a sampled-data radius at least 1 (the radius of the worst pose does not depend on its
+/// scan).
+fn needs_periods(initial: &LinearPoint, worst: &LinearPoint) -> bool {
+    let pts = [initial, worst];
+    pts.iter().all(|p| !(p.max_real() >= 0.0))
+        && pts.iter().any(|p| p.radius.is_some_and(|r| r >= 1.0))
+}
+
+/// The largest stable period of a point from its Jacobians (as [`point`] with the scan).
+fn scan_period(p: &LinearPoint, jac: &Jacobians) -> Option<f64> {
+    if p.eigenvalues.first().is_some_and(|e| e.0 >= 0.0) {
+        Some(0.0)
+    } else {
+        max_stable_period(&jac.a_p, &(&jac.a_cl - &jac.a_p))
+    }
 }
 
 fn fmt_period(h: Option<f64>) -> String {

@@ -1,6 +1,9 @@
 //! Running a sweep: every (run, law) pair is one closed loop, built from the base scenario
-//! with the run's values set, simulated without a log (the metrics are accumulated sample
-//! by sample), and reduced to a [`RunRow`]. Pairs run in parallel on a rayon pool; each
+//! with the run's values set, simulated without a log (the metrics and the diagnosis'
+//! checks are accumulated sample by sample), and reduced to a [`RunRow`] whose warnings
+//! are those `optctl simulate` gives for the same scenario: the load warnings of its
+//! models, the linear analysis before the run and the checks of its samples
+//! ([`crate::diagnosis`]). Pairs run in parallel on a rayon pool; each
 //! run's random streams (the design's draws and the `noise` / `disturbance` seeds) derive
 //! from (sweep seed, run index) alone, so rows do not depend on the number of jobs or the
 //! sharding. The base scenario's models are built once and shared (a URDF is read once);
@@ -20,9 +23,10 @@ use rayon::prelude::*;
 use super::design::{design, run_seed};
 use super::metrics::{Accumulator, Metrics};
 use super::spec::{Segment, Sweep, set_path};
+use crate::diagnosis::{begin, model_warning_kind, simulate_diagnosed};
 use crate::error::SimError;
 use crate::scenario::{BuiltModel, ModelSpec, Models, Prepared, Scenario, inherit_table};
-use crate::simulate::{LogRow, SimResult, integrate, simulate};
+use crate::simulate::{LogRow, SimResult, integrate};
 
 /// One row of `runs.csv`: a run under one law.
 #[derive(Debug, Clone, PartialEq)]
@@ -35,8 +39,13 @@ pub struct RunRow {
     pub values: Vec<toml::Value>,
     /// The metrics (NaN when the run failed or diverged).
     pub metrics: Metrics,
-    /// Warnings of the run (those of loading its models).
+    /// Number of warnings of the run, as `optctl simulate` gives them: loading its models
+    /// ([`crate::diagnosis::model_warning_kind`]), the stability analysis before the run
+    /// and the checks of its samples (for a run that failed or diverged, those found
+    /// before it stopped).
     pub warnings: usize,
+    /// The distinct kinds of those warnings ([`crate::diagnosis::Warning::kind`]), sorted.
+    pub warning_kinds: Vec<String>,
     /// The run stopped as diverged (a non-finite or blown-up state, singular M(q), step
     /// failure).
     pub diverged: bool,
@@ -224,6 +233,11 @@ impl Engine {
 
     /// The prepared closed loop of a pair.
     pub fn prepare(&self, run: usize, law: usize) -> Result<Prepared, String> {
+        Ok(self.prepare_all(run, law)?.2)
+    }
+
+    /// The scenario, models and prepared closed loop of a pair.
+    fn prepare_all(&self, run: usize, law: usize) -> Result<(Scenario, Models, Prepared), String> {
         let s = self.scenario(run, law)?;
         let plant = self.model(&s.plant)?;
         let controller = match s.controller.model() {
@@ -231,8 +245,10 @@ impl Engine {
             None => plant.clone(),
         };
         let models = Models { plant, controller };
-        s.prepare_with(&models, &self.sweep.base_dir, "sweep")
-            .map_err(|e| e.to_string())
+        let p = s
+            .prepare_with(&models, &self.sweep.base_dir, "sweep")
+            .map_err(|e| e.to_string())?;
+        Ok((s, models, p))
     }
 
     /// The row of run `run` under law `law` (index into `laws`), on the calling thread:
@@ -245,15 +261,22 @@ impl Engine {
             values: self.design[run].clone(),
             metrics: Metrics::failed(),
             warnings: 0,
+            warning_kinds: Vec::new(),
             diverged: false,
             reason: String::new(),
             trace: Vec::new(),
         };
-        let out = std::panic::catch_unwind(AssertUnwindSafe(|| self.simulate_pair(run, law)));
+        let mut kinds = Vec::new();
+        let out = std::panic::catch_unwind(AssertUnwindSafe(|| {
+            self.simulate_pair(run, law, &mut kinds)
+        }));
+        row.warnings = kinds.len();
+        kinds.sort_unstable();
+        kinds.dedup();
+        row.warning_kinds = kinds;
         match out {
-            Ok(Ok((m, warnings, trace))) => {
+            Ok(Ok((m, trace))) => {
                 row.metrics = m;
-                row.warnings = warnings;
                 row.trace = trace;
             }
             Ok(Err((reason, diverged))) => {
@@ -265,27 +288,38 @@ impl Engine {
         row
     }
 
+    /// The metrics and trace of a pair; the kinds of its warnings are pushed to `kinds`
+    /// as they are found (one entry per warning).
     fn simulate_pair(
         &self,
         run: usize,
         law: usize,
-    ) -> Result<(Metrics, usize, Vec<f64>), (String, bool)> {
-        let mut p = self.prepare(run, law).map_err(|e| (e, false))?;
+        kinds: &mut Vec<String>,
+    ) -> Result<(Metrics, Vec<f64>), (String, bool)> {
+        let (s, models, mut p) = self.prepare_all(run, law).map_err(|e| (e, false))?;
+        kinds.extend(p.warnings.iter().map(|w| model_warning_kind(w).to_string()));
+        let failed = |e: SimError| {
+            let diverged = !matches!(
+                e,
+                SimError::Config(_) | SimError::Scenario { .. } | SimError::Io { .. }
+            );
+            (e.to_string(), diverged)
+        };
+        let (stability, mut after) = begin(&s, &models, &p, false).map_err(failed)?;
+        kinds.extend(stability.warnings.into_iter().map(|w| w.kind));
         let mut acc = Accumulator::new(p.options.t_end, self.sweep.settle_band);
         let end = integrate(
             &mut p.closed_loop,
             &p.x0,
             &p.options,
             None,
-            &mut |r: LogRow| acc.push(&r),
+            &mut |r: LogRow| {
+                acc.push(&r);
+                after.push(&r);
+            },
         )
-        .map_err(|e| {
-            let diverged = !matches!(
-                e,
-                SimError::Config(_) | SimError::Scenario { .. } | SimError::Io { .. }
-            );
-            (e.to_string(), diverged)
-        })?;
+        .map_err(failed)?;
+        kinds.extend(after.finish().into_iter().map(|w| w.kind));
         let cl = &p.closed_loop;
         let j = end.x[cl.cost_offset()];
         let th_err = if p.adaptive {
@@ -301,14 +335,16 @@ impl Engine {
         };
         let m = acc.finish(j, th_err);
         let trace = std::mem::take(&mut acc.trace);
-        Ok((m, p.warnings.len(), trace))
+        Ok((m, trace))
     }
 
-    /// A pair again with its full log (for `keep`): the same closed loop, so the same
-    /// numbers as its row.
+    /// A pair again with its full log and its diagnosis (for `keep`), as `optctl
+    /// simulate` runs it: the same closed loop, so the same numbers and warnings as its
+    /// row.
     pub fn rerun_with_log(&self, run: usize, law: usize) -> Result<(Prepared, SimResult), String> {
-        let mut p = self.prepare(run, law)?;
-        let r = simulate(&mut p.closed_loop, &p.x0, &p.options, None).map_err(|e| e.to_string())?;
+        let (s, models, mut p) = self.prepare_all(run, law)?;
+        let (r, _) =
+            simulate_diagnosed(&s, &models, &mut p, None, |_| {}).map_err(|e| e.to_string())?;
         Ok((p, r))
     }
 }

@@ -1,8 +1,9 @@
 //! `runs.csv` and `traces.csv` (written from rows, read back as text for `merge`) and the
 //! statistics of `summary.json`: per law and metric the 5th, 50th and 95th percentiles
 //! (linear interpolation between order statistics, "type 7" of Hyndman & Fan 1996) and
-//! the maximum over the finite values, and the fraction of runs that finished without
-//! diverging ("stable").
+//! the maximum over the finite values, the fraction of runs that finished without
+//! diverging ("stable"), the fraction of runs with a warning ("warned") and per warning
+//! kind the fraction of runs that gave it.
 
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
@@ -66,7 +67,7 @@ pub fn header(keys: &[String]) -> String {
     let mut h = vec!["run".to_string(), "law".to_string()];
     h.extend(keys.iter().map(|k| field(k)));
     h.extend(METRICS.iter().map(|m| m.to_string()));
-    h.extend(["warnings", "diverged", "reason"].map(String::from));
+    h.extend(["warnings", "warning_kinds", "diverged", "reason"].map(String::from));
     h.join(",") + "\n"
 }
 
@@ -81,7 +82,14 @@ pub fn lines(rows: &[RunRow]) -> String {
         for m in METRICS {
             let _ = write!(out, ",{}", num(r.metrics.get(m)));
         }
-        let _ = writeln!(out, ",{},{},{}", r.warnings, r.diverged, field(&r.reason));
+        let _ = writeln!(
+            out,
+            ",{},{},{},{}",
+            r.warnings,
+            field(&r.warning_kinds.join(";")),
+            r.diverged,
+            field(&r.reason)
+        );
     }
     out
 }
@@ -209,6 +217,10 @@ pub struct LawStats {
     pub diverged: usize,
     /// Rows that could not be built (their reason in runs.csv).
     pub failed: usize,
+    /// Fraction of rows with at least one warning.
+    pub fraction_warned: f64,
+    /// Per warning kind (of the `warning_kinds` column), the fraction of rows that gave it.
+    pub warning_kinds: BTreeMap<String, f64>,
     /// Per metric.
     pub metrics: BTreeMap<String, MetricStats>,
 }
@@ -227,6 +239,8 @@ impl SweepSummary {
     pub fn of(table: &Table) -> Self {
         let div = table.col("diverged");
         let reason = table.col("reason");
+        let warned = table.numbers("warnings");
+        let kinds = table.col("warning_kinds");
         let laws = table
             .laws()
             .into_iter()
@@ -267,11 +281,23 @@ impl SweepSummary {
                     );
                 }
                 let runs = idx.len();
+                let fraction = |k: usize| k as f64 / runs.max(1) as f64;
+                let mut by_kind: BTreeMap<String, usize> = BTreeMap::new();
+                for &i in &idx {
+                    let cell = kinds.and_then(|c| table.rows[i].get(c));
+                    for k in cell.into_iter().flat_map(|c| c.split(';')) {
+                        if !k.is_empty() {
+                            *by_kind.entry(k.to_string()).or_default() += 1;
+                        }
+                    }
+                }
                 let stats = LawStats {
                     runs,
-                    fraction_stable: (runs - not_ok) as f64 / runs.max(1) as f64,
+                    fraction_stable: fraction(runs - not_ok),
                     diverged,
                     failed: not_ok - diverged,
+                    fraction_warned: fraction(idx.iter().filter(|&&i| warned[i] > 0.0).count()),
+                    warning_kinds: by_kind.into_iter().map(|(k, c)| (k, fraction(c))).collect(),
                     metrics,
                 };
                 (law, stats)

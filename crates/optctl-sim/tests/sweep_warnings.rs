@@ -1,0 +1,98 @@
+//! A sweep row's warnings are those of the same scenario run alone: the load warnings of
+//! its models, the linear analysis before the run and the checks of its full log (the
+//! single run's path: `analyze`, `simulate`, `after_run` on the kept log), while the row
+//! keeps no log and checks its samples as they come. A clean row has none.
+
+use std::path::Path;
+
+use optctl_sim::diagnosis::{RunContext, after_run, analyze, model_warning_kind};
+use optctl_sim::sweep::{Engine, Sweep};
+use optctl_sim::{Scenario, simulate};
+
+fn fixtures() -> &'static Path {
+    Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../../fixtures"))
+}
+
+/// The kinds of the warnings of scenario `text` run alone (one entry per warning).
+fn single_run_kinds(text: &str) -> Vec<String> {
+    let s = Scenario::parse(text, "single.toml").unwrap();
+    let models = s.build_models(fixtures()).unwrap();
+    let mut p = s.prepare_with(&models, fixtures(), "single.toml").unwrap();
+    let ctx = RunContext::new(&s, &models, &p);
+    let st = analyze(&p.closed_loop, &p.x0, p.options.t_end, &ctx).unwrap();
+    let result = simulate(&mut p.closed_loop, &p.x0, &p.options, None).unwrap();
+    let mut kinds: Vec<String> = p
+        .warnings
+        .iter()
+        .map(|w| model_warning_kind(w).to_string())
+        .collect();
+    kinds.extend(st.warnings.into_iter().map(|w| w.kind));
+    kinds.extend(after_run(&ctx, &result.log).into_iter().map(|w| w.kind));
+    kinds
+}
+
+fn distinct(mut kinds: Vec<String>) -> Vec<String> {
+    kinds.sort();
+    kinds.dedup();
+    kinds
+}
+
+/// The paper's two-link arm under the optimal law; its sampled-data loop is stable up to a
+/// control period of 1.94e-2 s (51.6 Hz): 200 Hz is clean, 45 Hz warns before the run.
+const TWO_LINK: &str = "duration = 3.0\nlog_rate = 50.0\n[plant]\nmodel = \"paper-two-link\"\n\
+    [controller]\nlaw = \"optimal\"\n[weights]\nQ = 100.0\nR = 0.02\n[initial]\nq = [1.0, 1.0]\n\
+    [integrator]\ncontrol_rate = RATE\nrtol = 1e-8\natol = 1e-10\n";
+
+#[test]
+fn a_rows_warnings_are_the_single_runs_and_a_clean_row_has_none() {
+    let base = TWO_LINK.replace("RATE", "200.0");
+    let mut text = String::from(
+        "sampling = \"grid\"\nlaws = [\"optimal\"]\n[[vary]]\nkey = \"integrator.control_rate\"\n\
+         values = [200.0, 45.0]\n[base]\n",
+    );
+    // The base inline: its sections are tables under `base`.
+    text.push_str(&base.replace("\n[", "\n[base."));
+    let engine = Engine::new(Sweep::parse(&text, "sweep.toml", fixtures()).unwrap());
+    for (run, rate) in [(0, "200.0"), (1, "45.0")] {
+        let row = engine.row(run, 0);
+        assert!(row.reason.is_empty(), "{}", row.reason);
+        let want = single_run_kinds(&TWO_LINK.replace("RATE", rate));
+        eprintln!(
+            "{rate} Hz: row {:?}, single run {want:?}",
+            row.warning_kinds
+        );
+        assert_eq!(row.warnings, want.len(), "{rate} Hz");
+        assert_eq!(row.warning_kinds, distinct(want), "{rate} Hz");
+    }
+    assert_eq!(engine.row(0, 0).warnings, 0);
+    assert_eq!(
+        engine.row(1, 0).warning_kinds,
+        vec!["sampled_data_unstable".to_string()]
+    );
+}
+
+#[test]
+fn the_unstable_z1_row_counts_the_checks_of_its_samples_as_the_single_run() {
+    // Clipping, limits and a growing error are found in the samples, during the run.
+    let file = fixtures().join("z1-waypoints-1khz.toml");
+    let text = "sampling = \"grid\"\nlaws = [\"optimal\"]\nbase = \"z1-waypoints-1khz.toml\"\n\
+        [[vary]]\nkey = \"integrator.control_rate\"\nvalues = [1000.0]\n";
+    let engine = Engine::new(Sweep::parse(text, "sweep.toml", fixtures()).unwrap());
+    let row = engine.row(0, 0);
+    assert!(row.reason.is_empty(), "{}", row.reason);
+    let want = single_run_kinds(&std::fs::read_to_string(file).unwrap());
+    eprintln!(
+        "z1: {} warnings, kinds {:?}",
+        row.warnings, row.warning_kinds
+    );
+    for k in [
+        "sampled_data_unstable",
+        "torque_clipping",
+        "position_limit",
+        "tracking_error_growing",
+    ] {
+        assert!(want.iter().any(|w| w == k), "{k} in {want:?}");
+    }
+    assert_eq!(row.warnings, want.len());
+    assert_eq!(row.warning_kinds, distinct(want));
+}
