@@ -43,32 +43,57 @@ const TWO_LINK: &str = "duration = 3.0\nlog_rate = 50.0\n[plant]\nmodel = \"pape
     [controller]\nlaw = \"optimal\"\n[weights]\nQ = 100.0\nR = 0.02\n[initial]\nq = [1.0, 1.0]\n\
     [integrator]\ncontrol_rate = RATE\nrtol = 1e-8\natol = 1e-10\n";
 
-#[test]
-fn a_rows_warnings_are_the_single_runs_and_a_clean_row_has_none() {
-    let base = TWO_LINK.replace("RATE", "200.0");
-    let mut text = String::from(
-        "sampling = \"grid\"\nlaws = [\"optimal\"]\n[[vary]]\nkey = \"integrator.control_rate\"\n\
-         values = [200.0, 45.0]\n[base]\n",
+/// The engine of a one-law grid sweep over `key` with an inline `base`.
+fn grid(base: &str, key: &str, values: &str) -> Engine {
+    let mut text = format!(
+        "sampling = \"grid\"\nlaws = [\"optimal\"]\n[[vary]]\nkey = \"{key}\"\n\
+         values = {values}\n[base]\n"
     );
     // The base inline: its sections are tables under `base`.
     text.push_str(&base.replace("\n[", "\n[base."));
-    let engine = Engine::new(Sweep::parse(&text, "sweep.toml", fixtures()).unwrap());
-    for (run, rate) in [(0, "200.0"), (1, "45.0")] {
+    Engine::new(Sweep::parse(&text, "sweep.toml", fixtures()).unwrap())
+}
+
+#[test]
+fn a_rows_warnings_are_the_single_runs_and_a_clean_row_has_none() {
+    // Sampled-data: 200 Hz is clean, 45 Hz warns before the run.
+    let sampled = grid(
+        &TWO_LINK.replace("RATE", "200.0"),
+        "integrator.control_rate",
+        "[200.0, 45.0]",
+    );
+    // Continuous: from q(0) = (0.5, 1) the loop linearized at q(0) has an eigenvalue in
+    // the right half plane, from (1, 1) not.
+    let continuous_base = TWO_LINK.replace("control_rate = RATE\n", "");
+    let continuous = grid(&continuous_base, "initial.q[0]", "[1.0, 0.5]");
+    let cases = [
+        (&sampled, 0, TWO_LINK.replace("RATE", "200.0")),
+        (&sampled, 1, TWO_LINK.replace("RATE", "45.0")),
+        (&continuous, 0, continuous_base.clone()),
+        (
+            &continuous,
+            1,
+            continuous_base.replace("q = [1.0, 1.0]", "q = [0.5, 1.0]"),
+        ),
+    ];
+    let mut rows = Vec::new();
+    for (engine, run, single) in cases {
         let row = engine.row(run, 0);
         assert!(row.reason.is_empty(), "{}", row.reason);
-        let want = single_run_kinds(&TWO_LINK.replace("RATE", rate));
+        let want = single_run_kinds(&single);
         eprintln!(
-            "{rate} Hz: row {:?}, single run {want:?}",
+            "run {run}: row {:?}, single run {want:?}",
             row.warning_kinds
         );
-        assert_eq!(row.warnings, want.len(), "{rate} Hz");
-        assert_eq!(row.warning_kinds, distinct(want), "{rate} Hz");
+        assert_eq!(row.warnings, want.len(), "run {run}: {single}");
+        assert_eq!(row.warning_kinds, distinct(want), "run {run}: {single}");
+        rows.push(row);
     }
-    assert_eq!(engine.row(0, 0).warnings, 0);
-    assert_eq!(
-        engine.row(1, 0).warning_kinds,
-        vec!["sampled_data_unstable".to_string()]
-    );
+    let kinds: Vec<&[String]> = rows.iter().map(|r| r.warning_kinds.as_slice()).collect();
+    assert_eq!(rows[0].warnings, 0);
+    assert_eq!(kinds[1], ["sampled_data_unstable".to_string()]);
+    assert_eq!(rows[2].warnings, 0);
+    assert_eq!(kinds[3], ["unstable_linearization".to_string()]);
 }
 
 #[test]

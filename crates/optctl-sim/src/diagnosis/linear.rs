@@ -101,11 +101,16 @@ fn jacobian(cl: &mut ClosedLoop, t: f64, x: &[f64], held: bool) -> Result<DMatri
     Ok(jac)
 }
 
-fn jacobians(cl: &mut ClosedLoop, t: f64, x: &[f64]) -> Result<Jacobians, SimError> {
-    Ok(Jacobians {
-        a_cl: jacobian(cl, t, x, false)?,
-        a_p: jacobian(cl, t, x, true)?,
-    })
+/// The closed loop's Jacobian and, when `plant` (the ZOH radius or the scan needs it),
+/// the plant's (else an empty matrix).
+fn jacobians(cl: &mut ClosedLoop, t: f64, x: &[f64], plant: bool) -> Result<Jacobians, SimError> {
+    let a_cl = jacobian(cl, t, x, false)?;
+    let a_p = if plant {
+        jacobian(cl, t, x, true)?
+    } else {
+        DMatrix::zeros(0, 0)
+    };
+    Ok(Jacobians { a_cl, a_p })
 }
 
 /// Most QR sweeps of the Schur decomposition before giving up.
@@ -197,10 +202,10 @@ fn point(
     period: Option<f64>,
     with_max_period: bool,
 ) -> Result<(LinearPoint, Jacobians), SimError> {
-    let jac = jacobians(cl, t, x)?;
+    // Continuously without the scan only the closed loop's eigenvalues are asked for.
+    let jac = jacobians(cl, t, x, period.is_some() || with_max_period)?;
     let eig = eigenvalues(&jac.a_cl);
-    let bk = &jac.a_cl - &jac.a_p;
-    let radius = period.map(|h| zoh_radius(&jac.a_p, &bk, h));
+    let radius = period.map(|h| zoh_radius(&jac.a_p, &(&jac.a_cl - &jac.a_p), h));
     let mut p = LinearPoint {
         t,
         initial,
