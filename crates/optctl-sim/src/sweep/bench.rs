@@ -12,6 +12,10 @@
 //! - per-row overhead at one job: (sweep time at 1 job - bare time) / bare time;
 //! - speed-up at `jobs`: sweep time at 1 job / sweep time at `jobs`.
 //!
+//! The diagnosis' share of the overhead is timed apart: the linear analysis before the
+//! run ([`crate::diagnosis::begin`], as a sweep row runs it), one thread, in wall and in
+//! thread CPU time, against the bare simulation.
+//!
 //! On a machine shared with other work the wall times measure the share of the cores the
 //! sweep got; the process CPU time of each sweep phase (utime + stime of
 //! `/proc/self/stat`, 10 ms ticks; Linux only) does not depend on it: equal CPU time at
@@ -40,6 +44,9 @@ pub struct BenchTimes {
     pub prepare: f64,
     /// Sum over the rows of [`crate::integrate`] alone, one thread: the simulations.
     pub bare: f64,
+    /// Sum over the rows of the linear analysis before the run, one thread (part of the
+    /// overhead), and its thread CPU time (NaN where not available).
+    pub diagnose: (f64, f64),
     /// Wall time of the sweep of the rows at one job.
     pub sweep_1: f64,
     /// (jobs, wall time of the sweep of the rows at that many jobs).
@@ -94,26 +101,46 @@ fn thread_cpu() -> f64 {
         .map_or(f64::NAN, |ns| ns * 1e-9)
 }
 
-/// Wall and CPU sums of the preparation and of the bare simulation of `pairs`, one
-/// thread: ((prepare, bare) wall, (prepare, bare) CPU, rows not prepared).
-fn bare_times(engine: &Engine, pairs: &[(usize, usize)]) -> ((f64, f64), (f64, f64), usize) {
+/// The sums of [`bare_times`].
+struct Bare {
+    /// (prepare, bare) wall and CPU.
+    wall: (f64, f64),
+    cpu: (f64, f64),
+    /// The analysis before the run: (wall, CPU).
+    diagnose: (f64, f64),
+    unprepared: usize,
+}
+
+/// Wall and CPU sums of the preparation, of the analysis before the run and of the bare
+/// simulation of `pairs`, one thread.
+fn bare_times(engine: &Engine, pairs: &[(usize, usize)]) -> Bare {
     let (mut wall, mut cpu, mut unprepared) = ((0.0, 0.0), (0.0, 0.0), 0);
+    let mut diagnose = (0.0, 0.0);
     for &(run, law) in pairs {
         let (t0, c0) = (Instant::now(), thread_cpu());
-        let Ok(mut p) = engine.prepare(run, law) else {
+        let Ok((s, models, mut p)) = engine.prepare_all(run, law) else {
             unprepared += 1;
             continue;
         };
+        let (td, cd) = (Instant::now(), thread_cpu());
+        let _ = crate::diagnosis::begin(&s, &models, &p, false);
+        diagnose.0 += td.elapsed().as_secs_f64();
+        diagnose.1 += thread_cpu() - cd;
         let (t1, c1) = (Instant::now(), thread_cpu());
         // A diverging run costs its steps up to the stop, in the sweep as here.
         let _ = integrate(&mut p.closed_loop, &p.x0, &p.options, None, &mut |_| {});
         let (t2, c2) = (Instant::now(), thread_cpu());
-        wall.0 += (t1 - t0).as_secs_f64();
+        wall.0 += (td - t0).as_secs_f64();
         wall.1 += (t2 - t1).as_secs_f64();
-        cpu.0 += c1 - c0;
+        cpu.0 += cd - c0;
         cpu.1 += c2 - c1;
     }
-    (wall, cpu, unprepared)
+    Bare {
+        wall,
+        cpu,
+        diagnose,
+        unprepared,
+    }
 }
 
 /// Times `pairs` bare and swept at 1 and at `jobs` threads, `repeat` times interleaved;
@@ -129,6 +156,7 @@ pub fn bench(
         unprepared: 0,
         prepare: f64::INFINITY,
         bare: f64::INFINITY,
+        diagnose: (f64::INFINITY, f64::INFINITY),
         sweep_1: f64::INFINITY,
         sweep_n: (jobs, f64::INFINITY),
         cpu: (f64::INFINITY, f64::INFINITY),
@@ -140,11 +168,15 @@ pub fn bench(
         Ok((t0.elapsed().as_secs_f64(), process_cpu() - c0))
     };
     for _ in 0..repeat.max(1) {
-        let ((prepare, bare), (cpu_prepare, cpu_bare), unprepared) = bare_times(engine, pairs);
-        t.prepare = t.prepare.min(prepare);
-        t.bare = t.bare.min(bare);
-        t.cpu_bare = (t.cpu_bare.0.min(cpu_prepare), t.cpu_bare.1.min(cpu_bare));
-        t.unprepared = unprepared;
+        let b = bare_times(engine, pairs);
+        t.prepare = t.prepare.min(b.wall.0);
+        t.bare = t.bare.min(b.wall.1);
+        t.cpu_bare = (t.cpu_bare.0.min(b.cpu.0), t.cpu_bare.1.min(b.cpu.1));
+        t.diagnose = (
+            t.diagnose.0.min(b.diagnose.0),
+            t.diagnose.1.min(b.diagnose.1),
+        );
+        t.unprepared = b.unprepared;
         let (w1, c1) = wall(1)?;
         let (wn, cn) = wall(jobs)?;
         t.sweep_1 = t.sweep_1.min(w1);

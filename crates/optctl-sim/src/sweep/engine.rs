@@ -237,7 +237,11 @@ impl Engine {
     }
 
     /// The scenario, models and prepared closed loop of a pair.
-    fn prepare_all(&self, run: usize, law: usize) -> Result<(Scenario, Models, Prepared), String> {
+    pub(crate) fn prepare_all(
+        &self,
+        run: usize,
+        law: usize,
+    ) -> Result<(Scenario, Models, Prepared), String> {
         let s = self.scenario(run, law)?;
         let plant = self.model(&s.plant)?;
         let controller = match s.controller.model() {

@@ -181,6 +181,7 @@ fn bench(file: &Path, shard: (usize, usize), jobs: usize, repeat: usize) -> Resu
          load model     {load:.3} s (once per sweep)\n\
          simulation     {:.3} ms/row (integrate alone, 1 thread; {} rows not prepared)\n\
          prepare        {:.3} ms/row ({:.2} % of the simulation)\n\
+         diagnosis      {:.3} ms/row before the run ({:.2} % of the simulation; CPU {:.2} %)\n\
          jobs 1         {:.3} ms/row, {:.2} rows/s, overhead {:.2} % beyond the simulation\n\
          jobs {}         {:.3} ms/row, {:.2} rows/s, {:.2}x the throughput of 1 job\n\
          cpu time       bare {:.3} s + prepare {:.3} s; sweep {:.2} s at 1 job, {:.2} s at {} \
@@ -195,6 +196,9 @@ fn bench(file: &Path, shard: (usize, usize), jobs: usize, repeat: usize) -> Resu
         t.unprepared,
         ms(t.prepare),
         100.0 * t.prepare / t.bare,
+        ms(t.diagnose.0),
+        100.0 * t.diagnose.0 / t.bare,
+        100.0 * t.diagnose.1 / t.cpu_bare.1,
         ms(t.sweep_1),
         rows / t.sweep_1,
         100.0 * t.overhead(),
