@@ -6,7 +6,7 @@
 use std::path::Path;
 
 use optctl_sim::diagnosis::{RunContext, after_run, analyze, model_warning_kind};
-use optctl_sim::sweep::{Engine, Sweep};
+use optctl_sim::sweep::{Engine, Sweep, table};
 use optctl_sim::{Scenario, simulate};
 
 fn fixtures() -> &'static Path {
@@ -89,6 +89,22 @@ fn a_rows_warnings_are_the_single_runs_and_a_clean_row_has_none() {
         assert_eq!(row.warning_kinds, distinct(want), "run {run}: {single}");
         rows.push(row);
     }
+    // runs.csv and its summary: the count and the kinds per row, the fractions per law.
+    let text = table::header(&["integrator.control_rate".to_string()]) + &table::lines(&rows[..2]);
+    let t = table::Table::parse(&text);
+    assert_eq!(t.numbers("warnings"), [0.0, 1.0]);
+    let c = t.col("warning_kinds").unwrap();
+    assert_eq!(
+        (t.rows[0][c].as_str(), t.rows[1][c].as_str()),
+        ("", "sampled_data_unstable")
+    );
+    let summary = table::SweepSummary::of(&t);
+    let (_, law) = &summary.laws[0];
+    assert_eq!(law.fraction_warned, 0.5);
+    assert_eq!(
+        law.warning_kinds.iter().collect::<Vec<_>>(),
+        [(&"sampled_data_unstable".to_string(), &0.5)]
+    );
     let kinds: Vec<&[String]> = rows.iter().map(|r| r.warning_kinds.as_slice()).collect();
     assert_eq!(rows[0].warnings, 0);
     assert_eq!(kinds[1], ["sampled_data_unstable".to_string()]);
