@@ -123,7 +123,7 @@ pub fn rust_law_step_seconds(
     repeat: usize,
 ) -> PyResult<f64> {
     let mut law = law.borrow_mut();
-    let core = &mut law.core;
+    let core = law.as_super().core.adaptive_mut()?;
     let saved = core.thetahat().to_vec();
     let sample = Sample {
         q: &x[0],

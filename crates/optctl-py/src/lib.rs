@@ -5,7 +5,8 @@
 //! - [`model::PyModel`] (`optctl.Model`): a URDF model and the rigid-body terms of eq (1)
 //!   and the regressors, for one state or a batch (parallel, the GIL released);
 //! - [`design::PyDesign`] (`optctl.synthesize`): T11, T12, K of Theorem 1 / eqs (29)-(32);
-//! - [`laws::PyOptimalLaw`], [`laws::PyAdaptiveLaw`]: the laws (36)/(37) and (48)-(49);
+//! - [`laws::PyOptimalLaw`], [`laws::PyAdaptiveLaw`]: the laws (36)/(37) and (48)-(49),
+//!   subclasses of [`laws::PyLaw`] (`optctl.Law`);
 //! - [`simulate`]: scenarios run as `optctl simulate` runs them;
 //! - [`errors`]: `ModelError`, `SynthError`, `ScenarioError` (ValueError) and
 //!   `SimulationError` (RuntimeError), each carrying the Rust message.
@@ -44,6 +45,7 @@ fn _optctl(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<model::PyModel>()?;
     m.add_class::<partition::PyPartition>()?;
     m.add_class::<design::PyDesign>()?;
+    m.add_class::<laws::PyLaw>()?;
     m.add_class::<laws::PyOptimalLaw>()?;
     m.add_class::<laws::PyAdaptiveLaw>()?;
     m.add_function(wrap_pyfunction!(design::synthesize, m)?)?;

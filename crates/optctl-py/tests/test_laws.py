@@ -110,3 +110,30 @@ def test_thetahat0_and_repr(panda):
     assert law.thetahat.tolist() == [1.0, 0.05] and law.k_theta.tolist() == [[2.0, 0.0], [0.0, 3.0]]
     assert "AdaptiveLaw" in repr(law) and "OptimalLaw" in repr(optctl.OptimalLaw(panda, Q, 0.1))
     assert law.model is not None and law.model.dof == 7 and law.dof == 7
+
+
+def test_both_laws_are_a_law(panda, rng):
+    """torque, z1 and V are the base class's: called as Law's on either law they give that
+    law's (37) / (48) torque, z1 (12) and V (28) computed here; Law has no constructor and
+    AdaptiveLaw's own methods refuse an OptimalLaw."""
+    opt = optctl.OptimalLaw(panda, Q, 0.1)
+    ada = optctl.AdaptiveLaw(panda, Q, 0.1, unknown="panda_link3", k_theta=1.0)
+    assert isinstance(opt, optctl.Law) and isinstance(ada, optctl.Law)
+    assert not isinstance(opt, optctl.AdaptiveLaw) and not isinstance(ada, optctl.OptimalLaw)
+    d = opt.design
+    t11, T12 = d.scalar_t11, d.T12
+    q, qd, q_r, qd_r, qdd_r = sample(panda, rng)
+    M, C, G, Md = terms(panda, q, qd)
+    qdt, qt = qd - qd_r, q - q_r
+    z1 = t11 * qdt + T12 @ qt
+    tau = (M @ (t11 * qdd_r - T12 @ qdt) - 0.5 * Md @ z1 - np.linalg.solve(d.R, z1)) / t11 \
+        + C @ qd + G
+    V = 0.5 * z1 @ M @ z1 + 0.5 * qt @ d.K @ qt
+    for law in (opt, ada):
+        assert rel_err(optctl.Law.torque(law, q, qd, q_r, qd_r, qdd_r), tau) < 1e-11
+        assert rel_err(optctl.Law.z1.__get__(law), z1) < 1e-14
+        assert optctl.Law.V.__get__(law) == pytest.approx(V, rel=1e-12)
+    with pytest.raises(TypeError):
+        optctl.Law()
+    with pytest.raises(TypeError):
+        optctl.AdaptiveLaw.step(opt, 1e-3, q, qd, q_r, qd_r, qdd_r)

@@ -6,7 +6,8 @@ fixed-base URDF manipulator.
   ``M(q) qdd + C(q, qd) qd + G(q) = tau``, ``Mdot`` and the regressors (standard,
   Slotine-Li, the paper's eq (47)), for one state or a batch (parallel, the GIL released);
 - ``synthesize(Q, R, S=None)``: T11, T12 and K of Theorem 1 (eqs 22-26; 29-32 with S);
-- ``OptimalLaw`` (eqs 36/37) and ``AdaptiveLaw`` (eqs 48-49) for your own control loop;
+- ``OptimalLaw`` (eqs 36/37) and ``AdaptiveLaw`` (eqs 48-49), both a ``Law``, for your own
+  control loop;
 - ``simulate(scenario)``: a closed-loop scenario run as ``optctl simulate`` runs it.
 
 Errors: ``ModelError``, ``SynthError``, ``ScenarioError`` (subclasses of ValueError) and
@@ -16,6 +17,7 @@ Errors: ``ModelError``, ``SynthError``, ``ScenarioError`` (subclasses of ValueEr
 from ._optctl import (
     AdaptiveLaw,
     Design,
+    Law,
     Model,
     ModelError,
     OptimalLaw,
@@ -35,6 +37,7 @@ from ._types import Limits, MimicJoint, SimResult
 __all__ = [
     "AdaptiveLaw",
     "Design",
+    "Law",
     "Limits",
     "MimicJoint",
     "Model",

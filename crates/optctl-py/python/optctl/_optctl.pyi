@@ -8,6 +8,8 @@ from __future__ import annotations
 
 from typing import Any, Dict, List, Optional, Sequence, Tuple, Union, final
 
+from typing_extensions import disjoint_base
+
 from ._types import (
     ArrayLike,
     FloatArray,
@@ -29,6 +31,7 @@ __all__ = [
     "Model",
     "Partition",
     "Design",
+    "Law",
     "OptimalLaw",
     "AdaptiveLaw",
     "synthesize",
@@ -221,23 +224,23 @@ def synthesize(Q: Weight, R: Weight, S: Optional[ArrayLike] = None) -> Design:
     """Theorem 1 (eqs 22-26), or eqs (29)-(32) with the cross weight S: the same numbers
     as ``optctl synth``. Raises ``SynthError``."""
 
-@final
-class OptimalLaw:
-    """The optimal torque law: eq (36), or (37) when T11 = t11 I, on ``model``."""
+@disjoint_base
+class Law:
+    """A torque law of the paper on ``model`` with a design of Theorem 1: the base class of
+    ``OptimalLaw`` and ``AdaptiveLaw`` (no constructor of its own)."""
 
-    def __new__(
-        cls, model: Model, Q: Weight, R: Weight, S: Optional[ArrayLike] = None
-    ) -> OptimalLaw: ...
     def torque(
         self, q: ArrayLike, qd: ArrayLike, q_r: ArrayLike, qd_r: ArrayLike, qdd_r: ArrayLike
     ) -> FloatArray:
-        """tau* of (36)/(37) at the state and the reference sample."""
+        """The torque at the state and the reference sample: tau* of (36)/(37) for an
+        ``OptimalLaw``, (48) with the current thetahat (unchanged) for an ``AdaptiveLaw``."""
     @property
     def z1(self) -> Optional[FloatArray]:
         """z1 = T11 qd~ + T12 q~ (12) at the last call."""
     @property
     def V(self) -> Optional[float]:
-        """V (28) at the last call, on the law's model."""
+        """V (28) at the last call, on the law's model (an adaptive law's with that call's
+        estimates)."""
     @property
     def design(self) -> Design: ...
     @property
@@ -246,7 +249,15 @@ class OptimalLaw:
     def dof(self) -> int: ...
 
 @final
-class AdaptiveLaw:
+class OptimalLaw(Law):
+    """The optimal torque law: eq (36), or (37) when T11 = t11 I, on ``model``."""
+
+    def __new__(
+        cls, model: Model, Q: Weight, R: Weight, S: Optional[ArrayLike] = None
+    ) -> OptimalLaw: ...
+
+@final
+class AdaptiveLaw(Law):
     """The self-optimizing adaptive law (48)-(49): tau = (psi thetahat + psi0 + u*) / t11
     and thetahat' = -K_theta^-1 psi' z1. Needs T11 = t11 I. ``step(dt, ...)`` returns the
     torque to hold for a sample and advances thetahat by explicit Euler, as the
@@ -262,10 +273,6 @@ class AdaptiveLaw:
         thetahat0: Optional[ArrayLike] = None,
         S: Optional[ArrayLike] = None,
     ) -> AdaptiveLaw: ...
-    def torque(
-        self, q: ArrayLike, qd: ArrayLike, q_r: ArrayLike, qd_r: ArrayLike, qdd_r: ArrayLike
-    ) -> FloatArray:
-        """The torque (48) with the current thetahat (unchanged)."""
     def thetahat_dot(
         self, q: ArrayLike, qd: ArrayLike, q_r: ArrayLike, qd_r: ArrayLike, qdd_r: ArrayLike
     ) -> FloatArray:
@@ -289,20 +296,8 @@ class AdaptiveLaw:
     def k_theta(self) -> FloatArray: ...
     @property
     def t11(self) -> float: ...
-    @property
-    def z1(self) -> Optional[FloatArray]:
-        """z1 (12) at the last call."""
-    @property
-    def V(self) -> Optional[float]:
-        """V (28) at the last call, on the law's model with that call's estimates."""
     def V_X(self, theta: ArrayLike) -> Optional[float]:
         """V_X (50) at the last call for the true values theta of the unknown parameters."""
-    @property
-    def design(self) -> Design: ...
-    @property
-    def model(self) -> Model: ...
-    @property
-    def dof(self) -> int: ...
 
 def simulate(
     scenario: Union[PathLike, Dict[str, Any]], base_dir: Optional[PathLike] = None
