@@ -1,7 +1,8 @@
 //! Weight arguments (`Q`, `R`, `S`, `K_theta`) as a scenario writes them: a number (times
 //! the identity of the size the context gives), a 1-D diagonal, or a 2-D matrix.
 
-use nalgebra::{DMatrix, DVector};
+use nalgebra::DMatrix;
+use optctl_sim::scenario::MatrixSpec;
 use pyo3::prelude::*;
 
 use crate::arrays::{Arg, shape_text};
@@ -52,18 +53,13 @@ impl Weight {
         }
     }
 
-    /// The `n x n` matrix (a full matrix is passed as it is: the synthesis checks its
-    /// size and names the matrix).
+    /// The `n x n` matrix: a number or a diagonal as a scenario's [`MatrixSpec`] builds it
+    /// (the same error for a diagonal of the wrong length); a full matrix is passed as it
+    /// is (the synthesis checks its size and names the matrix).
     pub fn to_matrix(&self, n: usize, name: &str) -> Result<DMatrix<f64>, String> {
         match self {
-            Weight::Scalar(s) => Ok(DMatrix::identity(n, n) * *s),
-            Weight::Diagonal(d) if d.len() == n => {
-                Ok(DMatrix::from_diagonal(&DVector::from_column_slice(d)))
-            }
-            Weight::Diagonal(d) => Err(format!(
-                "{name}: a diagonal of {} values, expected {n}",
-                d.len()
-            )),
+            Weight::Scalar(s) => MatrixSpec::Scalar(*s).to_matrix(n, name),
+            Weight::Diagonal(d) => MatrixSpec::Diagonal(d.clone()).to_matrix(n, name),
             Weight::Matrix(m) => Ok(m.clone()),
         }
     }
