@@ -7,6 +7,7 @@ use crate::dopri5::{Dopri5, StepStats, Tolerances};
 use crate::error::SimError;
 use crate::ode::OdeSystem;
 use crate::radau5::Radau5;
+use crate::stepper::AdaptiveMethod;
 use crate::stiffness::StiffnessDetector;
 
 /// The two integrators, the detector and where the switch happened.

@@ -4,6 +4,7 @@
 
 use crate::error::SimError;
 use crate::ode::OdeSystem;
+use crate::stepper::AdaptiveMethod;
 
 const C2: f64 = 1.0 / 5.0;
 const C3: f64 = 3.0 / 10.0;
@@ -294,24 +295,19 @@ impl Dopri5 {
         self.stats.accepted += 1;
         Ok(())
     }
+}
 
-    /// One accepted adaptive step from (t, y), at most up to `t_end`. Updates `t` and `y`;
-    /// afterwards [`Dopri5::interpolate`] covers the step just taken.
-    pub fn adaptive_step<S: OdeSystem + ?Sized>(
+impl AdaptiveMethod for Dopri5 {
+    /// Dormand-Prince attempts: a rejected step shrinks h by the error's 5th root (a
+    /// quarter after a non-finite error), an accepted one stores the dense output and
+    /// proposes the next h (not growing right after a rejection).
+    fn attempt_until_accepted<S: OdeSystem + ?Sized>(
         &mut self,
         sys: &mut S,
         t: &mut f64,
         y: &mut [f64],
         t_end: f64,
     ) -> Result<(), SimError> {
-        if !self.fsal_valid {
-            sys.deriv(*t, y, &mut self.k[0])?;
-            self.stats.evaluations += 1;
-            if self.h <= 0.0 {
-                self.h = self.initial_step(sys, *t, y)?;
-            }
-            self.fsal_valid = true;
-        }
         let mut reject = false;
         loop {
             let (h, last) = crate::stepper::step_to(self.h, &self.tol, *t, t_end)?;
@@ -344,5 +340,28 @@ impl Dopri5 {
             reject = true;
             self.h = h * fac.min(1.0);
         }
+    }
+
+    fn stale_start(&mut self) -> Option<&mut [f64]> {
+        (!self.fsal_valid).then_some(self.k[0].as_mut_slice())
+    }
+
+    fn stats_mut(&mut self) -> &mut StepStats {
+        &mut self.stats
+    }
+
+    /// The first step size by Hairer's heuristic when none is set; the FSAL stage holds
+    /// f(t, y).
+    fn started<S: OdeSystem + ?Sized>(
+        &mut self,
+        sys: &mut S,
+        t: f64,
+        y: &[f64],
+    ) -> Result<(), SimError> {
+        if self.h <= 0.0 {
+            self.h = self.initial_step(sys, t, y)?;
+        }
+        self.fsal_valid = true;
+        Ok(())
     }
 }

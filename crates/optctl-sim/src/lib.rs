@@ -44,4 +44,4 @@ pub use scenario::{
 pub use simulate::{
     Integrator, LogRow, Progress, RunEnd, SimOptions, SimResult, Summary, integrate, simulate,
 };
-pub use stepper::{Adaptive, IntegratorReport};
+pub use stepper::{Adaptive, AdaptiveMethod, IntegratorReport};

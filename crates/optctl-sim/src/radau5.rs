@@ -11,6 +11,7 @@ use crate::dopri5::{StepStats, Tolerances};
 use crate::error::SimError;
 use crate::lu::Lu;
 use crate::ode::OdeSystem;
+use crate::stepper::AdaptiveMethod;
 
 const SQ6: f64 = 2.449_489_742_783_178;
 const C1: f64 = (4.0 - SQ6) / 10.0;
@@ -466,24 +467,29 @@ impl Radau5 {
         Ok(())
     }
 
-    /// One accepted step from (t, y), at most up to `t_end`. Updates `t` and `y`;
-    /// afterwards [`Radau5::interpolate`] covers the step just taken.
-    pub fn adaptive_step<S: OdeSystem + ?Sized>(
+    /// After a failed attempt (Newton failure or error too large, counted as rejected
+    /// steps): a new factorization at the new h, and a new Jacobian unless the current one
+    /// was computed at this step's start.
+    fn retry(&mut self) {
+        self.reject = true;
+        self.h_dec = 0.0;
+        if !self.jac_fresh {
+            self.have_jac = false;
+        }
+    }
+}
+
+impl AdaptiveMethod for Radau5 {
+    /// Radau IIA attempts: Jacobian and factorizations when due, the simplified Newton
+    /// iterations, the error estimate and Gustafsson's predictive step control; a failed
+    /// attempt retries with a smaller h (see `retry`).
+    fn attempt_until_accepted<S: OdeSystem + ?Sized>(
         &mut self,
         sys: &mut S,
         t: &mut f64,
         y: &mut [f64],
         t_end: f64,
     ) -> Result<(), SimError> {
-        if !self.y0_valid {
-            sys.deriv(*t, y, &mut self.y0)?;
-            self.stats.evaluations += 1;
-            self.y0_valid = true;
-            self.update_scal(y);
-            if self.h <= 0.0 {
-                self.h = 1e-6;
-            }
-        }
         let cfac = SAFE * (1 + 2 * NIT) as f64;
         loop {
             let (h, last) = crate::stepper::step_to(self.h, &self.tol, *t, t_end)?;
@@ -553,14 +559,26 @@ impl Radau5 {
         }
     }
 
-    /// After a failed attempt (Newton failure or error too large, counted as rejected
-    /// steps): a new factorization at the new h, and a new Jacobian unless the current one
-    /// was computed at this step's start.
-    fn retry(&mut self) {
-        self.reject = true;
-        self.h_dec = 0.0;
-        if !self.jac_fresh {
-            self.have_jac = false;
+    fn stale_start(&mut self) -> Option<&mut [f64]> {
+        (!self.y0_valid).then_some(self.y0.as_mut_slice())
+    }
+
+    fn stats_mut(&mut self) -> &mut StepStats {
+        &mut self.stats
+    }
+
+    /// y0 holds f(t, y); the error scaling at y; RADAU5's first step 1e-6 when none is set.
+    fn started<S: OdeSystem + ?Sized>(
+        &mut self,
+        _sys: &mut S,
+        _t: f64,
+        y: &[f64],
+    ) -> Result<(), SimError> {
+        self.y0_valid = true;
+        self.update_scal(y);
+        if self.h <= 0.0 {
+            self.h = 1e-6;
         }
+        Ok(())
     }
 }

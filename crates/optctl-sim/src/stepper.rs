@@ -1,4 +1,5 @@
-//! Dispatch over the adaptive integrators [`Dopri5`], [`Radau5`] and [`Auto`], so that
+//! The adaptive step that [`Dopri5`] and [`Radau5`] share ([`AdaptiveMethod`]), the
+//! dispatch over the adaptive integrators [`Dopri5`], [`Radau5`] and [`Auto`], so that
 //! the simulation loop drives them alike (one accepted step, dense output, reset at a
 //! discontinuity, counters), and the record of which method ran.
 
@@ -41,6 +42,57 @@ pub(crate) fn step_to(
         return Err(SimError::StepUnderflow { t, h });
     }
     Ok((h, last))
+}
+
+/// A one-step method with error control, driven by [`AdaptiveMethod::adaptive_step`]: each
+/// step starts from f(t, y), which the method keeps from the end of its last accepted step
+/// (DOPRI5's FSAL stage, Radau IIA's y0) and evaluates once after construction or a reset;
+/// the first step size is chosen then, when none is set (Hairer, Norsett, Wanner,
+/// "Solving ODEs I" sec. II.4; the codes DOPRI5 and RADAU5).
+pub trait AdaptiveMethod {
+    /// The slot of f(t, y) at the step's start when it must be evaluated (after
+    /// construction or a reset); `None` while it holds f at the end of the last step.
+    fn stale_start(&mut self) -> Option<&mut [f64]>;
+
+    /// The counters of the method.
+    fn stats_mut(&mut self) -> &mut StepStats;
+
+    /// Called once the start slot holds f(t, y): marks it valid, and sets the method's
+    /// scaling and the first step size when none is set.
+    fn started<S: OdeSystem + ?Sized>(
+        &mut self,
+        sys: &mut S,
+        t: f64,
+        y: &[f64],
+    ) -> Result<(), SimError>;
+
+    /// Attempts from (t, y) with a valid start, at most up to `t_end`, until one is
+    /// accepted (the method's own error and step-size control); updates `t` and `y`.
+    fn attempt_until_accepted<S: OdeSystem + ?Sized>(
+        &mut self,
+        sys: &mut S,
+        t: &mut f64,
+        y: &mut [f64],
+        t_end: f64,
+    ) -> Result<(), SimError>;
+
+    /// One accepted step from (t, y), at most up to `t_end`: f(t, y) first when the start
+    /// is stale (one evaluation, counted), then the attempts. Updates `t` and `y`;
+    /// afterwards the method's `interpolate` covers the step just taken.
+    fn adaptive_step<S: OdeSystem + ?Sized>(
+        &mut self,
+        sys: &mut S,
+        t: &mut f64,
+        y: &mut [f64],
+        t_end: f64,
+    ) -> Result<(), SimError> {
+        if let Some(f0) = self.stale_start() {
+            sys.deriv(*t, y, f0)?;
+            self.stats_mut().evaluations += 1;
+            self.started(sys, *t, y)?;
+        }
+        self.attempt_until_accepted(sys, t, y, t_end)
+    }
 }
 
 /// One of the adaptive integrators (boxed: their workspaces differ in size).

@@ -10,7 +10,7 @@ use optctl_dyn::algorithms::{AllTerms, AllTermsInput};
 use optctl_dyn::{Dynamics, Model, UrdfDynamics};
 use optctl_sim::friction::{Friction, WithFriction};
 use optctl_sim::sweep::{Engine, Sweep};
-use optctl_sim::{Dopri5, OdeSystem, Scenario, SimError, Tolerances, simulate};
+use optctl_sim::{AdaptiveMethod, Dopri5, OdeSystem, Scenario, SimError, Tolerances, simulate};
 
 /// A link of mass `m` with its centre of mass at `com` and a small diagonal inertia.
 fn link(name: &str, m: f64, com: &str) -> String {

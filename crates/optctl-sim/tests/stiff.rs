@@ -6,8 +6,8 @@
 use std::path::Path;
 
 use optctl_sim::{
-    Dopri5, Integrator, OdeSystem, PAPER_FIG3, Radau5, Scenario, SimError, SimResult, Tolerances,
-    simulate,
+    AdaptiveMethod, Dopri5, Integrator, OdeSystem, PAPER_FIG3, Radau5, Scenario, SimError,
+    SimResult, Tolerances, simulate,
 };
 
 fn fixtures() -> &'static Path {

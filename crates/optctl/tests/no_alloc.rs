@@ -23,7 +23,8 @@ use optctl_dyn::regressor::{regressor_paper, regressor_slotine_li, regressor_sta
 use optctl_dyn::{Dynamics, LinearInParameters, RneaMdotInput, UrdfDynamics};
 use optctl_sim::auto::Auto;
 use optctl_sim::{
-    ClosedLoop, Dopri5, OdeSystem, PAPER_FIG3, PAPER_FIG4, Radau5, Rk4, Scenario, Tolerances,
+    AdaptiveMethod, ClosedLoop, Dopri5, OdeSystem, PAPER_FIG3, PAPER_FIG4, Radau5, Rk4, Scenario,
+    Tolerances,
 };
 
 struct Counting;
