@@ -41,6 +41,7 @@ pub mod symbolic;
 pub mod trig;
 pub mod two_link;
 pub mod urdf;
+mod urdf_checks;
 pub mod urdf_dynamics;
 pub mod urdf_geometry;
 pub mod urdf_options;
