@@ -56,58 +56,188 @@ pub fn solve_mass_matrix<'a>(
 /// Solves `H x = b` in place (`x` holds `b` on entry) for a joint-space inertia matrix `H`
 /// of a kinematic tree with the given `parents`, by the tree-sparse Cholesky factorization
 /// `H = L' L` (Featherstone, RBDA sec. 6.5: `L_ij` nonzero only for `j` an ancestor of `i`,
-/// no fill-in) computed in place in `h` (`L` in the lower triangle), then `L' y = b`
-/// (leaves first) and `L x = y` (root first).
+/// no fill-in) computed in place in `h`, then `L' y = b` (leaves first) and `L x = y`
+/// (root first). `H` must be symmetric (both triangles filled); `L` is stored transposed
+/// in the upper triangle (`L_kj` in column `k`, so the ancestors of a joint of a serial
+/// chain are one contiguous slice), the strict lower triangle keeps `H`. A serial chain
+/// (`parents[i] = i - 1`) runs dense loops over those slices; the operations and their
+/// order are those of the tree walk either way.
 #[inline]
 pub(crate) fn tree_cholesky_solve(
     parents: &[Option<usize>],
     h: &mut DMatrix<f64>,
     x: &mut [f64],
 ) -> Result<(), NotPositiveDefinite> {
+    let chain = parents
+        .iter()
+        .enumerate()
+        .all(|(i, &p)| p == i.checked_sub(1));
+    if chain {
+        cholesky_solve::<true>(parents, h, x)
+    } else {
+        cholesky_solve::<false>(parents, h, x)
+    }
+}
+
+/// [`tree_cholesky_solve`] with the dense loops of a serial chain (`CHAIN`) or the walk
+/// along `parents`.
+#[inline(always)]
+fn cholesky_solve<const CHAIN: bool>(
+    parents: &[Option<usize>],
+    h: &mut DMatrix<f64>,
+    x: &mut [f64],
+) -> Result<(), NotPositiveDefinite> {
     let n = x.len();
-    // Factorization, leaves first: H = L' L with L stored in the lower triangle.
+    let chain = CHAIN;
+    let s = h.as_mut_slice();
+    assert!(
+        s.len() == n * n && parents.len() == n,
+        "tree_cholesky_solve: size"
+    );
+    // Factorization, leaves first: H = L' L, L_kj at s[k n + j].
     for k in (0..n).rev() {
-        let d = h[(k, k)];
+        let (head, col_k) = s.split_at_mut(k * n);
+        let d = col_k[k];
         if d.is_nan() || d <= 0.0 || d.is_infinite() {
             return Err(NotPositiveDefinite { joint: k, pivot: d });
         }
         let d = d.sqrt();
-        h[(k, k)] = d;
-        let mut a = parents[k];
-        while let Some(i) = a {
-            h[(k, i)] /= d;
-            a = parents[i];
-        }
-        let mut a = parents[k];
-        while let Some(i) = a {
-            let lki = h[(k, i)];
-            let mut b = Some(i);
-            while let Some(j) = b {
-                let lkj = h[(k, j)];
-                h[(i, j)] -= lki * lkj;
-                b = parents[j];
+        col_k[k] = d;
+        if chain {
+            let lk = &mut col_k[..k];
+            for l in lk.iter_mut() {
+                *l /= d;
             }
-            a = parents[i];
+            for i in (0..k).rev() {
+                let lki = lk[i];
+                let col_i = &mut head[i * n..i * n + i + 1];
+                for (hij, lkj) in col_i.iter_mut().zip(&lk[..=i]) {
+                    *hij -= lki * lkj;
+                }
+            }
+        } else {
+            let mut a = parents[k];
+            while let Some(i) = a {
+                col_k[i] /= d;
+                a = parents[i];
+            }
+            let mut a = parents[k];
+            while let Some(i) = a {
+                let lki = col_k[i];
+                let mut b = Some(i);
+                while let Some(j) = b {
+                    head[i * n + j] -= lki * col_k[j];
+                    b = parents[j];
+                }
+                a = parents[i];
+            }
         }
     }
     // Solve L' y = b (leaves first), then L x = y (root first).
     for i in (0..n).rev() {
-        x[i] /= h[(i, i)];
-        let xi = x[i];
-        let mut a = parents[i];
-        while let Some(j) = a {
-            x[j] -= h[(i, j)] * xi;
-            a = parents[j];
+        let col_i = &s[i * n..i * n + i + 1];
+        x[i] /= col_i[i];
+        let (xa, xi) = x.split_at_mut(i);
+        let xi = xi[0];
+        if chain {
+            for (xj, lij) in xa.iter_mut().zip(col_i) {
+                *xj -= lij * xi;
+            }
+        } else {
+            let mut a = parents[i];
+            while let Some(j) = a {
+                xa[j] -= col_i[j] * xi;
+                a = parents[j];
+            }
         }
     }
     for i in 0..n {
-        let mut s = x[i];
-        let mut a = parents[i];
-        while let Some(j) = a {
-            s -= h[(i, j)] * x[j];
-            a = parents[j];
+        let col_i = &s[i * n..i * n + i + 1];
+        let (xa, xi) = x.split_at_mut(i);
+        let mut sum = xi[0];
+        if chain {
+            for (lij, xj) in col_i[..i].iter().zip(xa.iter()).rev() {
+                sum -= lij * xj;
+            }
+        } else {
+            let mut a = parents[i];
+            while let Some(j) = a {
+                sum -= col_i[j] * xa[j];
+                a = parents[j];
+            }
         }
-        x[i] = s / h[(i, i)];
+        xi[0] = sum / col_i[i];
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::DVector;
+
+    /// A random `H = L' L` with the sparsity of the tree (`L_ij` nonzero only for `j` an
+    /// ancestor of `i` or `i` itself), and a right-hand side.
+    fn tree_system(parents: &[Option<usize>], seed: u64) -> (DMatrix<f64>, Vec<f64>) {
+        let n = parents.len();
+        let mut state = seed;
+        let mut rnd = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        let mut l = DMatrix::zeros(n, n);
+        for i in 0..n {
+            l[(i, i)] = 1.0 + rnd().abs();
+            let mut a = parents[i];
+            while let Some(j) = a {
+                l[(i, j)] = rnd();
+                a = parents[j];
+            }
+        }
+        let b = (0..n).map(|_| rnd() * 3.0).collect();
+        (l.transpose() * l, b)
+    }
+
+    /// The tree-sparse solve equals nalgebra's dense Cholesky solve, on a serial chain
+    /// and on branched trees; on a chain the dense loops give the walk's bits.
+    #[test]
+    fn solves_like_the_dense_cholesky() {
+        let chain: Vec<Option<usize>> = (0..9).map(|i: usize| i.checked_sub(1)).collect();
+        let branched = vec![None, Some(0), Some(1), Some(0), Some(3), Some(3), Some(1)];
+        let forest = vec![None, Some(0), None, Some(2), Some(2)];
+        for (case, parents) in [chain.clone(), branched, forest].iter().enumerate() {
+            for seed in 1..6u64 {
+                let (h, b) = tree_system(parents, seed * 7919 + case as u64);
+                let want = h
+                    .clone()
+                    .cholesky()
+                    .unwrap()
+                    .solve(&DVector::from_column_slice(&b));
+                let mut f = h.clone();
+                let mut x = b.clone();
+                tree_cholesky_solve(parents, &mut f, &mut x).unwrap();
+                let scale = want.amax().max(1.0);
+                for i in 0..b.len() {
+                    assert!(
+                        (x[i] - want[i]).abs() <= 1e-12 * scale,
+                        "case {case} row {i}"
+                    );
+                }
+                if case == 0 {
+                    let (mut f2, mut x2) = (h.clone(), b.clone());
+                    cholesky_solve::<false>(parents, &mut f2, &mut x2).unwrap();
+                    for i in 0..b.len() {
+                        assert_eq!(x[i].to_bits(), x2[i].to_bits(), "chain row {i}");
+                    }
+                }
+            }
+        }
+        // A pivot that is not positive names its joint.
+        let mut h = DMatrix::<f64>::identity(3, 3);
+        h[(1, 1)] = -1.0;
+        let err = tree_cholesky_solve(&chain[..3], &mut h, &mut [1.0, 1.0, 1.0]).unwrap_err();
+        assert_eq!(err.joint, 1);
+    }
 }
