@@ -215,38 +215,50 @@ fn pass<const C: bool>(
         ang: Vector3::zeros(),
         lin: g0,
     };
+    // Every per-body array as a slice of length n, so that indexing by the body needs no
+    // bounds check.
+    let (joints, inertias, parents) = (
+        &model.joints[..n],
+        &model.inertias[..n],
+        &model.parents[..n],
+    );
+    let (jq, sin, cos) = (&w.jq[..n], &w.sin[..n], &w.cos[..n]);
+    let (li_x, wv, wa) = (&mut w.li_x[..n], &mut w.v[..n], &mut w.a[..n]);
+    let (wf, wag, ycrb) = (&mut w.f[..n], &mut w.ag[..n], &mut w.ycrb[..n]);
+    let (wvz, wez) = (&mut w.vz[..n], &mut w.ez[..n]);
+    let (wfz, whz) = (&mut w.fz[..n], &mut w.hz[..n]);
     for i in 0..n {
-        with_static_joint!(&model.joints[i], |joint| {
-            let qi = if C { w.jq[i] } else { q[i] };
-            let x = joint.transform_sc(qi, w.sin[i], w.cos[i]);
-            let inertia = &model.inertias[i];
+        with_static_joint!(&joints[i], |joint| {
+            let qi = if C { jq[i] } else { q[i] };
+            let x = joint.transform_sc(qi, sin[i], cos[i]);
+            let inertia = &inertias[i];
             let qdi = model.joint_rate::<C>(qd, i);
             let vj = joint.motion(qdi);
             let vzj = joint.motion(model.joint_rate::<C>(z, i));
-            let (v, a, ap, vz, ez) = match model.parents[i] {
+            let (v, a, ap, vz, ez) = match parents[i] {
                 Some(p) => {
-                    let v = x.inv_act_motion(&w.v[p]) + vj;
-                    let a = x.inv_act_motion(&w.a[p]) + joint.cross_motion(&v, qdi);
-                    let vz = x.inv_act_motion(&w.vz[p]) + vzj;
-                    let ez = x.inv_act_motion(&w.ez[p]) + joint.cross_motion(&vz, qdi);
-                    (v, a, w.ag[p], vz, ez)
+                    let v = x.inv_act_motion(&wv[p]) + vj;
+                    let a = x.inv_act_motion(&wa[p]) + joint.cross_motion(&v, qdi);
+                    let vz = x.inv_act_motion(&wvz[p]) + vzj;
+                    let ez = x.inv_act_motion(&wez[p]) + joint.cross_motion(&vz, qdi);
+                    (v, a, wag[p], vz, ez)
                 }
                 // V = S z is parallel to S qd: e = 0.
                 None => (vj, x.inv_act_motion(&a0), g0, vzj, Motion::zero()),
             };
             let h = inertia.mul_motion(&v);
-            w.f[i] = inertia.mul_motion(&a) + v.cross_force(&h);
+            wf[i] = inertia.mul_motion(&a) + v.cross_force(&h);
             let ag = mat_tr_vec(&x.rot, &ap);
             let hz = inertia.mul_motion(&vz);
-            w.fz[i] = inertia.mul_motion(&ez) + v.cross_force(&hz);
-            w.hz[i] = hz;
-            w.ycrb[i] = *inertia;
-            w.li_x[i] = x;
-            w.v[i] = v;
-            w.a[i] = a;
-            w.ag[i] = ag;
-            w.vz[i] = vz;
-            w.ez[i] = ez;
+            wfz[i] = inertia.mul_motion(&ez) + v.cross_force(&hz);
+            whz[i] = hz;
+            ycrb[i] = *inertia;
+            li_x[i] = x;
+            wv[i] = v;
+            wa[i] = a;
+            wag[i] = ag;
+            wvz[i] = vz;
+            wez[i] = ez;
         });
     }
     // The CRBA's chain carry (see `crba`): the same additions in the same order.
@@ -256,41 +268,41 @@ fn pass<const C: bool>(
     model.begin::<C>(&mut w.mdot_z);
     model.begin_matrix::<C>(&mut w.m);
     for i in (0..n).rev() {
-        with_static_joint!(&model.joints[i], |joint| {
-            let x = w.li_x[i];
-            let (f, fz, hz) = (w.f[i], w.fz[i], w.hz[i]);
+        with_static_joint!(&joints[i], |joint| {
+            let x = li_x[i];
+            let (f, fz, hz) = (wf[i], wfz[i], whz[i]);
             model.put::<C>(&mut w.bias, i, joint.project(&f));
-            let mdot_z = joint.project(&fz) + joint.cross_motion(&w.v[i], 1.0).dot(&hz);
+            let mdot_z = joint.project(&fz) + joint.cross_motion(&wv[i], 1.0).dot(&hz);
             model.put::<C>(&mut w.mdot_z, i, mdot_z);
-            let mut yc = w.ycrb[i];
+            let mut yc = ycrb[i];
             if let Some(c) = carried.take() {
                 yc += c;
-                w.ycrb[i] = yc;
+                ycrb[i] = yc;
             }
-            let ag = w.ag[i];
+            let ag = wag[i];
             let fg = Force {
                 ang: cross(&yc.h, &ag),
                 lin: ag * yc.mass,
             };
             model.put::<C>(&mut w.g, i, joint.project(&fg));
-            if let Some(p) = model.parents[i] {
-                w.f[p] += x.act_force(&f);
-                w.fz[p] += x.act_force(&fz);
-                w.hz[p] += x.act_force(&hz);
+            if let Some(p) = parents[i] {
+                wf[p] += x.act_force(&f);
+                wfz[p] += x.act_force(&fz);
+                whz[p] += x.act_force(&hz);
                 let yp = x.act_inertia(&yc);
                 if p + 1 == i {
                     carried = Some(yp);
                 } else {
-                    w.ycrb[p] += yp;
+                    ycrb[p] += yp;
                 }
             }
             let mut fs = joint.inertia_times_subspace(&yc);
             model.put_entry::<C>(&mut w.m, i, i, joint.project(&fs));
             let mut j = i;
-            while let Some(p) = model.parents[j] {
-                fs = w.li_x[j].act_force(&fs);
+            while let Some(p) = parents[j] {
+                fs = li_x[j].act_force(&fs);
                 j = p;
-                let mij = model.joints[j].project(&fs);
+                let mij = joints[j].project(&fs);
                 model.put_symmetric::<C>(&mut w.m, i, j, mij);
             }
         });
