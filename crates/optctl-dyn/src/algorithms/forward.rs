@@ -60,8 +60,9 @@ pub fn solve_mass_matrix<'a>(
 /// (root first). `H` must be symmetric (both triangles filled); `L` is stored transposed
 /// in the upper triangle (`L_kj` in column `k`, so the ancestors of a joint of a serial
 /// chain are one contiguous slice), the strict lower triangle keeps `H`. A serial chain
-/// (`parents[i] = i - 1`) runs dense loops over those slices; the operations and their
-/// order are those of the tree walk either way.
+/// (`parents[i] = i - 1`) runs dense loops over those slices, for up to 8 joints with the
+/// size as a constant (loops the compiler unrolls); the operations and their order are
+/// those of the tree walk either way.
 #[inline]
 pub(crate) fn tree_cholesky_solve(
     parents: &[Option<usize>],
@@ -72,28 +73,35 @@ pub(crate) fn tree_cholesky_solve(
         .iter()
         .enumerate()
         .all(|(i, &p)| p == i.checked_sub(1));
-    if chain {
-        cholesky_solve::<true>(parents, h, x)
-    } else {
-        cholesky_solve::<false>(parents, h, x)
+    if !chain {
+        return cholesky_solve::<false>(x.len(), parents, h, x);
     }
+    macro_rules! sized {
+        ($($k:literal)*) => {
+            match x.len() {
+                $($k => cholesky_solve::<true>($k, parents, h, x),)*
+                n => cholesky_solve::<true>(n, parents, h, x),
+            }
+        };
+    }
+    sized!(1 2 3 4 5 6 7 8)
 }
 
 /// [`tree_cholesky_solve`] with the dense loops of a serial chain (`CHAIN`) or the walk
-/// along `parents`.
+/// along `parents`, for `n = x.len()` joints.
 #[inline(always)]
 fn cholesky_solve<const CHAIN: bool>(
+    n: usize,
     parents: &[Option<usize>],
     h: &mut DMatrix<f64>,
     x: &mut [f64],
 ) -> Result<(), NotPositiveDefinite> {
-    let n = x.len();
     let chain = CHAIN;
-    let s = h.as_mut_slice();
     assert!(
-        s.len() == n * n && parents.len() == n,
+        x.len() == n && h.len() == n * n && parents.len() == n,
         "tree_cholesky_solve: size"
     );
+    let (s, x) = (&mut h.as_mut_slice()[..n * n], &mut x[..n]);
     // Factorization, leaves first: H = L' L, L_kj at s[k n + j].
     for k in (0..n).rev() {
         let (head, col_k) = s.split_at_mut(k * n);
@@ -204,10 +212,12 @@ mod tests {
     /// and on branched trees; on a chain the dense loops give the walk's bits.
     #[test]
     fn solves_like_the_dense_cholesky() {
-        let chain: Vec<Option<usize>> = (0..9).map(|i: usize| i.checked_sub(1)).collect();
+        let chain = |n: usize| -> Vec<Option<usize>> { (0..n).map(|i| i.checked_sub(1)).collect() };
         let branched = vec![None, Some(0), Some(1), Some(0), Some(3), Some(3), Some(1)];
         let forest = vec![None, Some(0), None, Some(2), Some(2)];
-        for (case, parents) in [chain.clone(), branched, forest].iter().enumerate() {
+        // Chains of constant size (7) and of run-time size (9).
+        let cases = [chain(7), chain(9), branched, forest];
+        for (case, parents) in cases.iter().enumerate() {
             for seed in 1..6u64 {
                 let (h, b) = tree_system(parents, seed * 7919 + case as u64);
                 let want = h
@@ -225,9 +235,9 @@ mod tests {
                         "case {case} row {i}"
                     );
                 }
-                if case == 0 {
+                if case < 2 {
                     let (mut f2, mut x2) = (h.clone(), b.clone());
-                    cholesky_solve::<false>(parents, &mut f2, &mut x2).unwrap();
+                    cholesky_solve::<false>(b.len(), parents, &mut f2, &mut x2).unwrap();
                     for i in 0..b.len() {
                         assert_eq!(x[i].to_bits(), x2[i].to_bits(), "chain row {i}");
                     }
@@ -237,7 +247,7 @@ mod tests {
         // A pivot that is not positive names its joint.
         let mut h = DMatrix::<f64>::identity(3, 3);
         h[(1, 1)] = -1.0;
-        let err = tree_cholesky_solve(&chain[..3], &mut h, &mut [1.0, 1.0, 1.0]).unwrap_err();
+        let err = tree_cholesky_solve(&chain(3), &mut h, &mut [1.0, 1.0, 1.0]).unwrap_err();
         assert_eq!(err.joint, 1);
     }
 }
