@@ -225,67 +225,57 @@ fn pass<T: Scalar, const ADJOINT: bool, const C: bool>(
         ang: nalgebra::Vector3::zeros(),
         lin: -model.gravity,
     };
-    // Every per-body array as a slice of length n (no bounds check by the body index).
-    let (joints, inertias, parents) = (
-        &model.joints[..n],
-        &model.inertias[..n],
-        &model.parents[..n],
-    );
-    let (jq, sin, cos) = (&data.jq[..n], &data.sin[..n], &data.cos[..n]);
-    let (li_x, wv, df) = (&mut data.li_x[..n], &mut data.v[..n], &mut data.f[..n]);
-    let ws = &mut data.rnea_mdot;
-    let (wu, wbeta, wh) = (&mut ws.u[..n], &mut ws.beta[..n], &mut ws.h[..n]);
-    let wdv = &mut ws.dv[..if ADJOINT { n } else { 0 }];
     for i in 0..n {
-        with_static_joint!(&joints[i], |joint| {
-            let qi = if C { jq[i] } else { q[i] };
-            let x = joint.transform_sc(qi, sin[i], cos[i]);
+        with_static_joint!(&model.joints[i], |joint| {
+            let qi = if C { data.jq[i] } else { q[i] };
+            let x = joint.transform_sc(qi, data.sin[i], data.cos[i]);
             let (qdi, zi) = (model.joint_rate::<C>(qd, i), model.joint_rate::<C>(z, i));
             let s = qdi - zi * half;
             let vj = joint.motion(qdi);
             let uj = joint.motion(s);
+            let ws = &mut data.rnea_mdot;
             // beta = b - v x u by its own recursion (see the docs of `rnea_mdot`).
-            let (v, u, mut b) = match parents[i] {
+            let (v, u, mut b) = match model.parents[i] {
                 Some(p) => {
-                    let v = x.inv_act_motion(&wv[p]) + vj;
-                    let up = x.inv_act_motion(&wu[p]);
-                    let b = x.inv_act_motion(&wbeta[p]) + joint.cross_motion(&up, qdi);
+                    let v = x.inv_act_motion(&data.v[p]) + vj;
+                    let up = x.inv_act_motion(&ws.u[p]);
+                    let b = x.inv_act_motion(&ws.beta[p]) + joint.cross_motion(&up, qdi);
                     (v, up + uj, b)
                 }
                 // v = S qd is parallel to u = S s: beta = b.
                 None => (vj, uj, x.inv_act_motion(&a0)),
             };
             b += joint.motion(model.joint_rate::<C>(a, i));
-            let inertia = &inertias[i];
+            let inertia = &model.inertias[i];
             if ADJOINT {
                 let dv = joint.cross_motion(&v, zi);
-                wdv[i] = match parents[i] {
-                    Some(p) => x.inv_act_motion(&wdv[p]) + dv,
+                ws.dv[i] = match model.parents[i] {
+                    Some(p) => x.inv_act_motion(&ws.dv[p]) + dv,
                     None => dv,
                 };
             }
             let iu = inertia.mul_motion(&u);
-            wh[i] = inertia.mul_motion(&(v - u));
-            df[i] = inertia.mul_motion(&b) + v.cross_force(&iu);
-            li_x[i] = x;
-            wv[i] = v;
-            wu[i] = u;
-            wbeta[i] = b;
+            ws.h[i] = inertia.mul_motion(&(v - u));
+            data.f[i] = inertia.mul_motion(&b) + v.cross_force(&iu);
+            data.li_x[i] = x;
+            data.v[i] = v;
+            ws.u[i] = u;
+            ws.beta[i] = b;
         });
     }
     model.begin::<C>(&mut data.tau);
     for i in (0..n).rev() {
-        with_static_joint!(&joints[i], |joint| {
-            let f: Force<T> = df[i];
-            let h: Force<T> = wh[i];
-            let tau = joint.project(&f) - joint.cross_motion(&wv[i], T::one()).dot(&h);
+        with_static_joint!(&model.joints[i], |joint| {
+            let f: Force<T> = data.f[i];
+            let h: Force<T> = data.rnea_mdot.h[i];
+            let tau = joint.project(&f) - joint.cross_motion(&data.v[i], T::one()).dot(&h);
             model.put::<C>(&mut data.tau, i, tau);
-            if let Some(p) = parents[i] {
-                let x = &li_x[i];
+            if let Some(p) = model.parents[i] {
+                let x = &data.li_x[i];
                 let fp = x.act_force(&f);
                 let hp = x.act_force(&h);
-                df[p] += fp;
-                wh[p] += hp;
+                data.f[p] += fp;
+                data.rnea_mdot.h[p] += hp;
             }
         });
     }
