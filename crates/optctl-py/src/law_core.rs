@@ -184,9 +184,15 @@ impl AdaptiveCore {
         ktheta: DMatrix<f64>,
         thetahat0: Option<&[f64]>,
     ) -> Result<Self, BuildError> {
-        let law = AdaptiveLaw::new(&design, UrdfDynamics::new(model.clone()), unknown, ktheta)
-            .map_err(BuildError::Ctrl)?;
-        let theta = model.params();
+        let dynamics = UrdfDynamics::new(model.clone());
+        // The parameter vector extended by the armature: `unknown` may name `<joint>.armature`.
+        let theta: Vec<f64> = dynamics
+            .params()
+            .iter()
+            .chain(dynamics.armature_params())
+            .copied()
+            .collect();
+        let law = AdaptiveLaw::new(&design, dynamics, unknown, ktheta).map_err(BuildError::Ctrl)?;
         let idx = law.unknown_indices();
         let p = idx.len();
         let thetahat = match thetahat0 {

@@ -8,7 +8,8 @@
 use nalgebra::DMatrix;
 use numpy::PyArray1;
 use optctl_core::Design;
-use optctl_ctrl::{CtrlError, select_parameters};
+use optctl_ctrl::{CtrlError, select_model_parameters};
+use optctl_dyn::UrdfDynamics;
 use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
 
@@ -254,7 +255,7 @@ impl PyAdaptiveLaw {
     ) -> PyResult<PyClassInitializer<Self>> {
         let m = model.get().model();
         let names = names_of(unknown)?;
-        let p = select_parameters(&names, m.param_names(), m.body_names())
+        let p = select_model_parameters(&names, &UrdfDynamics::new(optctl_dyn::Model::clone(m)))
             .map_err(ctrl_err)?
             .len();
         let design = design_of(Some(m.dof()), Q, R, S)?;

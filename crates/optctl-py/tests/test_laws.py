@@ -137,3 +137,27 @@ def test_both_laws_are_a_law(panda, rng):
         optctl.Law()
     with pytest.raises(TypeError):
         optctl.AdaptiveLaw.step(opt, 1e-3, q, qd, q_r, qd_r, qdd_r)
+
+
+def test_adaptive_law_estimates_rotor_armature(panda, rng):
+    """A rotor armature a_j of joint j adds a_j e_j e_j' to M (a Python model has none, so
+    the estimate starts at 0): (48) gains a_j a[j] e_j / t11 with a = t11 qdd_r - T12 qd~,
+    the armature column of psi is a[j] e_j, so (49) gives thetahat' = -a[j] z1[j] / k."""
+    k = 2.0
+    law = optctl.AdaptiveLaw(panda, Q, 0.1, unknown=["panda_joint3.armature"], k_theta=k)
+    assert law.unknown == ["panda_joint3.armature"] and law.thetahat.tolist() == [0.0]
+    rigid = optctl.OptimalLaw(panda, Q, 0.1)
+    d = law.design
+    t11, T12 = law.t11, d.T12
+    for est in (0.0, 0.05, 0.2):
+        law.thetahat = np.array([est])
+        q, qd, q_r, qd_r, qdd_r = sample(panda, rng)
+        qdt, qt = qd - qd_r, q - q_r
+        z1 = t11 * qdt + T12 @ qt
+        a = t11 * qdd_r - T12 @ qdt
+        tau = rigid.torque(q, qd, q_r, qd_r, qdd_r)
+        tau[2] += est * a[2] / t11
+        assert rel_err(law.torque(q, qd, q_r, qd_r, qdd_r), tau) < 1e-12
+        assert law.thetahat_dot(q, qd, q_r, qd_r, qdd_r)[0] == pytest.approx(-a[2] * z1[2] / k, rel=1e-12)
+    with pytest.raises(optctl.ModelError):
+        panda.partition(["panda_joint3.armature"])
