@@ -245,6 +245,25 @@ impl ClosedLoop {
         self.perturbation = p.map(Box::new);
     }
 
+    /// Replaces the reference by `reference` (same joint count and internal state size, so
+    /// the state layout stays) and returns the one it replaces. The linear analysis
+    /// ([`crate::diagnosis`]) uses it to linearize at zero tracking error.
+    pub fn replace_reference(
+        &mut self,
+        reference: Box<dyn Reference>,
+    ) -> Result<Box<dyn Reference>, SimError> {
+        if reference.dof() != self.n || reference.state_dim() != self.rdim {
+            return Err(SimError::Config(format!(
+                "a replacement reference needs {} joints and {} states; got {} and {}",
+                self.n,
+                self.rdim,
+                reference.dof(),
+                reference.state_dim()
+            )));
+        }
+        Ok(std::mem::replace(&mut self.reference, reference))
+    }
+
     /// Back to continuous-time control.
     pub fn release_hold(&mut self) {
         self.held = false;

@@ -276,3 +276,24 @@ fn weights_take_either_design_or_q_and_r() {
     assert_eq!(p.design.scalar_t11, Some(1.0));
     assert!((p.design.t12[(3, 3)] - 2.0).abs() < 1e-12 && p.design.t12[(3, 2)].abs() < 1e-12);
 }
+
+/// A start off the reference is linearized at zero tracking error: the paper's two-link arm
+/// with the exact model, from rest at q(0) = (0.5, 1) towards q_r = 0. V (28) decreases
+/// between every pair of log samples (Theorem 2: the loop is stable), and the linearization
+/// at q(0) agrees (every eigenvalue in the left half plane, no warning). Linearized at the
+/// start itself, 0.5 and 1 rad off the reference, it had an eigenvalue 0.47 > 0.
+#[test]
+fn a_start_off_the_reference_is_linearized_at_zero_tracking_error() {
+    let text = "duration = 3.0\nlog_rate = 50.0\n[plant]\nmodel = \"paper-two-link\"\n\
+        [controller]\nlaw = \"optimal\"\n[weights]\nQ = 100.0\nR = 0.02\n\
+        [initial]\nq = [0.5, 1.0]\n";
+    let (st, r) = run(text, true);
+    let r = r.unwrap();
+    let log = &r.result.log;
+    assert!(log.len() > 100);
+    assert!(log.windows(2).all(|w| w[1].v < w[0].v), "V not decreasing");
+    assert!(log[0].v > 100.0 * log.last().unwrap().v);
+    assert!(st.initial.max_real() < 0.0, "{:?}", st.initial.eigenvalues);
+    assert!(st.warnings.is_empty(), "{:?}", st.warnings);
+    assert!(r.after.is_empty(), "{:?}", r.after);
+}

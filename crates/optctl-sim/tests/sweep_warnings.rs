@@ -62,19 +62,24 @@ fn a_rows_warnings_are_the_single_runs_and_a_clean_row_has_none() {
         "integrator.control_rate",
         "[200.0, 45.0]",
     );
-    // Continuous: from q(0) = (0.5, 1) the loop linearized at q(0) has an eigenvalue in
-    // the right half plane, from (1, 1) not.
-    let continuous_base = TWO_LINK.replace("control_rate = RATE\n", "");
-    let continuous = grid(&continuous_base, "initial.q[0]", "[1.0, 0.5]");
+    // Continuous, from q(0) = (0.5, 1): the exact model is clean (Theorem 2; the loop is
+    // linearized at zero tracking error), a plant with m2 = 50 under the controller's
+    // m2 = 10 (`plant.` keys leave the controller's model as written) diverges and its
+    // linearization has an eigenvalue in the right half plane.
+    let continuous_base = TWO_LINK
+        .replace("control_rate = RATE\n", "")
+        .replace("q = [1.0, 1.0]", "q = [0.5, 1.0]");
+    let continuous = grid(&continuous_base, "plant.m2", "[10.0, 50.0]");
+    let heavy = continuous_base.replace(
+        "model = \"paper-two-link\"\n",
+        "model = \"paper-two-link\"\nm2 = 50.0\n[controller.model]\nm2 = 10.0\n",
+    );
+    assert!(heavy.contains("m2 = 50.0"), "{heavy}");
     let cases = [
         (&sampled, 0, TWO_LINK.replace("RATE", "200.0")),
         (&sampled, 1, TWO_LINK.replace("RATE", "45.0")),
         (&continuous, 0, continuous_base.clone()),
-        (
-            &continuous,
-            1,
-            continuous_base.replace("q = [1.0, 1.0]", "q = [0.5, 1.0]"),
-        ),
+        (&continuous, 1, heavy),
     ];
     let mut rows = Vec::new();
     for (engine, run, single) in cases {
@@ -109,7 +114,11 @@ fn a_rows_warnings_are_the_single_runs_and_a_clean_row_has_none() {
     assert_eq!(rows[0].warnings, 0);
     assert_eq!(kinds[1], ["sampled_data_unstable".to_string()]);
     assert_eq!(rows[2].warnings, 0);
-    assert_eq!(kinds[3], ["unstable_linearization".to_string()]);
+    assert!(
+        kinds[3].iter().any(|k| k == "unstable_linearization"),
+        "{:?}",
+        kinds[3]
+    );
 }
 
 #[test]

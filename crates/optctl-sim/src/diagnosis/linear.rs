@@ -1,8 +1,11 @@
 //! Before a run: the closed loop linearized in the error state (q~, q~') with thetahat
 //! frozen, plant and controller's model each as the scenario gives them.
 //!
-//! Algorithm, at a pose (t, q, qd) (q(0) at t = 0, and q = q_r(t), qd = qd_r(t) at
-//! sampled times along the reference):
+//! Algorithm, at a pose (t, q, qd) with zero tracking error: q(0), qd(0) at t = 0 with the
+//! reference pinned there (q_r = q(0), qd_r = qd(0), qdd_r = qdd_r(0): a start off the
+//! reference is not an equilibrium of the error dynamics, and a Jacobian there mixes in
+//! terms proportional to the error; a reference with an internal state is not pinned),
+//! and q = q_r(t), qd = qd_r(t) at sampled times along the reference:
 //! 1. `A_cl` = d(qd, qdd)/d(q, qd) of the closed loop by central differences (the
 //!    reference sample q_r(t) fixed, so this is the Jacobian in (q~, q~')).
 //! 2. `A_p`, the same with the torque held at its value at the pose (the plant alone);
@@ -16,6 +19,8 @@
 //!    of 1 as h grows (geometric scan from 1e-7 s, then bisection).
 
 use nalgebra::DMatrix;
+
+use optctl_ctrl::{RefSample, Reference};
 
 use super::Warning;
 use super::context::RunContext;
@@ -219,6 +224,41 @@ fn point(
     Ok((p, jac))
 }
 
+/// A reference held at one sample at every time.
+#[derive(Clone)]
+struct Pinned(RefSample);
+
+impl Reference for Pinned {
+    fn dof(&self) -> usize {
+        self.0.q.len()
+    }
+    fn sample(&mut self, _t: f64, _state: &[f64], out: &mut RefSample) {
+        out.q.copy_from_slice(&self.0.q);
+        out.qd.copy_from_slice(&self.0.qd);
+        out.qdd.copy_from_slice(&self.0.qdd);
+    }
+}
+
+/// Pins `cl`'s reference at the pose of `x0` (q_r = q(0), qd_r = qd(0), the reference's
+/// qdd_r(0)), so the tracking error is zero at `x0`, and returns the reference it replaced.
+/// None, `cl` unchanged, when `x0` is already on the reference or the reference has an
+/// internal state.
+fn pin_reference(cl: &mut ClosedLoop, x0: &[f64]) -> Result<Option<Box<dyn Reference>>, SimError> {
+    let n = cl.dof();
+    let mut dx = vec![0.0; x0.len()];
+    cl.deriv(0.0, x0, &mut dx)?;
+    let r = cl.outputs().r;
+    if r.q[..] == x0[..n] && r.qd[..] == x0[n..2 * n] {
+        return Ok(None);
+    }
+    let sample = RefSample {
+        q: x0[..n].to_vec(),
+        qd: x0[n..2 * n].to_vec(),
+        qdd: r.qdd.clone(),
+    };
+    Ok(cl.replace_reference(Box::new(Pinned(sample))).ok())
+}
+
 /// The state at a pose on the reference at time `t`: `x0` with q = q_r(t), qd = qd_r(t).
 fn on_reference(cl: &mut ClosedLoop, t: f64, x0: &[f64]) -> Result<Vec<f64>, SimError> {
     let n = cl.dof();
@@ -261,7 +301,11 @@ pub fn analyze_with(
     let mut cl = cl.clone();
     cl.reset_run();
     let period = ctx.control_period;
+    let original = pin_reference(&mut cl, x0)?;
     let (mut initial, jac0) = point(&mut cl, 0.0, x0, true, period, scan)?;
+    if let Some(r) = original {
+        cl.replace_reference(r)?;
+    }
     let mut worst: Option<LinearPoint> = None;
     for k in 0..=POSES {
         let t = t_end * k as f64 / POSES as f64;
