@@ -23,6 +23,9 @@ use crate::model::{JointLimits, Model};
 use crate::scalar::Scalar;
 use nalgebra::DMatrix;
 
+mod write_plan;
+pub(crate) use write_plan::WritePlan;
+
 /// How a URDF's `<mimic>` elements are read.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum MimicMode {
@@ -99,6 +102,8 @@ pub(crate) struct Coupling<T: Scalar = f64> {
     /// a coupled pass zeroes only these before accumulating; empty when they are most of
     /// the matrix (it is then zeroed whole).
     pub(crate) pattern: Vec<usize>,
+    /// Which puts of the `Mdot` pass store and which add ([`WritePlan::tree`]).
+    pub(crate) tree_plan: WritePlan,
     /// The body whose joint is coordinate `c`.
     pub(crate) coord_body: Vec<usize>,
     /// Names of the coordinates (their joints' names).
@@ -263,6 +268,11 @@ impl Coupling<f64> {
         } else {
             body_parents.to_vec()
         };
+        let tree_plan = if coupled {
+            WritePlan::tree(&coord, nc, body_parents)
+        } else {
+            WritePlan::default()
+        };
         if 2 * pattern.len() > nc * nc {
             pattern.clear();
         }
@@ -280,6 +290,7 @@ impl Coupling<f64> {
             map: (0..n).map(|i| (coord[i], mult[i], offset[i])).collect(),
             own_trig,
             pattern,
+            tree_plan,
             coord_body,
             limits: coord_limits,
             mimics,
@@ -297,6 +308,7 @@ impl Coupling<f64> {
                 .collect(),
             own_trig: self.own_trig.clone(),
             pattern: self.pattern.clone(),
+            tree_plan: self.tree_plan.clone(),
             coord_body: self.coord_body.clone(),
             names: self.names.clone(),
             limits: self.limits.clone(),
@@ -407,32 +419,6 @@ impl<T: Scalar> Model<T> {
         } else {
             out[(i, j)] = value;
             out[(j, i)] = value;
-        }
-    }
-    /// [`Model::put_symmetric`] of `u` into `a` and `v` into `b` with one lookup (`M` and
-    /// `Mdot` of one pass).
-    #[inline(always)]
-    pub(crate) fn put_symmetric2<const C: bool>(
-        &self,
-        a: &mut DMatrix<T>,
-        b: &mut DMatrix<T>,
-        i: usize,
-        j: usize,
-        u: T,
-        v: T,
-    ) {
-        if C {
-            let (k, l, w) = self.coupled_pair(a.nrows(), i, j);
-            let (sa, sb) = (a.as_mut_slice(), b.as_mut_slice());
-            sa[k] += w * u;
-            sa[l] += w * u;
-            sb[k] += w * v;
-            sb[l] += w * v;
-        } else {
-            a[(i, j)] = u;
-            a[(j, i)] = u;
-            b[(i, j)] = v;
-            b[(j, i)] = v;
         }
     }
     /// The parent structure of `M(q)` in coordinates for the tree-sparse Cholesky

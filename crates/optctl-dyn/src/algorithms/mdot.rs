@@ -26,21 +26,27 @@ pub fn mass_matrix_derivative<'a, T: Scalar>(
 fn pass<T: Scalar, const C: bool>(model: &Model<T>, data: &mut Data<T>, q: &[T], qd: &[T]) {
     let n = model.nbodies();
     world_velocities::<_, C>(model, data, q, qd);
-    model.begin_matrix::<C>(&mut data.m);
-    model.begin_matrix::<C>(&mut data.mdot);
+    let plan = &model.coupling.tree_plan;
+    model.begin_planned::<C>(plan, &mut data.m);
+    model.begin_planned::<C>(plan, &mut data.mdot);
     for i in (0..n).rev() {
         let yc = data.oycrb[i];
         let yd = data.oydot[i];
         let (ji, dji) = (data.oj[i], data.odj[i]);
         let f = yc.mul_motion(&ji);
         let df = yd.apply(&ji) + yc.mul_motion(&dji);
-        model.put_entry::<C>(&mut data.m, i, i, ji.dot(&f));
-        model.put_entry::<C>(&mut data.mdot, i, i, dji.dot(&f) + ji.dot(&df));
+        // Bit d: whether the d-th put of this body stores (else it adds), as planned.
+        let mut first = model.first_writes::<C>(plan, i);
+        let store = first & 1 != 0;
+        model.write_entry::<C>(&mut data.m, i, i, ji.dot(&f), store);
+        model.write_entry::<C>(&mut data.mdot, i, i, dji.dot(&f) + ji.dot(&df), store);
         let mut k = model.parents[i];
         while let Some(j) = k {
             let mji = data.oj[j].dot(&f);
             let dji = data.odj[j].dot(&f) + data.oj[j].dot(&df);
-            model.put_symmetric2::<C>(&mut data.m, &mut data.mdot, j, i, mji, dji);
+            first >>= 1;
+            let out = (&mut data.m, &mut data.mdot);
+            model.write_symmetric2::<C>(out, j, i, (mji, dji), first & 1 != 0);
             k = model.parents[j];
         }
         if let Some(p) = model.parents[i] {
