@@ -318,6 +318,16 @@ impl Coupling<f64> {
     }
 }
 
+/// Body `i`'s side of the entries `(c_i, c_j)` of its iteration: its coordinate `c_i`, the
+/// storage offset `c_i * rows` of that column and `mult_i` (without coupling: `i`, 1).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct PutRow<T> {
+    body: usize,
+    coord: usize,
+    col: usize,
+    mult: T,
+}
+
 /// The coordinate map applied inside the recursions: joint values from coordinates on the
 /// way in, projections added onto coordinates on the way out. `C` is
 /// [`Model::is_coupled`], a compile-time parameter of each algorithm (which dispatches once
@@ -419,6 +429,47 @@ impl<T: Scalar> Model<T> {
         } else {
             out[(i, j)] = value;
             out[(j, i)] = value;
+        }
+    }
+    /// Body `i`'s side of the puts of its iteration into a coordinate matrix with `rows`
+    /// rows, looked up once ([`Model::put_symmetric_from`]).
+    #[inline(always)]
+    pub(crate) fn put_row<const C: bool>(&self, rows: usize, i: usize) -> PutRow<T> {
+        if C {
+            let (c, m, _) = self.coupling.map[i];
+            PutRow {
+                body: i,
+                coord: c,
+                col: c * rows,
+                mult: m,
+            }
+        } else {
+            PutRow {
+                body: i,
+                coord: i,
+                col: i * rows,
+                mult: T::one(),
+            }
+        }
+    }
+    /// [`Model::put_symmetric`] `(i, j)` with `i`'s side from [`Model::put_row`].
+    #[inline(always)]
+    pub(crate) fn put_symmetric_from<const C: bool>(
+        &self,
+        out: &mut DMatrix<T>,
+        row: &PutRow<T>,
+        j: usize,
+        value: T,
+    ) {
+        if C {
+            let (cj, mj, _) = self.coupling.map[j];
+            let (k, l, w) = (row.coord + cj * out.nrows(), cj + row.col, row.mult * mj);
+            let s = out.as_mut_slice();
+            s[k] += w * value;
+            s[l] += w * value;
+        } else {
+            out[(row.body, j)] = value;
+            out[(j, row.body)] = value;
         }
     }
     /// The parent structure of `M(q)` in coordinates for the tree-sparse Cholesky

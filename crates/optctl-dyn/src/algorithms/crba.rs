@@ -44,12 +44,14 @@ fn crba_pass<T: Scalar, const C: bool>(model: &Model<T>, data: &mut Data<T>, q: 
         }
         let mut f = model.joints[i].inertia_times_subspace(&yc);
         model.put_entry::<C>(&mut data.m, i, i, model.joints[i].project(&f));
+        // Body i's coordinate, column offset and multiplier, looked up once per column.
+        let row = model.put_row::<C>(data.m.nrows(), i);
         let mut j = i;
         while let Some(p) = model.parents[j] {
             f = data.li_x[j].act_force(&f);
             j = p;
             let mij = model.joints[j].project(&f);
-            model.put_symmetric::<C>(&mut data.m, i, j, mij);
+            model.put_symmetric_from::<C>(&mut data.m, &row, j, mij);
         }
     }
 }
