@@ -318,6 +318,22 @@ impl Coupling<f64> {
     }
 }
 
+/// Sets `s[k] = 0` for every `k` of `entries`, four per step (a quarter of the loop
+/// overhead of one per step; the pattern is typically a few hundred scattered entries).
+#[inline(always)]
+pub(crate) fn zero_entries<T: Scalar>(s: &mut [T], entries: &[usize]) {
+    let mut quads = entries.chunks_exact(4);
+    for k in &mut quads {
+        s[k[0]] = T::zero();
+        s[k[1]] = T::zero();
+        s[k[2]] = T::zero();
+        s[k[3]] = T::zero();
+    }
+    for &k in quads.remainder() {
+        s[k] = T::zero();
+    }
+}
+
 /// Body `i`'s side of the entries `(c_i, c_j)` of its iteration: its coordinate `c_i`, the
 /// storage offset `c_i * rows` of that column and `mult_i` (without coupling: `i`, 1).
 #[derive(Clone, Copy, Debug)]
@@ -381,9 +397,7 @@ impl<T: Scalar> Model<T> {
             if self.coupling.pattern.is_empty() {
                 s.fill(T::zero());
             }
-            for &k in &self.coupling.pattern {
-                s[k] = T::zero();
-            }
+            zero_entries(s, &self.coupling.pattern);
         }
     }
     /// Entry `(i, j)` of a full joint matrix `X` into `out = P' X P`:

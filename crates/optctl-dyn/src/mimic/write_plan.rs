@@ -92,10 +92,7 @@ impl<T: Scalar> Model<T> {
     #[inline(always)]
     pub(crate) fn begin_planned<const C: bool>(&self, plan: &WritePlan, out: &mut DMatrix<T>) {
         if C {
-            let s = out.as_mut_slice();
-            for &k in &plan.zero {
-                s[k] = T::zero();
-            }
+            super::zero_entries(out.as_mut_slice(), &plan.zero);
         }
     }
     /// Body `i`'s first-write mask: bit `d` for its `d`-th put (0 when not coupled).
