@@ -23,6 +23,9 @@ use crate::model::{JointLimits, Model};
 use crate::scalar::Scalar;
 use nalgebra::DMatrix;
 
+mod write_plan;
+pub(crate) use write_plan::WritePlan;
+
 /// How a URDF's `<mimic>` elements are read.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum MimicMode {
@@ -99,6 +102,8 @@ pub(crate) struct Coupling<T: Scalar = f64> {
     /// a coupled pass zeroes only these before accumulating; empty when they are most of
     /// the matrix (it is then zeroed whole).
     pub(crate) pattern: Vec<usize>,
+    /// Which puts of the `Mdot` pass store and which add ([`WritePlan::tree`]).
+    pub(crate) tree_plan: WritePlan,
     /// The body whose joint is coordinate `c`.
     pub(crate) coord_body: Vec<usize>,
     /// Names of the coordinates (their joints' names).
@@ -263,6 +268,11 @@ impl Coupling<f64> {
         } else {
             body_parents.to_vec()
         };
+        let tree_plan = if coupled {
+            WritePlan::tree(&coord, nc, body_parents)
+        } else {
+            WritePlan::default()
+        };
         if 2 * pattern.len() > nc * nc {
             pattern.clear();
         }
@@ -280,6 +290,7 @@ impl Coupling<f64> {
             map: (0..n).map(|i| (coord[i], mult[i], offset[i])).collect(),
             own_trig,
             pattern,
+            tree_plan,
             coord_body,
             limits: coord_limits,
             mimics,
@@ -297,6 +308,7 @@ impl Coupling<f64> {
                 .collect(),
             own_trig: self.own_trig.clone(),
             pattern: self.pattern.clone(),
+            tree_plan: self.tree_plan.clone(),
             coord_body: self.coord_body.clone(),
             names: self.names.clone(),
             limits: self.limits.clone(),
@@ -304,6 +316,32 @@ impl Coupling<f64> {
             parents: self.parents.clone(),
         }
     }
+}
+
+/// Sets `s[k] = 0` for every `k` of `entries`, four per step (a quarter of the loop
+/// overhead of one per step; the pattern is typically a few hundred scattered entries).
+#[inline(always)]
+pub(crate) fn zero_entries<T: Scalar>(s: &mut [T], entries: &[usize]) {
+    let mut quads = entries.chunks_exact(4);
+    for k in &mut quads {
+        s[k[0]] = T::zero();
+        s[k[1]] = T::zero();
+        s[k[2]] = T::zero();
+        s[k[3]] = T::zero();
+    }
+    for &k in quads.remainder() {
+        s[k] = T::zero();
+    }
+}
+
+/// Body `i`'s side of the entries `(c_i, c_j)` of its iteration: its coordinate `c_i`, the
+/// storage offset `c_i * rows` of that column and `mult_i` (without coupling: `i`, 1).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct PutRow<T> {
+    body: usize,
+    coord: usize,
+    col: usize,
+    mult: T,
 }
 
 /// The coordinate map applied inside the recursions: joint values from coordinates on the
@@ -359,9 +397,7 @@ impl<T: Scalar> Model<T> {
             if self.coupling.pattern.is_empty() {
                 s.fill(T::zero());
             }
-            for &k in &self.coupling.pattern {
-                s[k] = T::zero();
-            }
+            zero_entries(s, &self.coupling.pattern);
         }
     }
     /// Entry `(i, j)` of a full joint matrix `X` into `out = P' X P`:
@@ -409,30 +445,45 @@ impl<T: Scalar> Model<T> {
             out[(j, i)] = value;
         }
     }
-    /// [`Model::put_symmetric`] of `u` into `a` and `v` into `b` with one lookup (`M` and
-    /// `Mdot` of one pass).
+    /// Body `i`'s side of the puts of its iteration into a coordinate matrix with `rows`
+    /// rows, looked up once ([`Model::put_symmetric_from`]).
     #[inline(always)]
-    pub(crate) fn put_symmetric2<const C: bool>(
+    pub(crate) fn put_row<const C: bool>(&self, rows: usize, i: usize) -> PutRow<T> {
+        if C {
+            let (c, m, _) = self.coupling.map[i];
+            PutRow {
+                body: i,
+                coord: c,
+                col: c * rows,
+                mult: m,
+            }
+        } else {
+            PutRow {
+                body: i,
+                coord: i,
+                col: i * rows,
+                mult: T::one(),
+            }
+        }
+    }
+    /// [`Model::put_symmetric`] `(i, j)` with `i`'s side from [`Model::put_row`].
+    #[inline(always)]
+    pub(crate) fn put_symmetric_from<const C: bool>(
         &self,
-        a: &mut DMatrix<T>,
-        b: &mut DMatrix<T>,
-        i: usize,
+        out: &mut DMatrix<T>,
+        row: &PutRow<T>,
         j: usize,
-        u: T,
-        v: T,
+        value: T,
     ) {
         if C {
-            let (k, l, w) = self.coupled_pair(a.nrows(), i, j);
-            let (sa, sb) = (a.as_mut_slice(), b.as_mut_slice());
-            sa[k] += w * u;
-            sa[l] += w * u;
-            sb[k] += w * v;
-            sb[l] += w * v;
+            let (cj, mj, _) = self.coupling.map[j];
+            let (k, l, w) = (row.coord + cj * out.nrows(), cj + row.col, row.mult * mj);
+            let s = out.as_mut_slice();
+            s[k] += w * value;
+            s[l] += w * value;
         } else {
-            a[(i, j)] = u;
-            a[(j, i)] = u;
-            b[(i, j)] = v;
-            b[(j, i)] = v;
+            out[(row.body, j)] = value;
+            out[(j, row.body)] = value;
         }
     }
     /// The parent structure of `M(q)` in coordinates for the tree-sparse Cholesky
