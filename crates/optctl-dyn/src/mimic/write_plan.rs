@@ -100,13 +100,6 @@ impl<T: Scalar> Model<T> {
     pub(crate) fn first_writes<const C: bool>(&self, plan: &WritePlan, i: usize) -> u64 {
         if C { plan.first[i] } else { 0 }
     }
-    /// Storage index of `(c_i, c_j)` in a coordinate matrix with `rows` rows and the
-    /// weight `mult_i mult_j`.
-    #[inline(always)]
-    fn planned_slot(&self, rows: usize, i: usize, j: usize) -> (usize, usize, T) {
-        let ((ci, mi, _), (cj, mj, _)) = (self.coupling.map[i], self.coupling.map[j]);
-        (ci + cj * rows, cj + ci * rows, mi * mj)
-    }
     /// Entry `(i, j)` of a full joint matrix into `out = P' X P`: stores
     /// `mult_i mult_j value` at `(c_i, c_j)` when `first`, else adds it.
     #[inline(always)]
@@ -119,7 +112,7 @@ impl<T: Scalar> Model<T> {
         first: bool,
     ) {
         if C {
-            let (k, _, w) = self.planned_slot(out.nrows(), i, j);
+            let (k, _, w) = self.coupled_pair(out.nrows(), i, j);
             let s = out.as_mut_slice();
             s[k] = if first { T::zero() } else { s[k] } + w * value;
         } else {
@@ -139,7 +132,7 @@ impl<T: Scalar> Model<T> {
         first: bool,
     ) {
         if C {
-            let (k, l, w) = self.planned_slot(a.nrows(), i, j);
+            let (k, l, w) = self.coupled_pair(a.nrows(), i, j);
             let (sa, sb) = (a.as_mut_slice(), b.as_mut_slice());
             let (wu, wv) = (w * u, w * v);
             sa[k] = if first { T::zero() } else { sa[k] } + wu;
