@@ -245,26 +245,30 @@ impl Reference for Pinned {
 /// internal state.
 fn pin_reference(cl: &mut ClosedLoop, x0: &[f64]) -> Result<Option<Box<dyn Reference>>, SimError> {
     let n = cl.dof();
-    let mut dx = vec![0.0; x0.len()];
-    cl.deriv(0.0, x0, &mut dx)?;
-    let r = cl.outputs().r;
+    let r = reference_sample(cl, 0.0, x0)?;
     if r.q[..] == x0[..n] && r.qd[..] == x0[n..2 * n] {
         return Ok(None);
     }
     let sample = RefSample {
         q: x0[..n].to_vec(),
         qd: x0[n..2 * n].to_vec(),
-        qdd: r.qdd.clone(),
+        qdd: r.qdd,
     };
     Ok(cl.replace_reference(Box::new(Pinned(sample))).ok())
+}
+
+/// The reference sample at time `t` (read through one evaluation of the loop at `x0`, whose
+/// reference state it uses).
+fn reference_sample(cl: &mut ClosedLoop, t: f64, x0: &[f64]) -> Result<RefSample, SimError> {
+    let mut dx = vec![0.0; x0.len()];
+    cl.deriv(t, x0, &mut dx)?;
+    Ok(cl.outputs().r.clone())
 }
 
 /// The state at a pose on the reference at time `t`: `x0` with q = q_r(t), qd = qd_r(t).
 fn on_reference(cl: &mut ClosedLoop, t: f64, x0: &[f64]) -> Result<Vec<f64>, SimError> {
     let n = cl.dof();
-    let mut dx = vec![0.0; x0.len()];
-    cl.deriv(t, x0, &mut dx)?;
-    let r = cl.outputs().r;
+    let r = reference_sample(cl, t, x0)?;
     let mut x = x0.to_vec();
     x[..n].copy_from_slice(&r.q);
     x[n..2 * n].copy_from_slice(&r.qd);
