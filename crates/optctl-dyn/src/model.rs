@@ -254,7 +254,9 @@ impl<T: Scalar> Model<T> {
     }
     /// Replaces the parameters `indices` (layout of [`Model::params`]) by `values`, without
     /// physical checks (a parameter override: e.g. the estimates `thetahat` of the adaptive
-    /// law (48)). Each affected body's inertia is rebuilt once from its ten parameters.
+    /// law (48)). Each affected body's inertia is rebuilt once from its ten parameters; a
+    /// run of ten indices `10 k, ..., 10 k + 9` (a whole body, the common case) is taken as
+    /// that body's parameters directly.
     pub fn set_param_values(&mut self, indices: &[usize], values: &[T]) -> Result<(), ModelError> {
         if values.len() != indices.len() {
             return Err(ModelError::OverrideLength {
@@ -267,6 +269,19 @@ impl<T: Scalar> Model<T> {
                 index: bad,
                 count: self.num_params(),
             });
+        }
+        let whole = |c: &[usize]| c.iter().enumerate().all(|(e, &i)| i == c[0] + e);
+        if indices.len() % 10 == 0
+            && indices.chunks_exact(10).all(|c| {
+                c[0] % 10 == 0 && whole(c) && indices.iter().filter(|&&i| i == c[0]).count() == 1
+            })
+        {
+            for (c, v) in indices.chunks_exact(10).zip(values.chunks_exact(10)) {
+                let mut p = [T::zero(); 10];
+                p.copy_from_slice(v);
+                self.inertias[c[0] / 10] = Inertia::from_params(&p);
+            }
+            return Ok(());
         }
         for j in 0..indices.len() {
             let k = indices[j] / 10;

@@ -7,8 +7,8 @@ use crate::data::Data;
 use crate::model::Model;
 use nalgebra::DMatrix;
 
-/// `M(q)` is numerically not positive definite (a pivot of its Cholesky factorization is
-/// not positive at joint `joint`).
+/// `M(q)` is numerically not positive definite (a pivot `D_k` of its factorization
+/// `M = L' D L` is not positive at joint `joint`).
 #[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
 #[error("M(q) is not positive definite (pivot {pivot:e} at joint index {joint})")]
 pub struct NotPositiveDefinite {
@@ -19,8 +19,8 @@ pub struct NotPositiveDefinite {
 }
 
 /// Forward dynamics `qdd = M(q)^-1 (tau - C(q, qd) qd - G(q))`: `M` by the CRBA, the bias
-/// by the RNEA with `qdd = 0`, then the tree-sparse Cholesky factorization `M = L' L`
-/// computed in place in `data.chol`, and two triangular solves.
+/// by the RNEA with `qdd = 0`, then the tree-sparse square-root-free Cholesky
+/// factorization `M = L' D L` computed in place in `data.chol`, and two triangular solves.
 /// Result in `data.qdd`.
 pub fn forward_dynamics<'a>(
     model: &Model<f64>,
@@ -40,7 +40,7 @@ pub fn forward_dynamics<'a>(
 }
 
 /// Solves `M x = b` in place for the `M` in `data.m` and `b` in `data.qdd` (the `M^-1 b`
-/// of forward dynamics and of law (36)): the tree-sparse Cholesky factorization `M = L' L`
+/// of forward dynamics and of law (36)): the tree-sparse factorization `M = L' D L`
 /// (Featherstone, RBDA sec. 6.5: `L_ij` nonzero only for `j` an ancestor of `i`, no
 /// fill-in) computed in place in `data.chol`, and two triangular solves. Result in
 /// `data.qdd`.
@@ -54,12 +54,15 @@ pub fn solve_mass_matrix<'a>(
 }
 
 /// Solves `H x = b` in place (`x` holds `b` on entry) for a joint-space inertia matrix `H`
-/// of a kinematic tree with the given `parents`, by the tree-sparse Cholesky factorization
-/// `H = L' L` (Featherstone, RBDA sec. 6.5: `L_ij` nonzero only for `j` an ancestor of `i`,
-/// no fill-in) computed in place in `h`, then `L' y = b` (leaves first) and `L x = y`
-/// (root first). `H` must be symmetric (both triangles filled); `L` is stored transposed
-/// in the upper triangle (`L_kj` in column `k`, so the ancestors of a joint of a serial
-/// chain are one contiguous slice), the strict lower triangle keeps `H`. A serial chain
+/// of a kinematic tree with the given `parents`, by the tree-sparse square-root-free
+/// Cholesky factorization `H = L' D L` (Featherstone, RBDA sec. 6.5 and Table 6.3, LTDL:
+/// `L` unit lower triangular, `L_ij` nonzero only for `j` an ancestor of `i`, no fill-in)
+/// computed in place in `h`, then `L' y = b` (leaves first), `y = D^-1 y` and `L x = y`
+/// (root first). Each pivot costs one division (its reciprocal is kept) and no square
+/// root. `H` must be symmetric (both triangles filled); `L` is stored transposed in the
+/// upper triangle (`L_kj` in column `k`, so the ancestors of a joint of a serial chain are
+/// one contiguous slice) with `1 / D_k` on the diagonal, the strict lower triangle keeps
+/// `H`. A serial chain
 /// (`parents[i] = i - 1`) runs dense loops over those slices, for up to 8 joints with the
 /// size as a constant (loops the compiler unrolls); the operations and their order are
 /// those of the tree walk either way.
@@ -102,49 +105,45 @@ fn cholesky_solve<const CHAIN: bool>(
         "tree_cholesky_solve: size"
     );
     let (s, x) = (&mut h.as_mut_slice()[..n * n], &mut x[..n]);
-    // Factorization, leaves first: H = L' L, L_kj at s[k n + j].
+    // Factorization, leaves first (RBDA Table 6.3, LTDL): H = L' D L with L unit lower
+    // triangular; L_kj (j an ancestor of k) at s[k n + j], 1 / D_k at s[k n + k].
     for k in (0..n).rev() {
         let (head, col_k) = s.split_at_mut(k * n);
         let d = col_k[k];
         if d.is_nan() || d <= 0.0 || d.is_infinite() {
             return Err(NotPositiveDefinite { joint: k, pivot: d });
         }
-        let d = d.sqrt();
-        col_k[k] = d;
+        let r = 1.0 / d;
+        col_k[k] = r;
+        // H_ij -= H_ki H_kj / H_kk for i, j ancestors of k (j an ancestor of i or i),
+        // each H_kj read before it is replaced by L_kj = H_kj / H_kk.
         if chain {
             let lk = &mut col_k[..k];
-            for l in lk.iter_mut() {
-                *l /= d;
-            }
             for i in (0..k).rev() {
-                let lki = lk[i];
+                let a = lk[i] * r;
                 let col_i = &mut head[i * n..i * n + i + 1];
-                for (hij, lkj) in col_i.iter_mut().zip(&lk[..=i]) {
-                    *hij -= lki * lkj;
+                for (hij, hkj) in col_i.iter_mut().zip(&lk[..=i]) {
+                    *hij -= a * hkj;
                 }
+                lk[i] = a;
             }
         } else {
             let mut a = parents[k];
             while let Some(i) = a {
-                col_k[i] /= d;
-                a = parents[i];
-            }
-            let mut a = parents[k];
-            while let Some(i) = a {
-                let lki = col_k[i];
+                let lki = col_k[i] * r;
                 let mut b = Some(i);
                 while let Some(j) = b {
                     head[i * n + j] -= lki * col_k[j];
                     b = parents[j];
                 }
+                col_k[i] = lki;
                 a = parents[i];
             }
         }
     }
-    // Solve L' y = b (leaves first), then L x = y (root first).
+    // Solve L' y = b (leaves first), scale by D^-1, then L x = y (root first).
     for i in (0..n).rev() {
         let col_i = &s[i * n..i * n + i + 1];
-        x[i] /= col_i[i];
         let (xa, xi) = x.split_at_mut(i);
         let xi = xi[0];
         if chain {
@@ -158,6 +157,9 @@ fn cholesky_solve<const CHAIN: bool>(
                 a = parents[j];
             }
         }
+    }
+    for i in 0..n {
+        x[i] *= s[i * n + i];
     }
     for i in 0..n {
         let col_i = &s[i * n..i * n + i + 1];
@@ -174,7 +176,7 @@ fn cholesky_solve<const CHAIN: bool>(
                 a = parents[j];
             }
         }
-        xi[0] = sum / col_i[i];
+        xi[0] = sum;
     }
     Ok(())
 }
