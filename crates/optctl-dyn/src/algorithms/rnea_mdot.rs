@@ -170,18 +170,34 @@ impl<'a, T: Scalar> RneaMdotAdjoint<'a, T> {
             return Err(ModelError::ParamIndex { index, count: np }.into());
         }
         let (data, ws) = (self.data, &self.data.rnea_mdot);
-        // Each body once (at its first column).
-        for j in 0..cols.len() {
-            let k = cols[j] / 10;
-            if cols[..j].iter().any(|&c| c / 10 == k) {
-                continue;
-            }
+        let body = |k: usize| {
             let (v, u, beta, dv) = (data.v[k], ws.u[k], ws.beta[k], ws.dv[k]);
             let w = v - u;
             let big_v = w + w;
             let g0 = inertia_pairing(&big_v, &beta);
             let g1 = inertia_pairing(&v.cross_motion(&big_v), &u);
             let g2 = inertia_pairing(&dv, &w);
+            (g0, g1, g2)
+        };
+        // Whole bodies (runs `10 k, ..., 10 k + 9`, the common case) by their ten columns.
+        let whole =
+            |c: &[usize]| c[0] % 10 == 0 && c.iter().enumerate().all(|(e, &i)| i == c[0] + e);
+        if cols.len() % 10 == 0 && cols.chunks_exact(10).all(whole) {
+            for (c, g) in cols.chunks_exact(10).zip(grad.chunks_exact_mut(10)) {
+                let (g0, g1, g2) = body(c[0] / 10);
+                for e in 0..10 {
+                    g[e] = g0[e] - g1[e] - g2[e];
+                }
+            }
+            return Ok(());
+        }
+        // Each body once (at its first column).
+        for j in 0..cols.len() {
+            let k = cols[j] / 10;
+            if cols[..j].iter().any(|&c| c / 10 == k) {
+                continue;
+            }
+            let (g0, g1, g2) = body(k);
             for (jj, &c) in cols.iter().enumerate().skip(j) {
                 if c / 10 == k {
                     let e = c % 10;
