@@ -5,7 +5,7 @@
 use super::check_len;
 use super::forward::{NotPositiveDefinite, tree_cholesky_solve};
 use crate::model::Model;
-use crate::spatial::{Force, Inertia, Motion, Transform, cross, mat_tr_vec};
+use crate::spatial::{Force, Inertia, Motion, Transform, cross};
 use nalgebra::{DMatrix, Vector3};
 
 /// The arguments of one closed-loop right-hand side for
@@ -24,7 +24,7 @@ pub struct AllTermsInput<'a> {
 }
 
 /// Results and workspace of [`all_terms`], built once per model so that the pass
-/// allocates nothing. All per-body quantities are in body coordinates.
+/// allocates nothing. All per-body quantities are in world (base) coordinates.
 #[derive(Clone, Debug)]
 pub struct AllTerms {
     /// Forward dynamics `qdd = M(q)^-1 (tau - C(q, qd) qd - G(q))`.
@@ -39,24 +39,25 @@ pub struct AllTerms {
     jq: Vec<f64>,
     sin: Vec<f64>,
     cos: Vec<f64>,
-    /// `pXi(q)`.
-    li_x: Vec<Transform<f64>>,
+    /// World placements `oMi(q)`.
+    om: Vec<Transform<f64>>,
+    /// World motion subspaces `S_i` and their rates per unit joint rate, `v_i x S_i`.
+    s: Vec<Motion<f64>>,
+    vs: Vec<Motion<f64>>,
     /// Body twists `v_i` and bias accelerations (`qdd = 0`, base at `-g`).
     v: Vec<Motion<f64>>,
     a: Vec<Motion<f64>>,
     /// RNEA body forces, summed over the subtree in the backward pass.
     f: Vec<Force<f64>>,
-    /// Gravity accelerations (linear only).
-    ag: Vec<Vector3<f64>>,
     /// Bias torques `C(q, qd) qd + G(q)`.
     bias: Vec<f64>,
-    /// Twists `V_i` of the joint rates `z` and their rates `e_i = Jdot_i z`.
+    /// Twists `V_i` of the joint rates `z` and `e_i = Jdot_i z - v_i x V_i`.
     vz: Vec<Motion<f64>>,
     ez: Vec<Motion<f64>>,
     /// `I_i e_i + v_i x* I_i V_i` and the momenta `I_i V_i`, summed over the subtree.
     fz: Vec<Force<f64>>,
     hz: Vec<Force<f64>>,
-    /// Composite (subtree) inertias.
+    /// World inertias, summed to the composite (subtree) inertias in the backward pass.
     ycrb: Vec<Inertia<f64>>,
     /// Cholesky factor of `M`.
     chol: DMatrix<f64>,
@@ -86,11 +87,12 @@ impl AllTerms {
             jq: Vec::new(),
             sin: Vec::new(),
             cos: Vec::new(),
-            li_x: Vec::new(),
+            om: Vec::new(),
+            s: Vec::new(),
+            vs: Vec::new(),
             v: Vec::new(),
             a: Vec::new(),
             f: Vec::new(),
-            ag: Vec::new(),
             vz: Vec::new(),
             ez: Vec::new(),
             fz: Vec::new(),
@@ -117,11 +119,12 @@ impl AllTerms {
             jq: vec![0.0; n],
             sin: vec![0.0; n],
             cos: vec![0.0; n],
-            li_x: vec![Transform::identity(); n],
+            om: vec![Transform::identity(); n],
+            s: vec![Motion::zero(); n],
+            vs: vec![Motion::zero(); n],
             v: vec![Motion::zero(); n],
             a: vec![Motion::zero(); n],
             f: vec![Force::zero(); n],
-            ag: vec![Vector3::zeros(); n],
             vz: vec![Motion::zero(); n],
             ez: vec![Motion::zero(); n],
             fz: vec![Force::zero(); n],
@@ -144,31 +147,36 @@ impl AllTerms {
 }
 
 /// All plant terms at `(q, qd)` under the torque `tau`, and `Mdot(q, qd) z`, sharing one
-/// kinematics pass (`sin q`, `cos q` and `pXi(q)` once):
+/// kinematics pass (`sin q`, `cos q` and the placements once), evaluated in world (base)
+/// coordinates as Pinocchio's `computeAllTerms` and CRBA do, so that no spatial vector is
+/// transformed between bodies:
 ///
-/// - forward pass per body (parent `p`, `S_i` the joint subspace): the RNEA bias
-///   recursion `v_i = iXp v_p + S_i qd_i`, `a_i = iXp a_p + v_i x S_i qd_i` (`a_0 = -g`),
-///   `f_i = I_i a_i + v_i x* I_i v_i`; the gravity acceleration `a^g_i = iRp a^g_p`
-///   (linear only); and for `Mdot z` the twists of the rates `z`,
-///   `V_i = iXp V_p + S_i z_i`, their rates `e_i = iXp e_p + V_i x S_i qd_i` (`= Jdot_i z`)
-///   and `k_i = I_i e_i + v_i x* I_i V_i`, `h_i = I_i V_i`;
-/// - backward pass, leaves first, with the subtree sums `F_p += pXi* F_i` of `f`, `k`,
-///   `h` and the composite inertias `Ic_p += pXi Ic_i`: `bias_i = S_i' f_i`,
-///   `G_i = S_i' Ic_i (0, a^g_i)` (gravity is one uniform spatial acceleration, so the
-///   subtree's gravity force `sum_k iXk* I_k kXi a^g_i` is `Ic_i a^g_i`),
-///   `(Mdot z)_i = S_i' k_i + (v_i x S_i)' h_i` (the derivative of
-///   `(M z)_i = S_i' sum_k iXk* I_k V_k` in body coordinates, where `I_k` is constant), and
-///   the CRBA columns `M_ji = S_j' jXi* Ic_i S_i` (Featherstone, RBDA Table 6.2);
+/// - forward pass per body (parent `p`, `pMi(q)` the joint's placement, `S` its subspace in
+///   the body frame): the world placement `oMi = oMp pMi`, subspace `S_i = oXi S` and
+///   inertia `I_i = oXi* I oXi` (the body inertia moved by `oMi`); the RNEA bias
+///   recursion `v_i = v_p + S_i qd_i`, `a_i = a_p + (v_i x S_i) qd_i` (`a_0 = -g`; in
+///   world coordinates `dS_i/dt = v_i x S_i` and `v_i x S_i = v_p x S_i`),
+///   `f_i = I_i a_i + v_i x* I_i v_i`; for `Mdot z` the twists of the rates `z`,
+///   `V_i = V_p + S_i z_i`, `e_i = e_p + V_p x S_i qd_i` (`= Jdot_i z - v_i x V_i`),
+///   `k_i = I_i e_i + v_i x* I_i V_i` (`= d/dt (I_i V_i)`, as `dI_i/dt = v_i x* I_i -
+///   I_i v_i x`) and `h_i = I_i V_i`;
+/// - backward pass, leaves first, with the subtree sums `F_p += F_i` of `f`, `k`, `h` and
+///   the composite inertias `Ic_p += Ic_i` (plain additions: every term is in one frame):
+///   `bias_i = S_i' f_i`, `G_i = S_i' Ic_i (0, -g)` (gravity is one uniform spatial
+///   acceleration), `(Mdot z)_i = S_i' k_i + (v_i x S_i)' h_i` (the derivative of
+///   `(M z)_i = S_i' sum_k I_k V_k`), and the CRBA columns `M_ji = S_j' (Ic_i S_i)` for
+///   `j = i` and every ancestor `j` of `i` (one dot product per entry);
 /// - `qdd = M^-1 (tau - bias)` by the tree-sparse Cholesky factorization of that `M`
 ///   (RBDA sec. 6.5); for a model with rotor armature `A` ([`crate::armature`]) `M` is
 ///   `M + A` in the result and in the solve (the free [`crba`](super::crba()) leaves `A`
 ///   out).
 ///
-/// `bias`, `M` and `qdd` carry the floating-point operations of
-/// [`rnea`](super::rnea()) (with `qdd = 0`), [`crba`](super::crba()) and
-/// [`forward_dynamics`](super::forward_dynamics()) in the same order, so they equal those
-/// results bit for bit; `G` equals [`gravity`](super::gravity()) to rounding. Costs about
-/// one RNEA, one CRBA, one Cholesky solve and one more force recursion; no allocation.
+/// `bias`, `M`, `G`, `Mdot z` and `qdd` equal [`rnea`](super::rnea()) (with `qdd = 0`),
+/// [`crba`](super::crba()), [`gravity`](super::gravity()),
+/// [`mass_matrix_derivative`](super::mass_matrix_derivative()) times `z` and
+/// [`forward_dynamics`](super::forward_dynamics()) to rounding (other operations in
+/// another order). Costs about one RNEA, one CRBA, one Cholesky solve and one more force
+/// recursion; no allocation.
 ///
 /// Errors when `M(q)` is numerically not positive definite (`qdd` is then unspecified; the
 /// other results are valid). Panics if a slice length differs from `model.dof()` or
@@ -223,89 +231,84 @@ fn pass<const C: bool>(
         &model.parents[..n],
     );
     let (jq, sin, cos) = (&w.jq[..n], &w.sin[..n], &w.cos[..n]);
-    let (li_x, wv, wa) = (&mut w.li_x[..n], &mut w.v[..n], &mut w.a[..n]);
-    let (wf, wag, ycrb) = (&mut w.f[..n], &mut w.ag[..n], &mut w.ycrb[..n]);
+    let (wom, ws, wvs) = (&mut w.om[..n], &mut w.s[..n], &mut w.vs[..n]);
+    let (wv, wa, wf, ycrb) = (
+        &mut w.v[..n],
+        &mut w.a[..n],
+        &mut w.f[..n],
+        &mut w.ycrb[..n],
+    );
     let (wvz, wez) = (&mut w.vz[..n], &mut w.ez[..n]);
     let (wfz, whz) = (&mut w.fz[..n], &mut w.hz[..n]);
     for i in 0..n {
         with_static_joint!(&joints[i], |joint| {
             let qi = if C { jq[i] } else { q[i] };
             let x = joint.transform_sc(qi, sin[i], cos[i]);
-            let inertia = &inertias[i];
             let qdi = model.joint_rate::<C>(qd, i);
-            let vj = joint.motion(qdi);
-            let vzj = joint.motion(model.joint_rate::<C>(z, i));
-            let (v, a, ap, vz, ez) = match parents[i] {
+            let zi = model.joint_rate::<C>(z, i);
+            let (om, s, vs, v, a, vz, ez) = match parents[i] {
                 Some(p) => {
-                    let v = x.inv_act_motion(&wv[p]) + vj;
-                    let a = x.inv_act_motion(&wa[p]) + joint.cross_motion(&v, qdi);
-                    let vz = x.inv_act_motion(&wvz[p]) + vzj;
-                    let ez = x.inv_act_motion(&wez[p]) + joint.cross_motion(&vz, qdi);
-                    (v, a, wag[p], vz, ez)
+                    let om = wom[p].compose(&x);
+                    let s = joint.subspace_in(&om);
+                    let (vp, vzp) = (wv[p], wvz[p]);
+                    let sq = s.scale(qdi);
+                    let vs = vp.cross_motion(&s);
+                    let v = vp + sq;
+                    let a = wa[p] + vs.scale(qdi);
+                    let vz = vzp + s.scale(zi);
+                    let ez = wez[p] + vzp.cross_motion(&sq);
+                    (om, s, vs, v, a, vz, ez)
                 }
-                // V = S z is parallel to S qd: e = 0.
-                None => (vj, x.inv_act_motion(&a0), g0, vzj, Motion::zero()),
+                // v_p = 0 and V_p = 0: no rate of S, e = 0.
+                None => {
+                    let s = joint.subspace_in(&x);
+                    let z0 = Motion::zero();
+                    (x, s, z0, s.scale(qdi), a0, s.scale(zi), z0)
+                }
             };
+            let inertia = om.act_inertia(&inertias[i]);
             let h = inertia.mul_motion(&v);
             wf[i] = inertia.mul_motion(&a) + v.cross_force(&h);
-            let ag = mat_tr_vec(&x.rot, &ap);
             let hz = inertia.mul_motion(&vz);
             wfz[i] = inertia.mul_motion(&ez) + v.cross_force(&hz);
             whz[i] = hz;
-            ycrb[i] = *inertia;
-            li_x[i] = x;
+            ycrb[i] = inertia;
+            wom[i] = om;
+            ws[i] = s;
+            wvs[i] = vs;
             wv[i] = v;
             wa[i] = a;
-            wag[i] = ag;
             wvz[i] = vz;
             wez[i] = ez;
         });
     }
-    // The CRBA's chain carry (see `crba`): the same additions in the same order.
-    let mut carried: Option<Inertia<f64>> = None;
     model.begin::<C>(&mut w.bias);
     model.begin::<C>(&mut w.g);
     model.begin::<C>(&mut w.mdot_z);
     model.begin_matrix::<C>(&mut w.m);
     for i in (0..n).rev() {
-        with_static_joint!(&joints[i], |joint| {
-            let x = li_x[i];
-            let (f, fz, hz) = (wf[i], wfz[i], whz[i]);
-            model.put::<C>(&mut w.bias, i, joint.project(&f));
-            let mdot_z = joint.project(&fz) + joint.cross_motion(&wv[i], 1.0).dot(&hz);
-            model.put::<C>(&mut w.mdot_z, i, mdot_z);
-            let mut yc = ycrb[i];
-            if let Some(c) = carried.take() {
-                yc += c;
-                ycrb[i] = yc;
-            }
-            let ag = wag[i];
-            let fg = Force {
-                ang: cross(&yc.h, &ag),
-                lin: ag * yc.mass,
-            };
-            model.put::<C>(&mut w.g, i, joint.project(&fg));
-            if let Some(p) = parents[i] {
-                wf[p] += x.act_force(&f);
-                wfz[p] += x.act_force(&fz);
-                whz[p] += x.act_force(&hz);
-                let yp = x.act_inertia(&yc);
-                if p + 1 == i {
-                    carried = Some(yp);
-                } else {
-                    ycrb[p] += yp;
-                }
-            }
-            let mut fs = joint.inertia_times_subspace(&yc);
-            model.put_entry::<C>(&mut w.m, i, i, joint.project(&fs));
-            let mut j = i;
-            while let Some(p) = parents[j] {
-                fs = li_x[j].act_force(&fs);
-                j = p;
-                let mij = joints[j].project(&fs);
-                model.put_symmetric::<C>(&mut w.m, i, j, mij);
-            }
-        });
+        let s = ws[i];
+        let (f, fz, hz, yc) = (wf[i], wfz[i], whz[i], ycrb[i]);
+        model.put::<C>(&mut w.bias, i, s.dot(&f));
+        model.put::<C>(&mut w.mdot_z, i, s.dot(&fz) + wvs[i].dot(&hz));
+        let fg = Force {
+            ang: cross(&yc.h, &g0),
+            lin: g0 * yc.mass,
+        };
+        model.put::<C>(&mut w.g, i, s.dot(&fg));
+        if let Some(p) = parents[i] {
+            wf[p] += f;
+            wfz[p] += fz;
+            whz[p] += hz;
+            ycrb[p] += yc;
+        }
+        let fs = yc.mul_motion(&s);
+        model.put_entry::<C>(&mut w.m, i, i, s.dot(&fs));
+        let mut j = i;
+        while let Some(p) = parents[j] {
+            j = p;
+            model.put_symmetric::<C>(&mut w.m, i, j, ws[j].dot(&fs));
+        }
     }
     for i in 0..nc {
         w.qdd[i] = tau[i] - w.bias[i];
