@@ -30,7 +30,9 @@ pub(crate) fn joint_sin_cos<T: Scalar, const C: bool>(
         T::sin_cos_slice(q, &mut data.csin, &mut data.ccos, |c| revolute(cb[c]));
         let n = coupling.map.len();
         let (jq, sin, cos) = (&mut data.jq[..n], &mut data.sin[..n], &mut data.cos[..n]);
-        let (csin, ccos) = (&data.csin, &data.ccos);
+        // One length for the three coordinate vectors: one bound check per body, not three.
+        let nc = q.len();
+        let (q, csin, ccos) = (&q[..nc], &data.csin[..nc], &data.ccos[..nc]);
         for (i, &(c, m, o)) in coupling.map.iter().enumerate() {
             jq[i] = m * q[c] + o;
             sin[i] = m * csin[c];
