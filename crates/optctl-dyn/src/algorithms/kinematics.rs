@@ -33,10 +33,11 @@ pub(crate) fn joint_sin_cos<T: Scalar, const C: bool>(
         // One length for the three coordinate vectors: one bound check per body, not three.
         let nc = q.len();
         let (q, csin, ccos) = (&q[..nc], &data.csin[..nc], &data.ccos[..nc]);
-        for (i, &(c, m, o)) in coupling.map.iter().enumerate() {
-            jq[i] = m * q[c] + o;
-            sin[i] = m * csin[c];
-            cos[i] = ccos[c];
+        let out = jq.iter_mut().zip(sin.iter_mut()).zip(cos.iter_mut());
+        for (&(c, m, o), ((jq, sin), cos)) in coupling.map.iter().zip(out) {
+            *jq = m * q[c] + o;
+            *sin = m * csin[c];
+            *cos = ccos[c];
         }
         for &i in &coupling.own_trig {
             let (s, c) = jq[i].sin_and_cos();
