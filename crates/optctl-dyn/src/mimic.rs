@@ -119,7 +119,7 @@ pub(crate) struct Coupling<T: Scalar = f64> {
 }
 
 /// The elimination tree of a symmetric `n x n` sparsity pattern (storage indices
-/// `r + c n`) for the factorization `H = L' L` of [`tree_cholesky_solve`]
+/// `r + c n`) for the factorization `H = L' D L` of [`tree_cholesky_solve`]
 /// (crate::algorithms::forward), which eliminates the last index first: the parent of `k`
 /// is the largest `a < k` with `L_ka` structurally nonzero, and eliminating `k` adds the
 /// rest of its row to its parent's (the fill-in), so that every nonzero of row `k` of `L`

@@ -166,7 +166,7 @@ impl AllTerms {
 ///   acceleration), `(Mdot z)_i = S_i' k_i + (v_i x S_i)' h_i` (the derivative of
 ///   `(M z)_i = S_i' sum_k I_k V_k`), and the CRBA columns `M_ji = S_j' (Ic_i S_i)` for
 ///   `j = i` and every ancestor `j` of `i` (one dot product per entry);
-/// - `qdd = M^-1 (tau - bias)` by the tree-sparse Cholesky factorization of that `M`
+/// - `qdd = M^-1 (tau - bias)` by the tree-sparse factorization `M = L' D L` of that `M`
 ///   (RBDA sec. 6.5); for a model with rotor armature `A` ([`crate::armature`]) `M` is
 ///   `M + A` in the result and in the solve (the free [`crba`](super::crba()) leaves `A`
 ///   out).
