@@ -171,12 +171,15 @@ impl<D: LinearInParameters> AdaptiveLaw<D> {
             a: &self.s.a,
             z: &self.s.z,
         };
-        self.model.inverse_dynamics_mdot_adjoint(
-            &op,
-            &self.unknown,
-            &mut self.tau_model,
-            &mut self.grad,
-        )?;
+        let (cols, tau_model, grad) = (&self.unknown, &mut self.tau_model, &mut self.grad);
+        match &x.kinematics {
+            Some(k) => self
+                .model
+                .inverse_dynamics_mdot_adjoint_shared(&op, k, cols, tau_model, grad)?,
+            None => self
+                .model
+                .inverse_dynamics_mdot_adjoint(&op, cols, tau_model, grad)?,
+        }
         for (i, t) in tau.iter_mut().enumerate() {
             *t = self.tau_model[i] + self.s.u_star[i] * inv;
         }

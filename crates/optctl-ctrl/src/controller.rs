@@ -3,6 +3,7 @@
 
 use crate::error::{CtrlError, check_len};
 use crate::reference::RefSample;
+use optctl_dyn::algorithms::WorldKinematics;
 
 /// The state a law is evaluated at: the plant's joint positions and velocities, the
 /// reference sample and the estimates thetahat of the adapted parameters (empty for a
@@ -17,6 +18,11 @@ pub struct ControlInput<'a> {
     pub r: &'a RefSample,
     /// Estimates thetahat of the adapted parameters (length p).
     pub thetahat: &'a [f64],
+    /// The plant's world kinematics at `(q, qd)`, when the caller has them
+    /// ([`optctl_dyn::algorithms::AllTerms::kinematics`]): a law whose model has the same
+    /// kinematic tree evaluates its operator on them instead of its own kinematics pass
+    /// (equal results to rounding); kinematics of another tree or state are not used.
+    pub kinematics: Option<WorldKinematics<'a>>,
 }
 
 impl<'a> ControlInput<'a> {
@@ -27,12 +33,19 @@ impl<'a> ControlInput<'a> {
             qd,
             r,
             thetahat: &[],
+            kinematics: None,
         }
     }
 
     /// The same state with the estimates `thetahat`.
     pub fn with_thetahat(self, thetahat: &'a [f64]) -> Self {
         Self { thetahat, ..self }
+    }
+
+    /// The same state with the plant's world kinematics at it (see
+    /// [`ControlInput::kinematics`]).
+    pub fn with_kinematics(self, kinematics: Option<WorldKinematics<'a>>) -> Self {
+        Self { kinematics, ..self }
     }
 
     /// The error state of eq (5), `x~ = (qd~, q~) = (qd - qd_r, q - q_r)`, into `x_tilde`

@@ -61,6 +61,9 @@ pub struct Data<T: Scalar = f64> {
     pub ocf: Vec<Force<T>>,
     /// Workspace of the direct torque [`crate::algorithms::rnea_mdot()`].
     pub rnea_mdot: RneaMdotWorkspace<T>,
+    /// Workspace of the direct torque in world coordinates
+    /// ([`crate::algorithms::RneaMdotWorld`]).
+    pub rnea_mdot_world: RneaMdotWorldWorkspace<T>,
     /// Workspace of the recursive regressor ([`crate::regressor::regressor`]).
     pub regressor: RegressorWorkspace<T>,
     /// Joint torques from `rnea` / `bias` / `rnea_mdot`.
@@ -91,6 +94,25 @@ pub struct RneaMdotWorkspace<T: Scalar = f64> {
     pub h: Vec<Force<T>>,
     /// `dV_k`, the time derivative of `V_k` (only when the adjoint is requested).
     pub dv: Vec<Motion<T>>,
+}
+
+/// The body quantities of the direct torque in world (root) coordinates
+/// ([`crate::algorithms::RneaMdotWorld`]).
+#[derive(Clone, Debug)]
+pub struct RneaMdotWorldWorkspace<T: Scalar = f64> {
+    /// `u_k = v_k - V_k / 2`, root frame.
+    pub ou: Vec<Motion<T>>,
+    /// `b_k = a_k - e_k / 2` (`a_k` the acceleration of the RNEA for the acceleration
+    /// `a`, `e_k = Jdot_k z - v_k x V_k`), root frame.
+    pub ob: Vec<Motion<T>>,
+    /// `Jdot_k z`, root frame (only when the adjoint is requested).
+    pub od: Vec<Motion<T>>,
+    /// Body forces `f_k = I_k b_k + v_k x* I_k u_k`, summed over the subtree by the
+    /// backward pass, root frame.
+    pub of: Vec<Force<T>>,
+    /// The momenta `h_k = I_k (v_k - u_k)`, summed over the subtree by the backward pass,
+    /// root frame.
+    pub oh: Vec<Force<T>>,
 }
 
 /// The body quantities of the recursive regressor ([`crate::regressor::regressor`]), body
@@ -136,6 +158,13 @@ impl<T: Scalar> Data<T> {
                 beta: motions(),
                 h: vec![Force::zero(); n],
                 dv: motions(),
+            },
+            rnea_mdot_world: RneaMdotWorldWorkspace {
+                ou: motions(),
+                ob: motions(),
+                od: motions(),
+                of: vec![Force::zero(); n],
+                oh: vec![Force::zero(); n],
             },
             regressor: RegressorWorkspace {
                 bp: motions(),

@@ -8,7 +8,7 @@
 //! `dof() x dof()` (or `dof() x num_params()` for regressors) and are overwritten, and no
 //! method allocates: implementors keep their own preallocated workspace, hence `&mut self`.
 
-use crate::algorithms::{AllTerms, AllTermsInput, RneaMdotInput};
+use crate::algorithms::{AllTerms, AllTermsInput, RneaMdotInput, WorldKinematics};
 use crate::error::DynError;
 use nalgebra::DMatrix;
 
@@ -60,6 +60,24 @@ pub trait Dynamics {
     fn all_terms(&mut self, x: &AllTermsInput<'_>, out: &mut AllTerms) -> Result<(), DynError> {
         compose_all_terms(self, x, out)
     }
+    /// The part of [`Dynamics::all_terms`] that does not need the torque, at the state
+    /// `(q, qd)` and the rates `z` of the coming call: a URDF model evaluates `M`, `G`,
+    /// `Mdot z`, the bias and the world kinematics ([`AllTerms::kinematics`], which a
+    /// controller model of the same tree can reuse,
+    /// [`LinearInParameters::inverse_dynamics_mdot_adjoint_shared`]); the following
+    /// `all_terms` at the same `(q, qd, z)`, with the model unchanged in between, then only
+    /// solves for `qdd` ([`crate::algorithms::all_terms_begin`]). The default does nothing
+    /// (`all_terms` then does the whole pass).
+    fn all_terms_begin(
+        &mut self,
+        q: &[f64],
+        qd: &[f64],
+        z: &[f64],
+        out: &mut AllTerms,
+    ) -> Result<(), DynError> {
+        let _ = (q, qd, z, out);
+        Ok(())
+    }
 }
 
 /// [`Dynamics::all_terms`] composed from the single methods: [`Dynamics::forward_dynamics`],
@@ -72,6 +90,7 @@ pub fn compose_all_terms<D: Dynamics + ?Sized>(
     out: &mut AllTerms,
 ) -> Result<(), DynError> {
     let (q, qd, z) = (x.q, x.qd, x.z);
+    out.forget_kinematics();
     model.forward_dynamics(q, qd, x.tau, &mut out.qdd)?;
     model.mass_matrix(q, &mut out.m);
     model.gravity(q, &mut out.g);
@@ -154,6 +173,24 @@ pub trait LinearInParameters: Dynamics {
         tau: &mut [f64],
         grad: &mut [f64],
     ) -> Result<(), DynError>;
+    /// [`LinearInParameters::inverse_dynamics_mdot_adjoint`] given the world kinematics of
+    /// a plant pass ([`AllTerms::kinematics`]): a URDF model of the same kinematic tree at
+    /// the same `(q, qd)` ([`WorldKinematics::matches`]) evaluates the operator in world
+    /// coordinates from them, without its own placements and twists
+    /// ([`crate::algorithms::RneaMdotWorld`]); any other model, or kinematics of another
+    /// tree or state, takes the model's own pass (the default). The results are equal to
+    /// rounding.
+    fn inverse_dynamics_mdot_adjoint_shared(
+        &mut self,
+        x: &RneaMdotInput<'_>,
+        kinematics: &WorldKinematics<'_>,
+        cols: &[usize],
+        tau: &mut [f64],
+        grad: &mut [f64],
+    ) -> Result<(), DynError> {
+        let _ = kinematics;
+        self.inverse_dynamics_mdot_adjoint(x, cols, tau, grad)
+    }
 }
 
 /// Forwards every method of [`Dynamics`] and [`LinearInParameters`] through a pointer
@@ -204,6 +241,15 @@ macro_rules! forward_dynamics_impls {
                 out: &mut AllTerms,
             ) -> Result<(), DynError> {
                 (**self).all_terms(x, out)
+            }
+            fn all_terms_begin(
+                &mut self,
+                q: &[f64],
+                qd: &[f64],
+                z: &[f64],
+                out: &mut AllTerms,
+            ) -> Result<(), DynError> {
+                (**self).all_terms_begin(q, qd, z, out)
             }
         }
 
@@ -263,6 +309,16 @@ macro_rules! forward_dynamics_impls {
                 grad: &mut [f64],
             ) -> Result<(), DynError> {
                 (**self).inverse_dynamics_mdot_adjoint(x, cols, tau, grad)
+            }
+            fn inverse_dynamics_mdot_adjoint_shared(
+                &mut self,
+                x: &RneaMdotInput<'_>,
+                kinematics: &WorldKinematics<'_>,
+                cols: &[usize],
+                tau: &mut [f64],
+                grad: &mut [f64],
+            ) -> Result<(), DynError> {
+                (**self).inverse_dynamics_mdot_adjoint_shared(x, kinematics, cols, tau, grad)
             }
         }
     };

@@ -268,6 +268,10 @@ pub enum DynError {
     /// A parameter override or column selection that does not fit the model.
     #[error(transparent)]
     Params(#[from] ModelError),
+    /// World kinematics given to a model of another kinematic tree, or computed at
+    /// another state ([`crate::algorithms::WorldKinematics::matches`]).
+    #[error("the world kinematics are of another kinematic tree or state")]
+    Kinematics,
 }
 
 /// `Ok` if `s` has length `n`, else [`DynError::Length`] naming the argument.

@@ -31,6 +31,7 @@ pub mod dynamics;
 pub mod error;
 pub mod forward_kinematics;
 pub mod joint;
+mod kinematic_key;
 pub mod mimic;
 pub mod model;
 pub mod payload;

@@ -31,6 +31,7 @@
 
 use crate::error::ModelError;
 use crate::joint::{Joint, JointKind};
+use crate::kinematic_key::KinematicKey;
 use crate::mimic::{Coupling, MimicJoint};
 use crate::scalar::Scalar;
 use crate::spatial::{Inertia, skew};
@@ -88,6 +89,8 @@ pub struct Model<T: Scalar = f64> {
     pub(crate) armature: Vec<f64>,
     pub(crate) coupling: Coupling<T>,
     pub(crate) warnings: Vec<ModelWarning>,
+    /// The identity of the kinematic tree (see [`crate::kinematic_key`]).
+    pub(crate) kinematic_key: KinematicKey,
 }
 
 pub use crate::builder::BodySpec;
@@ -342,7 +345,7 @@ impl Model<f64> {
                 param_names.push(format!("{}.{}", b.body_name, s));
             }
         }
-        Ok(Model {
+        let mut model = Model {
             name,
             source,
             base_name,
@@ -361,7 +364,10 @@ impl Model<f64> {
             armature: Vec::new(),
             warnings: Vec::new(),
             coupling,
-        })
+            kinematic_key: KinematicKey::empty(),
+        };
+        model.kinematic_key = KinematicKey::of(&model);
+        Ok(model)
     }
 
     /// The same model over another scalar type (dual numbers, symbolic expressions).
@@ -394,6 +400,7 @@ impl Model<f64> {
             armature: self.armature.clone(),
             coupling: self.coupling.cast(),
             warnings: self.warnings.clone(),
+            kinematic_key: self.kinematic_key.clone(),
         }
     }
 

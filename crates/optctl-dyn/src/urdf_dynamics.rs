@@ -1,6 +1,6 @@
 //! [`Dynamics`] for a URDF model: the model and its `f64` workspace together.
 
-use crate::algorithms::{self, AllTermsInput, RneaMdotAdjoint, RneaMdotInput};
+use crate::algorithms::{self, AllTermsInput, RneaMdotAdjoint, RneaMdotInput, WorldKinematics};
 use crate::armature::{self, Segment};
 use crate::coriolis_variant::CoriolisVariant;
 use crate::data::Data;
@@ -264,6 +264,18 @@ impl Dynamics for UrdfDynamics {
             CoriolisVariant::PaperHalfMdot => crate::dynamics::compose_all_terms(self, x, out),
         }
     }
+    fn all_terms_begin(
+        &mut self,
+        q: &[f64],
+        qd: &[f64],
+        z: &[f64],
+        out: &mut algorithms::AllTerms,
+    ) -> Result<(), DynError> {
+        if self.coriolis == CoriolisVariant::Exact {
+            algorithms::all_terms_begin(&self.model, out, q, qd, z);
+        }
+        Ok(())
+    }
     fn inverse_dynamics_mdot(&mut self, x: &RneaMdotInput<'_>, tau: &mut [f64]) {
         let (q, qd, a, z) = (x.q, x.qd, x.a, x.z);
         match self.coriolis {
@@ -280,9 +292,13 @@ impl Dynamics for UrdfDynamics {
 impl UrdfDynamics {
     /// [`crate::LinearInParameters::inverse_dynamics_mdot_adjoint`] (Christoffel-consistent
     /// `C`: the direct pass; `C = 1/2 Mdot`: from the regressor columns).
+    ///
+    /// With `kinematics` of this model's tree at `(x.q, x.qd)` the direct pass runs in
+    /// world coordinates on them ([`algorithms::RneaMdotWorld`]).
     pub(crate) fn adjoint(
         &mut self,
         x: &RneaMdotInput<'_>,
+        kinematics: Option<&WorldKinematics<'_>>,
         cols: &[usize],
         tau: &mut [f64],
         grad: &mut [f64],
@@ -311,16 +327,43 @@ impl UrdfDynamics {
             armature::add_times(self.model.armature(), a, tau);
             return Ok(());
         }
-        let pass = RneaMdotAdjoint::new(&self.model, &mut self.data, x);
-        tau.copy_from_slice(pass.torque());
-        // Armature column c is e_c a_c: (Y' z) there is a_c z_c.
-        for seg in armature::segments(cols, np) {
-            match seg {
-                Segment::Rigid(r) => pass.adjoint(&cols[r.clone()], &mut grad[r])?,
-                Segment::Armature { at, coordinate } => grad[at] = a[coordinate] * z[coordinate],
+        let model = &self.model;
+        match kinematics.filter(|k| k.matches(model, q, qd)) {
+            Some(k) => {
+                let pass = algorithms::RneaMdotWorld::new(model, &mut self.data, *k, x)?;
+                with_armature(model, x, cols, pass.torque(), tau, grad, |c, g| {
+                    pass.adjoint(c, g)
+                })
+            }
+            None => {
+                let pass = RneaMdotAdjoint::new(model, &mut self.data, x);
+                with_armature(model, x, cols, pass.torque(), tau, grad, |c, g| {
+                    pass.adjoint(c, g)
+                })
             }
         }
-        armature::add_times(self.model.armature(), a, tau);
-        Ok(())
     }
+}
+
+/// `tau = torque + A a` and the adjoint product of the rigid columns by `adjoint`, of an
+/// armature column `c` (`e_c a_c`) `a_c z_c`.
+fn with_armature(
+    model: &Model,
+    x: &RneaMdotInput<'_>,
+    cols: &[usize],
+    torque: &[f64],
+    tau: &mut [f64],
+    grad: &mut [f64],
+    adjoint: impl Fn(&[usize], &mut [f64]) -> Result<(), DynError>,
+) -> Result<(), DynError> {
+    let (a, z) = (x.a, x.z);
+    tau.copy_from_slice(torque);
+    for seg in armature::segments(cols, model.num_params()) {
+        match seg {
+            Segment::Rigid(r) => adjoint(&cols[r.clone()], &mut grad[r])?,
+            Segment::Armature { at, coordinate } => grad[at] = a[coordinate] * z[coordinate],
+        }
+    }
+    armature::add_times(model.armature(), a, tau);
+    Ok(())
 }

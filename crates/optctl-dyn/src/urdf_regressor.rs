@@ -2,7 +2,7 @@
 //! model's own workspace, without allocating; with `n` more columns, the rotor armature
 //! columns of [`crate::regressor::regressor_with_armature`].
 
-use crate::algorithms::RneaMdotInput;
+use crate::algorithms::{RneaMdotInput, WorldKinematics};
 use crate::dynamics::LinearInParameters;
 use crate::error::DynError;
 use crate::regressor::{RegressorInput, regressor, regressor_with_armature};
@@ -80,6 +80,16 @@ impl LinearInParameters for UrdfDynamics {
         tau: &mut [f64],
         grad: &mut [f64],
     ) -> Result<(), DynError> {
-        self.adjoint(x, cols, tau, grad)
+        self.adjoint(x, None, cols, tau, grad)
+    }
+    fn inverse_dynamics_mdot_adjoint_shared(
+        &mut self,
+        x: &RneaMdotInput<'_>,
+        kinematics: &WorldKinematics<'_>,
+        cols: &[usize],
+        tau: &mut [f64],
+        grad: &mut [f64],
+    ) -> Result<(), DynError> {
+        self.adjoint(x, Some(kinematics), cols, tau, grad)
     }
 }

@@ -248,6 +248,7 @@ impl AdaptiveCore {
             qd: x.qd,
             r: &self.c.r,
             thetahat: &self.thetahat,
+            kinematics: None,
         };
         self.law.step(
             &input,

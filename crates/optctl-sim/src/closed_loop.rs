@@ -45,20 +45,15 @@ pub type Plant = Box<dyn PlantModel>;
 #[derive(Clone)]
 pub struct ClosedLoop {
     plant: Plant,
-    controller: Box<dyn Controller>,
+    /// The law and the torque it applies.
+    act: Actuation,
     reference: Box<dyn Reference>,
     monitor: Monitor,
     theta_true: Vec<f64>,
-    torque_limit: Option<Vec<f64>>,
-    held: bool,
     n: usize,
     rdim: usize,
     p: usize,
     r: RefSample,
-    tau: Vec<f64>,
-    dth: Vec<f64>,
-    held_tau: Vec<f64>,
-    held_dth: Vec<f64>,
     /// The plant's qdd, M, G and Mdot z1 at the last evaluation.
     terms: AllTerms,
     theta_err: Vec<f64>,
@@ -66,16 +61,64 @@ pub struct ClosedLoop {
     rates: CostRates,
     /// All monitors of the last evaluation, completed on request ([`ClosedLoop::outputs`]).
     last: Option<MonitorValues>,
-    /// A torque was clipped since the last accepted step (or control sample).
-    clipped: bool,
-    limit_hits: usize,
-    max_limit_excess: f64,
     /// Sensor imperfections and disturbance torque of sampled-data mode.
     perturbation: Option<Box<Perturbation>>,
     /// The state with q and qd replaced by their measurement (perturbed samples).
     measured: Vec<f64>,
+}
+
+/// The control law of the loop, its torque (after limits) and thetahat', and what
+/// sampled-data mode holds.
+#[derive(Clone)]
+struct Actuation {
+    controller: Box<dyn Controller>,
+    torque_limit: Option<Vec<f64>>,
+    held: bool,
+    tau: Vec<f64>,
+    dth: Vec<f64>,
+    held_tau: Vec<f64>,
+    held_dth: Vec<f64>,
+    /// A torque was clipped since the last accepted step (or control sample).
+    clipped: bool,
+    limit_hits: usize,
+    max_limit_excess: f64,
     /// The disturbance torque held with the controller's torque.
     held_dist: Vec<f64>,
+}
+
+impl Actuation {
+    /// The torque and thetahat' at `x` (the held ones in sampled-data mode, with the held
+    /// disturbance when `disturbed`), the torque clipped to its limits.
+    fn apply(&mut self, t: f64, x: &ControlInput<'_>, disturbed: bool) -> Result<(), SimError> {
+        if self.held {
+            self.tau.copy_from_slice(&self.held_tau);
+            self.dth.copy_from_slice(&self.held_dth);
+        } else {
+            let out = ControlOutput::new(&mut self.tau, &mut self.dth);
+            self.controller
+                .control(x, out)
+                .map_err(|e| SimError::ControllerFailed {
+                    t,
+                    reason: Box::new(e),
+                })?;
+        }
+        if let Some(lim) = &self.torque_limit {
+            for (i, tau) in self.tau.iter_mut().enumerate() {
+                let excess = tau.abs() - lim[i];
+                if excess > 0.0 {
+                    self.clipped = true;
+                    self.max_limit_excess = self.max_limit_excess.max(excess);
+                    *tau = tau.clamp(-lim[i], lim[i]);
+                }
+            }
+        }
+        if self.held && disturbed {
+            for (t, d) in self.tau.iter_mut().zip(&self.held_dist) {
+                *t += d;
+            }
+        }
+        Ok(())
+    }
 }
 
 /// What the loop computed at its last evaluation.
@@ -127,30 +170,32 @@ impl ClosedLoop {
         let rdim = reference.state_dim();
         Ok(Self {
             plant,
-            controller,
+            act: Actuation {
+                controller,
+                torque_limit,
+                held: false,
+                tau: vec![0.0; n],
+                dth: vec![0.0; p],
+                held_tau: vec![0.0; n],
+                held_dth: vec![0.0; p],
+                clipped: false,
+                limit_hits: 0,
+                max_limit_excess: 0.0,
+                held_dist: vec![0.0; n],
+            },
             reference,
             monitor,
             theta_true,
-            torque_limit,
-            held: false,
             n,
             rdim,
             p,
             r: RefSample::zeros(n),
-            tau: vec![0.0; n],
-            dth: vec![0.0; p],
-            held_tau: vec![0.0; n],
-            held_dth: vec![0.0; p],
             terms: AllTerms::new(n),
             theta_err: vec![0.0; p],
             rates: CostRates::default(),
             last: None,
-            clipped: false,
-            limit_hits: 0,
-            max_limit_excess: 0.0,
             perturbation: None,
             measured: Vec::new(),
-            held_dist: vec![0.0; n],
         })
     }
 
@@ -209,27 +254,27 @@ impl ClosedLoop {
     /// With a [`Perturbation`] the controller sees the measured q, qd and the disturbance
     /// torque is added to the held torque (after its limits).
     pub fn sample_controller(&mut self, t: f64, x: &[f64]) -> Result<(), SimError> {
-        self.held = false;
-        self.clipped = false;
+        self.act.held = false;
+        self.act.clipped = false;
         if let Some(p) = self.perturbation.as_mut() {
             let n = self.n;
             let mut m = std::mem::take(&mut self.measured);
             m.copy_from_slice(x);
             let (q, qd) = m.split_at_mut(n);
             p.measure(&x[..n], &x[n..2 * n], q, &mut qd[..n]);
-            self.held_dist.copy_from_slice(p.disturbance(t));
+            self.act.held_dist.copy_from_slice(p.disturbance(t));
             let r = self.control(t, &m);
             self.measured = m;
             r?;
         } else {
             self.control(t, x)?;
         }
-        if std::mem::take(&mut self.clipped) {
-            self.limit_hits += 1;
+        if std::mem::take(&mut self.act.clipped) {
+            self.act.limit_hits += 1;
         }
-        self.held_tau.copy_from_slice(&self.tau);
-        self.held_dth.copy_from_slice(&self.dth);
-        self.held = true;
+        self.act.held_tau.copy_from_slice(&self.act.tau);
+        self.act.held_dth.copy_from_slice(&self.act.dth);
+        self.act.held = true;
         Ok(())
     }
 
@@ -241,7 +286,7 @@ impl ClosedLoop {
         } else {
             Vec::new()
         };
-        self.held_dist.fill(0.0);
+        self.act.held_dist.fill(0.0);
         self.perturbation = p.map(Box::new);
     }
 
@@ -266,18 +311,18 @@ impl ClosedLoop {
 
     /// Back to continuous-time control.
     pub fn release_hold(&mut self) {
-        self.held = false;
+        self.act.held = false;
     }
 
     /// Starts a new run: continuous-time control and the torque-limit counters of
     /// [`ClosedLoop::torque_limit_report`] at zero ([`crate::simulate()`] calls it first,
     /// so running a loop again reports that run alone).
     pub fn reset_run(&mut self) {
-        self.held = false;
-        self.clipped = false;
-        self.limit_hits = 0;
-        self.max_limit_excess = 0.0;
-        self.held_dist.fill(0.0);
+        self.act.held = false;
+        self.act.clipped = false;
+        self.act.limit_hits = 0;
+        self.act.max_limit_excess = 0.0;
+        self.act.held_dist.fill(0.0);
         if let Some(p) = self.perturbation.as_mut() {
             p.reset();
         }
@@ -289,47 +334,20 @@ impl ClosedLoop {
     /// rejected attempts from the same start, and log samples inside it). With a held
     /// controller the samples count instead (see [`ClosedLoop::sample_controller`]).
     pub fn step_accepted(&mut self) {
-        if std::mem::take(&mut self.clipped) && !self.held {
-            self.limit_hits += 1;
+        if std::mem::take(&mut self.act.clipped) && !self.act.held {
+            self.act.limit_hits += 1;
         }
     }
 
+    /// Samples the reference at `(t, x)` and applies the law there ([`Actuation::apply`]).
     fn control(&mut self, t: f64, x: &[f64]) -> Result<(), SimError> {
         let n = self.n;
-        let (q, rest) = x.split_at(n);
-        let qd = &rest[..n];
         let rs = &x[2 * n..2 * n + self.rdim];
         self.reference.sample(t, rs, &mut self.r);
-        if self.held {
-            self.tau.copy_from_slice(&self.held_tau);
-            self.dth.copy_from_slice(&self.held_dth);
-        } else {
-            let o = self.theta_offset();
-            let input = ControlInput::new(q, qd, &self.r).with_thetahat(&x[o..o + self.p]);
-            let out = ControlOutput::new(&mut self.tau, &mut self.dth);
-            self.controller
-                .control(&input, out)
-                .map_err(|e| SimError::ControllerFailed {
-                    t,
-                    reason: Box::new(e),
-                })?;
-        }
-        if let Some(lim) = &self.torque_limit {
-            for i in 0..n {
-                let excess = self.tau[i].abs() - lim[i];
-                if excess > 0.0 {
-                    self.clipped = true;
-                    self.max_limit_excess = self.max_limit_excess.max(excess);
-                    self.tau[i] = self.tau[i].clamp(-lim[i], lim[i]);
-                }
-            }
-        }
-        if self.held && self.perturbation.is_some() {
-            for (t, d) in self.tau.iter_mut().zip(&self.held_dist) {
-                *t += d;
-            }
-        }
-        Ok(())
+        let o = self.theta_offset();
+        let input =
+            ControlInput::new(&x[..n], &x[n..2 * n], &self.r).with_thetahat(&x[o..o + self.p]);
+        self.act.apply(t, &input, self.perturbation.is_some())
     }
 
     /// The last evaluation's outputs (after `deriv` at the state of interest). The
@@ -339,15 +357,15 @@ impl ClosedLoop {
         let values = match self.last {
             Some(v) => v,
             None => {
-                let v = self
-                    .monitor
-                    .finish(self.rates, &self.terms.m, &self.theta_err, &self.dth);
+                let v =
+                    self.monitor
+                        .finish(self.rates, &self.terms.m, &self.theta_err, &self.act.dth);
                 self.last = Some(v);
                 v
             }
         };
         Outputs {
-            tau: &self.tau,
+            tau: &self.act.tau,
             u: self.monitor.u.as_slice(),
             r: &self.r,
             values,
@@ -360,7 +378,7 @@ impl ClosedLoop {
     /// least one joint was clipped, not of right-hand-side evaluations or joints; the
     /// excess is the largest over all evaluations.
     pub fn torque_limit_report(&self) -> (usize, f64) {
-        (self.limit_hits, self.max_limit_excess)
+        (self.act.limit_hits, self.act.max_limit_excess)
     }
 
     /// Names a state component for error messages (joints by name: `qd[joint4]`).
@@ -417,17 +435,31 @@ impl OdeSystem for ClosedLoop {
                 value: x[i],
             });
         }
-        self.control(t, x)?;
         let (q, rest) = x.split_at(n);
         let qd = &rest[..n];
         let o = self.theta_offset();
-        // One plant pass for the dynamics and the monitors: qdd, M, G and Mdot z1.
+        self.reference.sample(t, &x[2 * n..o], &mut self.r);
+        // One plant pass for the dynamics and the monitors: qdd, M, G and Mdot z1. Its
+        // torque-free part runs first, so that the law reuses its world kinematics (when
+        // it evaluates at the true state, and its model has the plant's tree).
         let pass = self.monitor.errors(q, qd, &self.r);
+        let z1 = pass.z1();
+        if self
+            .plant
+            .all_terms_begin(q, qd, z1, &mut self.terms)
+            .is_err()
+        {
+            return Err(SimError::SingularInertia { t });
+        }
+        let input = ControlInput::new(q, qd, &self.r)
+            .with_thetahat(&x[o..o + self.p])
+            .with_kinematics(self.terms.kinematics());
+        self.act.apply(t, &input, self.perturbation.is_some())?;
         let input = AllTermsInput {
             q,
             qd,
-            tau: &self.tau,
-            z: pass.z1(),
+            tau: &self.act.tau,
+            z: z1,
         };
         if self.plant.all_terms(&input, &mut self.terms).is_err() {
             return Err(SimError::SingularInertia { t });
@@ -435,13 +467,13 @@ impl OdeSystem for ClosedLoop {
         for k in 0..self.p {
             self.theta_err[k] = x[o + k] - self.theta_true[k];
         }
-        self.rates = pass.cost_rates(&self.terms, &self.tau);
+        self.rates = pass.cost_rates(&self.terms, &self.act.tau);
         self.last = None;
         dx[..n].copy_from_slice(qd);
         dx[n..2 * n].copy_from_slice(&self.terms.qdd);
         let rs = &x[2 * n..o];
         self.reference.state_derivative(t, rs, &mut dx[2 * n..o]);
-        dx[o..o + self.p].copy_from_slice(&self.dth);
+        dx[o..o + self.p].copy_from_slice(&self.act.dth);
         let c = self.cost_offset();
         dx[c] = self.rates.lagrangian;
         dx[c + 1] = self.rates.integrand_eq52;

@@ -22,7 +22,7 @@
 //! parameters.
 
 use nalgebra::DMatrix;
-use optctl_dyn::algorithms::{AllTerms, AllTermsInput, RneaMdotInput};
+use optctl_dyn::algorithms::{AllTerms, AllTermsInput, RneaMdotInput, WorldKinematics};
 use optctl_dyn::{DynError, Dynamics, LinearInParameters, Model};
 
 /// The default Coulomb velocity `v_c` \[rad/s or m/s\] of the smoothed sign.
@@ -199,6 +199,16 @@ impl<D: Dynamics> Dynamics for WithFriction<D> {
         };
         self.inner.all_terms(&input, out)
     }
+    /// The inner model's terms (friction adds to the torque only).
+    fn all_terms_begin(
+        &mut self,
+        q: &[f64],
+        qd: &[f64],
+        z: &[f64],
+        out: &mut AllTerms,
+    ) -> Result<(), DynError> {
+        self.inner.all_terms_begin(q, qd, z, out)
+    }
 }
 
 impl<D: LinearInParameters> LinearInParameters for WithFriction<D> {
@@ -250,6 +260,20 @@ impl<D: LinearInParameters> LinearInParameters for WithFriction<D> {
     ) -> Result<(), DynError> {
         self.inner
             .inverse_dynamics_mdot_adjoint(x, cols, tau, grad)?;
+        self.friction.add_torque(x.qd, tau);
+        Ok(())
+    }
+    /// The inner operator on the shared kinematics plus `tau_f(qd)`.
+    fn inverse_dynamics_mdot_adjoint_shared(
+        &mut self,
+        x: &RneaMdotInput<'_>,
+        kinematics: &WorldKinematics<'_>,
+        cols: &[usize],
+        tau: &mut [f64],
+        grad: &mut [f64],
+    ) -> Result<(), DynError> {
+        self.inner
+            .inverse_dynamics_mdot_adjoint_shared(x, kinematics, cols, tau, grad)?;
         self.friction.add_torque(x.qd, tau);
         Ok(())
     }

@@ -1,9 +1,12 @@
 //! Every plant term of one closed-loop right-hand side in one pass (the model of
 //! Pinocchio's `computeAllTerms`): kinematics once, then the bias, `G`, `Mdot z`, `M` and
-//! the forward dynamics from that `M`.
+//! the forward dynamics from that `M`. [`all_terms_begin`] evaluates everything but the
+//! forward dynamics (which needs the torque), so that a controller can read the pass's
+//! world kinematics ([`WorldKinematics`]) to compute that torque.
 
 use super::check_len;
 use super::forward::{NotPositiveDefinite, tree_cholesky_solve};
+use crate::kinematic_key::KinematicKey;
 use crate::model::Model;
 use crate::spatial::{Force, Inertia, Motion, Transform, cross};
 use nalgebra::{DMatrix, Vector3};
@@ -59,8 +62,52 @@ pub struct AllTerms {
     hz: Vec<Force<f64>>,
     /// World inertias, summed to the composite (subtree) inertias in the backward pass.
     ycrb: Vec<Inertia<f64>>,
+    /// World inertias `I_i` of the bodies (not summed) and the body-frame inertias they
+    /// were moved from (those of the model of the pass).
+    oi: Vec<Inertia<f64>>,
+    body_inertias: Vec<Inertia<f64>>,
     /// Cholesky factor of `M`.
     chol: DMatrix<f64>,
+    /// The tree of the model of the last pass, and its `q`, `qd` and `z` (length n each).
+    key: Option<KinematicKey>,
+    state: Vec<f64>,
+    /// [`all_terms_begin`] ran at `state` and [`all_terms`] has not yet used it.
+    begun: bool,
+}
+
+/// The world (base) kinematics of an [`AllTerms`] pass at its state `(q, qd)`: per body the
+/// placement `oMi`, the motion subspace `S_i`, the twist `v_i`, the rate `v_i x S_i` of
+/// `S_i` per unit joint rate and the world inertia `I_i` of the model of the pass. Another
+/// model with the same kinematic tree (a controller model whose inertial parameters
+/// differ) evaluates its own recursions from them at the same state
+/// ([`crate::LinearInParameters::inverse_dynamics_mdot_adjoint_shared`]).
+#[derive(Clone, Copy, Debug)]
+pub struct WorldKinematics<'a> {
+    pub(crate) key: &'a KinematicKey,
+    pub(crate) q: &'a [f64],
+    pub(crate) qd: &'a [f64],
+    pub(crate) om: &'a [Transform<f64>],
+    pub(crate) s: &'a [Motion<f64>],
+    pub(crate) vs: &'a [Motion<f64>],
+    pub(crate) v: &'a [Motion<f64>],
+    pub(crate) oi: &'a [Inertia<f64>],
+    pub(crate) body_inertias: &'a [Inertia<f64>],
+}
+
+impl WorldKinematics<'_> {
+    /// The joint positions of the pass.
+    pub fn q(&self) -> &[f64] {
+        self.q
+    }
+    /// The joint velocities of the pass.
+    pub fn qd(&self) -> &[f64] {
+        self.qd
+    }
+    /// Whether these are the kinematics of `model` at `(q, qd)`: the same kinematic tree
+    /// (bodies, parents, joints, placements, mimic coupling) and the same state.
+    pub fn matches(&self, model: &Model<f64>, q: &[f64], qd: &[f64]) -> bool {
+        self.key.same(&model.kinematic_key) && self.q == q && self.qd == qd
+    }
 }
 
 impl AllTerms {
@@ -98,6 +145,11 @@ impl AllTerms {
             fz: Vec::new(),
             hz: Vec::new(),
             ycrb: Vec::new(),
+            oi: Vec::new(),
+            body_inertias: Vec::new(),
+            key: None,
+            state: vec![0.0; 3 * n],
+            begun: false,
         };
         terms.fit_bodies(nb);
         terms
@@ -116,6 +168,11 @@ impl AllTerms {
             g: std::mem::take(&mut self.g),
             mdot_z: std::mem::take(&mut self.mdot_z),
             chol: std::mem::replace(&mut self.chol, DMatrix::zeros(0, 0)),
+            key: self.key.take(),
+            state: std::mem::take(&mut self.state),
+            begun: false,
+            oi: vec![Inertia::zero(); n],
+            body_inertias: vec![Inertia::zero(); n],
             jq: vec![0.0; n],
             sin: vec![0.0; n],
             cos: vec![0.0; n],
@@ -143,6 +200,31 @@ impl AllTerms {
     /// `Mdot`.
     pub(crate) fn scratch_and_mdot_z(&mut self) -> (&mut DMatrix<f64>, &mut [f64]) {
         (&mut self.chol, &mut self.mdot_z)
+    }
+
+    /// The world kinematics of the last URDF pass ([`all_terms_begin`] or [`all_terms`]);
+    /// `None` before one, or when the terms were composed from single methods.
+    pub fn kinematics(&self) -> Option<WorldKinematics<'_>> {
+        let key = self.key.as_ref()?;
+        let n = self.qdd.len();
+        Some(WorldKinematics {
+            key,
+            q: &self.state[..n],
+            qd: &self.state[n..2 * n],
+            om: &self.om,
+            s: &self.s,
+            vs: &self.vs,
+            v: &self.v,
+            oi: &self.oi,
+            body_inertias: &self.body_inertias,
+        })
+    }
+
+    /// Marks the terms as not from a URDF pass (a model that composes them from its single
+    /// methods, [`crate::dynamics::compose_all_terms`]).
+    pub(crate) fn forget_kinematics(&mut self) {
+        self.key = None;
+        self.begun = false;
     }
 }
 
@@ -179,8 +261,11 @@ impl AllTerms {
 /// recursion; no allocation.
 ///
 /// Errors when `M(q)` is numerically not positive definite (`qdd` is then unspecified; the
-/// other results are valid). Panics if a slice length differs from `model.dof()` or
-/// `terms` was built for another number of joints.
+/// other results are valid). Panics if a slice length differs from `model.dof()` or `terms`
+/// was built for another number of joints.
+///
+/// When [`all_terms_begin`] ran last on `terms` with this model at the same `(q, qd, z)`,
+/// only the forward dynamics remain to be done.
 pub fn all_terms(
     model: &Model<f64>,
     terms: &mut AllTerms,
@@ -189,22 +274,61 @@ pub fn all_terms(
     tau: &[f64],
     z: &[f64],
 ) -> Result<(), NotPositiveDefinite> {
-    dispatch_coupled!(model, pass(model, terms, q, qd, tau, z))
+    check_len("tau", tau, model.dof());
+    let fresh = terms.begun
+        && terms
+            .key
+            .as_ref()
+            .is_some_and(|k| k.same(&model.kinematic_key))
+        && terms.state_is(q, qd, z);
+    if !fresh {
+        all_terms_begin(model, terms, q, qd, z);
+    }
+    terms.begun = false;
+    let w = terms;
+    for i in 0..model.dof() {
+        w.qdd[i] = tau[i] - w.bias[i];
+    }
+    w.chol.copy_from(&w.m);
+    tree_cholesky_solve(model.coordinate_parents(), &mut w.chol, &mut w.qdd)
+}
+
+/// The terms of [`all_terms`] that do not depend on the torque: `M` (+ armature), `G`,
+/// `Mdot z`, the bias `C qd + G` and the world kinematics ([`AllTerms::kinematics`]). A
+/// following [`all_terms`] at the same `(q, qd, z)` only solves for `qdd`. Panics if a
+/// slice length differs from `model.dof()`.
+pub fn all_terms_begin(model: &Model<f64>, terms: &mut AllTerms, q: &[f64], qd: &[f64], z: &[f64]) {
+    dispatch_coupled!(model, pass(model, terms, q, qd, z));
+    let nc = model.dof();
+    terms.state[..nc].copy_from_slice(q);
+    terms.state[nc..2 * nc].copy_from_slice(qd);
+    terms.state[2 * nc..].copy_from_slice(z);
+    if !terms
+        .key
+        .as_ref()
+        .is_some_and(|k| k.same(&model.kinematic_key))
+    {
+        terms.key = Some(model.kinematic_key.clone());
+    }
+    terms.body_inertias.copy_from_slice(&model.inertias);
+    terms.begun = true;
+}
+
+impl AllTerms {
+    fn state_is(&self, q: &[f64], qd: &[f64], z: &[f64]) -> bool {
+        let n = q.len();
+        self.state.len() == 3 * n
+            && self.state[..n] == *q
+            && self.state[n..2 * n] == *qd
+            && self.state[2 * n..] == *z
+    }
 }
 
 #[inline(always)]
-fn pass<const C: bool>(
-    model: &Model<f64>,
-    terms: &mut AllTerms,
-    q: &[f64],
-    qd: &[f64],
-    tau: &[f64],
-    z: &[f64],
-) -> Result<(), NotPositiveDefinite> {
+fn pass<const C: bool>(model: &Model<f64>, terms: &mut AllTerms, q: &[f64], qd: &[f64], z: &[f64]) {
     let nc = model.dof();
     check_len("q", q, nc);
     check_len("qd", qd, nc);
-    check_len("tau", tau, nc);
     check_len("z", z, nc);
     check_len("the workspace", &terms.qdd, nc);
     let n = model.nbodies();
@@ -239,7 +363,7 @@ fn pass<const C: bool>(
         &mut w.ycrb[..n],
     );
     let (wvz, wez) = (&mut w.vz[..n], &mut w.ez[..n]);
-    let (wfz, whz) = (&mut w.fz[..n], &mut w.hz[..n]);
+    let (wfz, whz, woi) = (&mut w.fz[..n], &mut w.hz[..n], &mut w.oi[..n]);
     for i in 0..n {
         with_static_joint!(&joints[i], |joint| {
             let qi = if C { jq[i] } else { q[i] };
@@ -273,6 +397,7 @@ fn pass<const C: bool>(
             wfz[i] = inertia.mul_motion(&ez) + v.cross_force(&hz);
             whz[i] = hz;
             ycrb[i] = inertia;
+            woi[i] = inertia;
             wom[i] = om;
             ws[i] = s;
             wvs[i] = vs;
@@ -310,11 +435,6 @@ fn pass<const C: bool>(
             model.put_symmetric::<C>(&mut w.m, i, j, ws[j].dot(&fs));
         }
     }
-    for i in 0..nc {
-        w.qdd[i] = tau[i] - w.bias[i];
-    }
     // The rotor armature A of the model (none for most): M + A before the factorization.
     crate::armature::add_to_matrix(model.armature(), &mut w.m);
-    w.chol.copy_from(&w.m);
-    tree_cholesky_solve(model.coordinate_parents(), &mut w.chol, &mut w.qdd)
 }

@@ -96,8 +96,9 @@ pub mod kinematics;
 pub mod mdot;
 pub mod rnea;
 pub mod rnea_mdot;
+pub mod rnea_mdot_world;
 
-pub use all_terms::{AllTerms, AllTermsInput, all_terms};
+pub use all_terms::{AllTerms, AllTermsInput, WorldKinematics, all_terms, all_terms_begin};
 pub use bias::bias;
 pub use coriolis::coriolis_matrix;
 pub use crba::crba;
@@ -108,6 +109,7 @@ pub use kinematics::forward_kinematics;
 pub use mdot::mass_matrix_derivative;
 pub use rnea::rnea;
 pub use rnea_mdot::{RneaMdotAdjoint, RneaMdotInput, RneaMdotPass, rnea_mdot};
+pub use rnea_mdot_world::RneaMdotWorld;
 
 #[inline(always)]
 pub(crate) fn check_len<T>(name: &str, s: &[T], n: usize) {

@@ -186,6 +186,7 @@ pub(crate) fn snap_placements(model: &Model<f64>) -> Model<f64> {
             }
         }
     }
+    m.kinematic_key = crate::kinematic_key::KinematicKey::of(&m);
     m
 }
 

@@ -1,0 +1,167 @@
+//! The direct torque `M a + C qd + G - 1/2 Mdot z` of [`rnea_mdot`](super::rnea_mdot())
+//! and its adjoint product `Y' z`, evaluated in world (base) coordinates on the world
+//! kinematics of another model of the same kinematic tree ([`WorldKinematics`], from the
+//! plant's [`all_terms_begin`](super::all_terms_begin)): the closed loop's controller
+//! model then needs no placements, transforms or twists of its own.
+
+use super::all_terms::WorldKinematics;
+use super::check_len;
+use crate::data::Data;
+use crate::error::{DynError, ModelError, check_length};
+use crate::model::Model;
+use crate::regressor::body::inertia_pairing;
+use crate::spatial::{Force, Motion};
+
+/// One evaluation of the direct torque in world coordinates, whose results stay readable
+/// for the adjoint product. Results equal those of
+/// [`RneaMdotAdjoint`](super::RneaMdotAdjoint) to rounding.
+///
+/// Derivation (world frame, parent `p`; the kinematics give `S_i`, `v_i` and
+/// `v_i x S_i = v_p x S_i`, the rate of `S_i`): the RNEA acceleration for `qdd = a` is
+/// `A_i = A_p + S_i a_i + (v_i x S_i) qd_i` (`A_0 = -g`), the twist of the rates `z` is
+/// `V_i = V_p + S_i z_i` and `e_i = Jdot_i z - v_i x V_i = e_p + V_p x S_i qd_i` (see
+/// [`all_terms`](super::all_terms())). With `u_i = v_i - V_i / 2` and `b_i = A_i - e_i / 2`
+/// the torque's body force `I A + v x* I v - 1/2 (I e + v x* I V)` is
+/// `f_i = I_i b_i + v_i x* I_i u_i` and its momentum term `1/2 I_i V_i` is
+/// `h_i = I_i (v_i - u_i)`, where
+///
+/// - `u_i = u_p + S_i (qd_i - z_i / 2)`,
+/// - `b_i = b_p + S_i a_i + u_p x S_i qd_i` (`b_0 = -g`),
+///
+/// and, summed over the subtree (plain additions, one frame),
+/// `tau_i = S_i . F_i - (v_i x S_i) . H_i`. The world inertia `I_i` is the kinematics'
+/// one where this model's body has the same inertia as the model of the kinematics, else
+/// this model's body inertia moved by `oMi`.
+///
+/// The adjoint: for body `k`, `z' tau` depends on its parameters through
+/// `V_k . f_k - D_k . h_k` with `D_k = Jdot_k z = D_p + (v_k x S_k) z_k`; in the body
+/// frame (the parameters' frame, `x_b = oMk^-1 x`) that is
+/// `pair(V, b) - pair(v x V, u) - pair(D, v - u)` with `pair(s, x) = s . I x` linear in
+/// the ten parameters ([`inertia_pairing`]).
+#[derive(Debug)]
+pub struct RneaMdotWorld<'a> {
+    model: &'a Model<f64>,
+    data: &'a Data<f64>,
+    kin: WorldKinematics<'a>,
+}
+
+impl<'a> RneaMdotWorld<'a> {
+    /// Runs the pass for `model` at `x` on `kin` (with the `D` recursion of the adjoint).
+    /// Fails when `kin` are not the kinematics of `model` at `(x.q, x.qd)`
+    /// ([`WorldKinematics::matches`]); panics on a slice length other than `model.dof()`.
+    pub fn new(
+        model: &'a Model<f64>,
+        data: &'a mut Data<f64>,
+        kin: WorldKinematics<'a>,
+        x: &super::RneaMdotInput<'_>,
+    ) -> Result<Self, DynError> {
+        if !kin.matches(model, x.q, x.qd) {
+            return Err(DynError::Kinematics);
+        }
+        dispatch_coupled!(model, pass(model, data, &kin, x.qd, x.a, x.z));
+        Ok(RneaMdotWorld { model, data, kin })
+    }
+
+    /// The torque `M a + C qd + G - 1/2 Mdot z`.
+    pub fn torque(&self) -> &'a [f64] {
+        &self.data.tau
+    }
+
+    /// The adjoint product `grad[j] = (Y' z)[cols[j]]` as
+    /// [`RneaMdotAdjoint::adjoint`](super::RneaMdotAdjoint::adjoint). Fails (leaving `grad` unchanged) if `cols` and `grad` differ in
+    /// length or an index is not below `10 nbodies`.
+    pub fn adjoint(&self, cols: &[usize], grad: &mut [f64]) -> Result<(), DynError> {
+        let np = self.model.num_params();
+        check_length("grad", grad, cols.len())?;
+        if let Some(&index) = cols.iter().find(|&&c| c >= np) {
+            return Err(ModelError::ParamIndex { index, count: np }.into());
+        }
+        let ws = &self.data.rnea_mdot_world;
+        let mut last: Option<(usize, [f64; 10])> = None;
+        for (g, &c) in grad.iter_mut().zip(cols) {
+            let k = c / 10;
+            let row = match last {
+                Some((b, r)) if b == k => r,
+                _ => {
+                    let om = &self.kin.om[k];
+                    let to_body = |m: &Motion<f64>| om.inv_act_motion(m);
+                    let (v, u) = (to_body(&self.kin.v[k]), to_body(&ws.ou[k]));
+                    let (b, d) = (to_body(&ws.ob[k]), to_body(&ws.od[k]));
+                    let w = v - u;
+                    let big_v = w + w;
+                    let g0 = inertia_pairing(&big_v, &b);
+                    let g1 = inertia_pairing(&v.cross_motion(&big_v), &u);
+                    let g2 = inertia_pairing(&d, &w);
+                    let r = std::array::from_fn(|e| g0[e] - g1[e] - g2[e]);
+                    last = Some((k, r));
+                    r
+                }
+            };
+            *g = row[c % 10];
+        }
+        Ok(())
+    }
+}
+
+#[inline(always)]
+fn pass<const C: bool>(
+    model: &Model<f64>,
+    data: &mut Data<f64>,
+    kin: &WorldKinematics<'_>,
+    qd: &[f64],
+    a: &[f64],
+    z: &[f64],
+) {
+    let n = model.nbodies();
+    check_len("a", a, model.dof());
+    check_len("z", z, model.dof());
+    let half = 0.5;
+    let b0 = Motion {
+        ang: nalgebra::Vector3::zeros(),
+        lin: -model.gravity,
+    };
+    let (parents, inertias) = (&model.parents[..n], &model.inertias[..n]);
+    let (ks, kvs, kv, kom) = (&kin.s[..n], &kin.vs[..n], &kin.v[..n], &kin.om[..n]);
+    let (koi, kbody) = (&kin.oi[..n], &kin.body_inertias[..n]);
+    let ws = &mut data.rnea_mdot_world;
+    let (ou, ob, od) = (&mut ws.ou[..n], &mut ws.ob[..n], &mut ws.od[..n]);
+    let (of, oh) = (&mut ws.of[..n], &mut ws.oh[..n]);
+    for i in 0..n {
+        let (qdi, zi) = (model.joint_rate::<C>(qd, i), model.joint_rate::<C>(z, i));
+        let ai = model.joint_rate::<C>(a, i);
+        let (s, v) = (ks[i], kv[i]);
+        let us = s.scale(qdi - zi * half);
+        let (u, b) = match parents[i] {
+            Some(p) => {
+                let up = ou[p];
+                let b = ob[p] + s.scale(ai) + up.cross_motion(&s.scale(qdi));
+                (up + us, b)
+            }
+            None => (us, b0 + s.scale(ai)),
+        };
+        let d = kvs[i].scale(zi);
+        od[i] = match parents[i] {
+            Some(p) => od[p] + d,
+            None => d,
+        };
+        let inertia = if inertias[i] == kbody[i] {
+            koi[i]
+        } else {
+            kom[i].act_inertia(&inertias[i])
+        };
+        let iu = inertia.mul_motion(&u);
+        oh[i] = inertia.mul_motion(&(v - u));
+        of[i] = inertia.mul_motion(&b) + v.cross_force(&iu);
+        ou[i] = u;
+        ob[i] = b;
+    }
+    model.begin::<C>(&mut data.tau);
+    for i in (0..n).rev() {
+        let (f, h): (Force<f64>, Force<f64>) = (of[i], oh[i]);
+        model.put::<C>(&mut data.tau, i, ks[i].dot(&f) - kvs[i].dot(&h));
+        if let Some(p) = parents[i] {
+            of[p] += f;
+            oh[p] += h;
+        }
+    }
+}
