@@ -500,6 +500,20 @@ impl<T: Scalar> std::ops::Add for Inertia<T> {
     }
 }
 
+/// The difference of two inertias in one frame: the inertia whose products with a motion
+/// are the differences of theirs (the operations are linear in the ten parameters).
+impl<T: Scalar> std::ops::Sub for Inertia<T> {
+    type Output = Inertia<T>;
+    #[inline(always)]
+    fn sub(self, o: Inertia<T>) -> Inertia<T> {
+        Inertia {
+            mass: self.mass - o.mass,
+            h: self.h - o.h,
+            i: self.i - o.i,
+        }
+    }
+}
+
 impl<T: Scalar> std::ops::AddAssign for Inertia<T> {
     #[inline(always)]
     fn add_assign(&mut self, o: Inertia<T>) {

@@ -65,19 +65,13 @@ fn check(name: &str, plant: &Model) {
         let qd = rng.symmetric_vector(n, 2.0);
         let a = rng.symmetric_vector(n, 3.0);
         let z = rng.symmetric_vector(n, 1.0);
-        let z_plant = rng.symmetric_vector(n, 1.0);
-        all_terms_begin(plant, &mut terms, &q, &qd, &z_plant);
-        let kin = terms.kinematics().expect("a URDF pass");
+        let z_other = rng.symmetric_vector(n, 1.0);
         let x = RneaMdotInput {
             q: &q,
             qd: &qd,
             a: &a,
             z: &z,
         };
-        let (mut tau, mut grad) = (vec![0.0; n], vec![0.0; cols.len()]);
-        shared
-            .inverse_dynamics_mdot_adjoint_shared(&x, &kin, &cols, &mut tau, &mut grad)
-            .unwrap();
         // The matrix formula of the controller model.
         let m = crba(&ctrl, &mut data, &q).clone();
         let c = coriolis_matrix(&ctrl, &mut data, &q, &qd).clone();
@@ -85,18 +79,31 @@ fn check(name: &str, plant: &Model) {
         let mdot = mass_matrix_derivative(&ctrl, &mut data, &q, &qd).clone();
         let v = |s: &[f64]| DVector::from_column_slice(s);
         let want = &m * v(&a) + &c * v(&qd) + g - &mdot * v(&z) * 0.5;
-        close(&format!("{name}: torque"), &tau, want.as_slice(), 1e-12);
         // The body-frame pass and its adjoint product.
         let (mut tau_b, mut grad_b) = (vec![0.0; n], vec![0.0; cols.len()]);
         reference
             .inverse_dynamics_mdot_adjoint(&x, &cols, &mut tau_b, &mut grad_b)
             .unwrap();
-        close(&format!("{name}: torque vs body pass"), &tau, &tau_b, 1e-12);
-        close(&format!("{name}: Y' z"), &grad, &grad_b, 1e-12);
-        assert!(
-            grad.iter().any(|g| g.abs() > 1e-3),
-            "{name}: a zero gradient"
-        );
+        // The plant pass at the law's z (the operator from the plant's terms plus the
+        // differing bodies) and at another z (the world recursions of every body).
+        for (how, z_plant) in [("same z", &z), ("other z", &z_other)] {
+            all_terms_begin(plant, &mut terms, &q, &qd, z_plant);
+            let kin = terms.kinematics().expect("a URDF pass");
+            let (mut tau, mut grad) = (vec![0.0; n], vec![0.0; cols.len()]);
+            shared
+                .inverse_dynamics_mdot_adjoint_shared(&x, &kin, &cols, &mut tau, &mut grad)
+                .unwrap();
+            let what = format!("{name} ({how})");
+            close(&format!("{what}: torque"), &tau, want.as_slice(), 1e-12);
+            close(&format!("{what}: torque vs body pass"), &tau, &tau_b, 1e-12);
+            close(&format!("{what}: Y' z"), &grad, &grad_b, 1e-12);
+            assert!(
+                grad.iter().any(|g| g.abs() > 1e-3),
+                "{what}: a zero gradient"
+            );
+        }
+        let kin = terms.kinematics().expect("a URDF pass");
+        let (mut tau, mut grad) = (vec![0.0; n], vec![0.0; cols.len()]);
 
         // Kinematics of another state are not used: the pass refuses them and the trait
         // method takes the model's own pass.
@@ -206,4 +213,37 @@ fn begin_then_solve_is_the_whole_pass() {
     dynamics.all_terms(&x, &mut split).unwrap();
     all_terms(&model, &mut whole, &q, &qd, &tau, &z).unwrap();
     assert_eq!(split.qdd, whole.qdd);
+}
+
+/// A controller model under another gravity than the plant's, at the plant pass's `z`:
+/// the plant's terms do not apply, the world recursions give the controller's operator.
+#[test]
+fn other_gravity_takes_the_world_recursions() {
+    let plant = Model::from_urdf_file(fixture("panda_arm.urdf")).unwrap();
+    let ctrl = controller_of(&plant).with_gravity([0.3, -0.2, -9.7]);
+    let n = plant.dof();
+    let mut rng = Lcg64::new(3);
+    let (q, qd) = (rng.symmetric_vector(n, 2.0), rng.symmetric_vector(n, 2.0));
+    let (a, z) = (rng.symmetric_vector(n, 3.0), rng.symmetric_vector(n, 1.0));
+    let mut terms = AllTerms::for_model(&plant);
+    all_terms_begin(&plant, &mut terms, &q, &qd, &z);
+    let kin = terms.kinematics().unwrap();
+    let x = RneaMdotInput {
+        q: &q,
+        qd: &qd,
+        a: &a,
+        z: &z,
+    };
+    let mut data = Data::new(&ctrl);
+    let tau = RneaMdotWorld::new(&ctrl, &mut data, kin, &x)
+        .unwrap()
+        .torque()
+        .to_vec();
+    let m = crba(&ctrl, &mut data, &q).clone();
+    let c = coriolis_matrix(&ctrl, &mut data, &q, &qd).clone();
+    let g = DVector::from_column_slice(gravity(&ctrl, &mut data, &q));
+    let mdot = mass_matrix_derivative(&ctrl, &mut data, &q, &qd).clone();
+    let v = |s: &[f64]| DVector::from_column_slice(s);
+    let want = &m * v(&a) + &c * v(&qd) + g - &mdot * v(&z) * 0.5;
+    close("panda, other gravity", &tau, want.as_slice(), 1e-12);
 }

@@ -127,9 +127,11 @@ impl Dopri5 {
 
     fn err_norm(&self, y: &[f64]) -> f64 {
         let mut acc = 0.0;
-        for i in 0..y.len() {
-            let sk = self.tol.atol + self.tol.rtol * y[i].abs().max(self.y_new[i].abs());
-            let e = self.tmp[i] / sk;
+        let n = y.len();
+        let (y_new, tmp) = (&self.y_new[..n], &self.tmp[..n]);
+        for i in 0..n {
+            let sk = self.tol.atol + self.tol.rtol * y[i].abs().max(y_new[i].abs());
+            let e = tmp[i] / sk;
             acc += e * e;
         }
         (acc / y.len().max(1) as f64).sqrt()
@@ -185,10 +187,16 @@ impl Dopri5 {
         h: f64,
     ) -> Result<(), SimError> {
         let n = y.len();
+        let y = &y[..n];
+        // Each stage's sum over slices of length n (no bounds check in the loops).
         macro_rules! stage {
             ($out:expr, $c:expr, $($a:expr => $j:expr),+) => {{
-                for i in 0..n {
-                    self.tmp[i] = y[i] + h * (0.0 $(+ $a * self.k[$j][i])+);
+                {
+                    let k: [&[f64]; 6] = std::array::from_fn(|j| &self.k[j][..n]);
+                    let tmp = &mut self.tmp[..n];
+                    for i in 0..n {
+                        tmp[i] = y[i] + h * (0.0 $(+ $a * k[$j][i])+);
+                    }
                 }
                 let (_, rest) = self.k.split_at_mut($out);
                 sys.deriv(t + $c * h, &self.tmp, &mut rest[0])?;
@@ -200,44 +208,61 @@ impl Dopri5 {
         stage!(4, C5, A51 => 0, A52 => 1, A53 => 2, A54 => 3);
         stage!(5, 1.0, A61 => 0, A62 => 1, A63 => 2, A64 => 3, A65 => 4);
         self.ysti.copy_from_slice(&self.tmp);
-        for i in 0..n {
-            self.y_new[i] = y[i]
-                + h * (A71 * self.k[0][i]
-                    + A73 * self.k[2][i]
-                    + A74 * self.k[3][i]
-                    + A75 * self.k[4][i]
-                    + A76 * self.k[5][i]);
+        {
+            let k: [&[f64]; 6] = std::array::from_fn(|j| &self.k[j][..n]);
+            let y_new = &mut self.y_new[..n];
+            for i in 0..n {
+                y_new[i] = y[i]
+                    + h * (A71 * k[0][i]
+                        + A73 * k[2][i]
+                        + A74 * k[3][i]
+                        + A75 * k[4][i]
+                        + A76 * k[5][i]);
+            }
         }
         sys.deriv(t + h, &self.y_new, &mut self.k[6])?;
         self.stats.evaluations += 6;
+        let k: [&[f64]; 7] = std::array::from_fn(|j| &self.k[j][..n]);
+        let tmp = &mut self.tmp[..n];
         for i in 0..n {
-            self.tmp[i] = h
-                * (E1 * self.k[0][i]
-                    + E3 * self.k[2][i]
-                    + E4 * self.k[3][i]
-                    + E5 * self.k[4][i]
-                    + E6 * self.k[5][i]
-                    + E7 * self.k[6][i]);
+            tmp[i] = h
+                * (E1 * k[0][i]
+                    + E3 * k[2][i]
+                    + E4 * k[3][i]
+                    + E5 * k[4][i]
+                    + E6 * k[5][i]
+                    + E7 * k[6][i]);
         }
         Ok(())
     }
 
     /// Stores the dense-output coefficients of the accepted step (t, y) -> (t + h, y_new).
     fn store_dense(&mut self, t: f64, y: &[f64], h: f64) {
-        for i in 0..y.len() {
-            let ydiff = self.y_new[i] - y[i];
-            let bspl = h * self.k[0][i] - ydiff;
-            self.cont[0][i] = y[i];
-            self.cont[1][i] = ydiff;
-            self.cont[2][i] = bspl;
-            self.cont[3][i] = ydiff - h * self.k[6][i] - bspl;
-            self.cont[4][i] = h
-                * (D1 * self.k[0][i]
-                    + D3 * self.k[2][i]
-                    + D4 * self.k[3][i]
-                    + D5 * self.k[4][i]
-                    + D6 * self.k[5][i]
-                    + D7 * self.k[6][i]);
+        let n = y.len();
+        let (y, y_new) = (&y[..n], &self.y_new[..n]);
+        let k: [&[f64]; 7] = std::array::from_fn(|j| &self.k[j][..n]);
+        let [c0, c1, c2, c3, c4] = &mut self.cont;
+        let (c0, c1, c2, c3, c4) = (
+            &mut c0[..n],
+            &mut c1[..n],
+            &mut c2[..n],
+            &mut c3[..n],
+            &mut c4[..n],
+        );
+        for i in 0..n {
+            let ydiff = y_new[i] - y[i];
+            let bspl = h * k[0][i] - ydiff;
+            c0[i] = y[i];
+            c1[i] = ydiff;
+            c2[i] = bspl;
+            c3[i] = ydiff - h * k[6][i] - bspl;
+            c4[i] = h
+                * (D1 * k[0][i]
+                    + D3 * k[2][i]
+                    + D4 * k[3][i]
+                    + D5 * k[4][i]
+                    + D6 * k[5][i]
+                    + D7 * k[6][i]);
         }
         self.t_old = t;
         self.h_old = h;

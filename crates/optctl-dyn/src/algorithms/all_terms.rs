@@ -68,8 +68,11 @@ pub struct AllTerms {
     body_inertias: Vec<Inertia<f64>>,
     /// Cholesky factor of `M`.
     chol: DMatrix<f64>,
-    /// The tree of the model of the last pass, and its `q`, `qd` and `z` (length n each).
+    /// The tree of the model of the last pass, and its `q`, `qd` and `z` (length n each),
+    /// gravity and armature.
     key: Option<KinematicKey>,
+    gravity: Vector3<f64>,
+    armature: Vec<f64>,
     state: Vec<f64>,
     /// [`all_terms_begin`] ran at `state` and [`all_terms`] has not yet used it.
     begun: bool,
@@ -77,7 +80,8 @@ pub struct AllTerms {
 
 /// The world (base) kinematics of an [`AllTerms`] pass at its state `(q, qd)`: per body the
 /// placement `oMi`, the motion subspace `S_i`, the twist `v_i`, the rate `v_i x S_i` of
-/// `S_i` per unit joint rate and the world inertia `I_i` of the model of the pass. Another
+/// `S_i` per unit joint rate and the world inertia `I_i` of the model of the pass; with
+/// the pass's torque-free terms (the bias `C qd + G`, `M`, `Mdot z` at its `z`). Another
 /// model with the same kinematic tree (a controller model whose inertial parameters
 /// differ) evaluates its own recursions from them at the same state
 /// ([`crate::LinearInParameters::inverse_dynamics_mdot_adjoint_shared`]).
@@ -86,6 +90,12 @@ pub struct WorldKinematics<'a> {
     pub(crate) key: &'a KinematicKey,
     pub(crate) q: &'a [f64],
     pub(crate) qd: &'a [f64],
+    pub(crate) z: &'a [f64],
+    pub(crate) gravity: &'a Vector3<f64>,
+    pub(crate) armature: &'a [f64],
+    pub(crate) bias: &'a [f64],
+    pub(crate) m: &'a DMatrix<f64>,
+    pub(crate) mdot_z: &'a [f64],
     pub(crate) om: &'a [Transform<f64>],
     pub(crate) s: &'a [Motion<f64>],
     pub(crate) vs: &'a [Motion<f64>],
@@ -148,6 +158,8 @@ impl AllTerms {
             oi: Vec::new(),
             body_inertias: Vec::new(),
             key: None,
+            gravity: Vector3::zeros(),
+            armature: Vec::new(),
             state: vec![0.0; 3 * n],
             begun: false,
         };
@@ -169,6 +181,8 @@ impl AllTerms {
             mdot_z: std::mem::take(&mut self.mdot_z),
             chol: std::mem::replace(&mut self.chol, DMatrix::zeros(0, 0)),
             key: self.key.take(),
+            gravity: self.gravity,
+            armature: std::mem::take(&mut self.armature),
             state: std::mem::take(&mut self.state),
             begun: false,
             oi: vec![Inertia::zero(); n],
@@ -211,6 +225,12 @@ impl AllTerms {
             key,
             q: &self.state[..n],
             qd: &self.state[n..2 * n],
+            z: &self.state[2 * n..],
+            gravity: &self.gravity,
+            armature: &self.armature,
+            bias: &self.bias,
+            m: &self.m,
+            mdot_z: &self.mdot_z,
             om: &self.om,
             s: &self.s,
             vs: &self.vs,
@@ -311,6 +331,12 @@ pub fn all_terms_begin(model: &Model<f64>, terms: &mut AllTerms, q: &[f64], qd: 
         terms.key = Some(model.kinematic_key.clone());
     }
     terms.body_inertias.copy_from_slice(&model.inertias);
+    terms.gravity = model.gravity;
+    if terms.armature.len() == model.armature().len() {
+        terms.armature.copy_from_slice(model.armature());
+    } else {
+        terms.armature = model.armature().to_vec();
+    }
     terms.begun = true;
 }
 

@@ -33,6 +33,13 @@ use crate::spatial::{Force, Motion};
 /// one where this model's body has the same inertia as the model of the kinematics, else
 /// this model's body inertia moved by `oMi`.
 ///
+/// When the kinematics' pass had the same `z`, gravity and armature, the torque is
+/// linear in the inertias: it is the kinematics' model's `bias + M a - 1/2 Mdot z` from
+/// its terms, plus, for each body `k` whose inertia differs by `dI_k` (world), the forces
+/// `df_k = dI_k b_k + v_k x* dI_k u_k` and `dh_k = dI_k (v_k - u_k)` projected on the
+/// joints from `k` to the root, `S_i . df_k - (v_i x S_i) . dh_k` (the recursions of `u`,
+/// `b` need no inertia).
+///
 /// The adjoint: for body `k`, `z' tau` depends on its parameters through
 /// `V_k . f_k - D_k . h_k` with `D_k = Jdot_k z = D_p + (v_k x S_k) z_k`; in the body
 /// frame (the parameters' frame, `x_b = oMk^-1 x`) that is
@@ -129,21 +136,54 @@ fn pass<const C: bool>(
     for i in 0..n {
         let (qdi, zi) = (model.joint_rate::<C>(qd, i), model.joint_rate::<C>(z, i));
         let ai = model.joint_rate::<C>(a, i);
-        let (s, v) = (ks[i], kv[i]);
+        let s = ks[i];
         let us = s.scale(qdi - zi * half);
-        let (u, b) = match parents[i] {
+        let d = kvs[i].scale(zi);
+        (ou[i], ob[i], od[i]) = match parents[i] {
             Some(p) => {
                 let up = ou[p];
                 let b = ob[p] + s.scale(ai) + up.cross_motion(&s.scale(qdi));
-                (up + us, b)
+                (up + us, b, od[p] + d)
             }
-            None => (us, b0 + s.scale(ai)),
+            None => (us, b0 + s.scale(ai), d),
         };
-        let d = kvs[i].scale(zi);
-        od[i] = match parents[i] {
-            Some(p) => od[p] + d,
-            None => d,
-        };
+    }
+    let nc = model.dof();
+    let tau = &mut data.tau[..nc];
+    if *kin.z == *z && *kin.gravity == model.gravity && *kin.armature == *model.armature() {
+        // The operator of the kinematics' model from its terms, plus the bodies whose
+        // inertias differ (the torque is linear in them).
+        let (bias, mdot_z) = (&kin.bias[..nc], &kin.mdot_z[..nc]);
+        for c in 0..nc {
+            tau[c] = bias[c] - half * mdot_z[c];
+        }
+        // M a by columns (column-major storage).
+        let m = &kin.m.as_slice()[..nc * nc];
+        for (j, col) in m.chunks_exact(nc).enumerate() {
+            let aj = a[j];
+            for c in 0..nc {
+                tau[c] += col[c] * aj;
+            }
+        }
+        for k in 0..n {
+            if inertias[k] == kbody[k] {
+                continue;
+            }
+            let di = kom[k].act_inertia(&inertias[k]) - koi[k];
+            let (u, v) = (ou[k], kv[k]);
+            let df = di.mul_motion(&ob[k]) + v.cross_force(&di.mul_motion(&u));
+            let dh = di.mul_motion(&(v - u));
+            let mut next = Some(k);
+            while let Some(i) = next {
+                let (c, m, _) = model.joint_coordinate(i);
+                tau[c] += m * (ks[i].dot(&df) - kvs[i].dot(&dh));
+                next = parents[i];
+            }
+        }
+        return;
+    }
+    for i in 0..n {
+        let (u, b, v) = (ou[i], ob[i], kv[i]);
         let inertia = if inertias[i] == kbody[i] {
             koi[i]
         } else {
@@ -152,13 +192,11 @@ fn pass<const C: bool>(
         let iu = inertia.mul_motion(&u);
         oh[i] = inertia.mul_motion(&(v - u));
         of[i] = inertia.mul_motion(&b) + v.cross_force(&iu);
-        ou[i] = u;
-        ob[i] = b;
     }
-    model.begin::<C>(&mut data.tau);
+    model.begin::<C>(tau);
     for i in (0..n).rev() {
         let (f, h): (Force<f64>, Force<f64>) = (of[i], oh[i]);
-        model.put::<C>(&mut data.tau, i, ks[i].dot(&f) - kvs[i].dot(&h));
+        model.put::<C>(tau, i, ks[i].dot(&f) - kvs[i].dot(&h));
         if let Some(p) = parents[i] {
             of[p] += f;
             oh[p] += h;
