@@ -105,8 +105,10 @@ pub struct RneaMdotWorldWorkspace<T: Scalar = f64> {
     /// `b_k = a_k - e_k / 2` (`a_k` the acceleration of the RNEA for the acceleration
     /// `a`, `e_k = Jdot_k z - v_k x V_k`), root frame.
     pub ob: Vec<Motion<T>>,
-    /// `Jdot_k z`, root frame (only when the adjoint is requested).
+    /// `Jdot_k z`, root frame.
     pub od: Vec<Motion<T>>,
+    /// `J_k a`, the twist of the acceleration `a` (the pass on another model's terms).
+    pub oja: Vec<Motion<T>>,
     /// Body forces `f_k = I_k b_k + v_k x* I_k u_k`, summed over the subtree by the
     /// backward pass, root frame.
     pub of: Vec<Force<T>>,
@@ -163,6 +165,7 @@ impl<T: Scalar> Data<T> {
                 ou: motions(),
                 ob: motions(),
                 od: motions(),
+                oja: motions(),
                 of: vec![Force::zero(); n],
                 oh: vec![Force::zero(); n],
             },

@@ -81,7 +81,8 @@ pub struct AllTerms {
 /// The world (base) kinematics of an [`AllTerms`] pass at its state `(q, qd)`: per body the
 /// placement `oMi`, the motion subspace `S_i`, the twist `v_i`, the rate `v_i x S_i` of
 /// `S_i` per unit joint rate and the world inertia `I_i` of the model of the pass; with
-/// the pass's torque-free terms (the bias `C qd + G`, `M`, `Mdot z` at its `z`). Another
+/// the pass's torque-free terms (the bias `C qd + G`, `M`, `Mdot z` at its `z`, and the
+/// bias accelerations, the twists `V_i` of `z` and `e_i` behind them). Another
 /// model with the same kinematic tree (a controller model whose inertial parameters
 /// differ) evaluates its own recursions from them at the same state
 /// ([`crate::LinearInParameters::inverse_dynamics_mdot_adjoint_shared`]).
@@ -100,6 +101,9 @@ pub struct WorldKinematics<'a> {
     pub(crate) s: &'a [Motion<f64>],
     pub(crate) vs: &'a [Motion<f64>],
     pub(crate) v: &'a [Motion<f64>],
+    pub(crate) a: &'a [Motion<f64>],
+    pub(crate) vz: &'a [Motion<f64>],
+    pub(crate) ez: &'a [Motion<f64>],
     pub(crate) oi: &'a [Inertia<f64>],
     pub(crate) body_inertias: &'a [Inertia<f64>],
 }
@@ -235,6 +239,9 @@ impl AllTerms {
             s: &self.s,
             vs: &self.vs,
             v: &self.v,
+            a: &self.a,
+            vz: &self.vz,
+            ez: &self.ez,
             oi: &self.oi,
             body_inertias: &self.body_inertias,
         })

@@ -37,8 +37,10 @@ use crate::spatial::{Force, Motion};
 /// linear in the inertias: it is the kinematics' model's `bias + M a - 1/2 Mdot z` from
 /// its terms, plus, for each body `k` whose inertia differs by `dI_k` (world), the forces
 /// `df_k = dI_k b_k + v_k x* dI_k u_k` and `dh_k = dI_k (v_k - u_k)` projected on the
-/// joints from `k` to the root, `S_i . df_k - (v_i x S_i) . dh_k` (the recursions of `u`,
-/// `b` need no inertia).
+/// joints from `k` to the root, `S_i . df_k - (v_i x S_i) . dh_k`. A body's `u`, `b`
+/// and `D` then come from the kinematics' pass, whose `V`, `e` are those of this `z`:
+/// `u = v - V / 2`, `b = a + J a - e / 2` (`a` its bias acceleration, `J a = (J a)_p +
+/// S_i a_i` the only recursion left) and `D = e + v x V`.
 ///
 /// The adjoint: for body `k`, `z' tau` depends on its parameters through
 /// `V_k . f_k - D_k . h_k` with `D_k = Jdot_k z = D_p + (v_k x S_k) z_k`; in the body
@@ -50,6 +52,9 @@ pub struct RneaMdotWorld<'a> {
     model: &'a Model<f64>,
     data: &'a Data<f64>,
     kin: WorldKinematics<'a>,
+    /// The torque came from the kinematics' terms (`u`, `b`, `D` of a body from the
+    /// kinematics' twists and `J a`), else from this pass's recursions.
+    from_terms: bool,
 }
 
 impl<'a> RneaMdotWorld<'a> {
@@ -65,8 +70,13 @@ impl<'a> RneaMdotWorld<'a> {
         if !kin.matches(model, x.q, x.qd) {
             return Err(DynError::Kinematics);
         }
-        dispatch_coupled!(model, pass(model, data, &kin, x.qd, x.a, x.z));
-        Ok(RneaMdotWorld { model, data, kin })
+        let from_terms = dispatch_coupled!(model, pass(model, data, &kin, x.qd, x.a, x.z));
+        Ok(RneaMdotWorld {
+            model,
+            data,
+            kin,
+            from_terms,
+        })
     }
 
     /// The torque `M a + C qd + G - 1/2 Mdot z`.
@@ -83,7 +93,6 @@ impl<'a> RneaMdotWorld<'a> {
         if let Some(&index) = cols.iter().find(|&&c| c >= np) {
             return Err(ModelError::ParamIndex { index, count: np }.into());
         }
-        let ws = &self.data.rnea_mdot_world;
         let mut last: Option<(usize, [f64; 10])> = None;
         for (g, &c) in grad.iter_mut().zip(cols) {
             let k = c / 10;
@@ -92,8 +101,9 @@ impl<'a> RneaMdotWorld<'a> {
                 _ => {
                     let om = &self.kin.om[k];
                     let to_body = |m: &Motion<f64>| om.inv_act_motion(m);
-                    let (v, u) = (to_body(&self.kin.v[k]), to_body(&ws.ou[k]));
-                    let (b, d) = (to_body(&ws.ob[k]), to_body(&ws.od[k]));
+                    let (u, b, d) = self.motions(k);
+                    let (v, u) = (to_body(&self.kin.v[k]), to_body(&u));
+                    let (b, d) = (to_body(&b), to_body(&d));
                     let w = v - u;
                     let big_v = w + w;
                     let g0 = inertia_pairing(&big_v, &b);
@@ -108,8 +118,39 @@ impl<'a> RneaMdotWorld<'a> {
         }
         Ok(())
     }
+
+    /// `u_k`, `b_k` and `D_k = Jdot_k z` of body `k` (world).
+    fn motions(&self, k: usize) -> (Motion<f64>, Motion<f64>, Motion<f64>) {
+        let ws = &self.data.rnea_mdot_world;
+        if self.from_terms {
+            let kin = &self.kin;
+            from_terms(kin.v[k], kin.a[k], kin.vz[k], kin.ez[k], ws.oja[k])
+        } else {
+            (ws.ou[k], ws.ob[k], ws.od[k])
+        }
+    }
 }
 
+/// `u = v - V / 2`, `b = a + J a - e / 2` and `D = e + v x V` of a body from the
+/// kinematics' pass (its twist `v`, bias acceleration `a` (`qdd = 0`), the twist `V` of its
+/// rates `z` and `e = Jdot z - v x V`) and the twist `J a` of the law's acceleration.
+#[inline(always)]
+fn from_terms(
+    v: Motion<f64>,
+    a: Motion<f64>,
+    vz: Motion<f64>,
+    ez: Motion<f64>,
+    ja: Motion<f64>,
+) -> (Motion<f64>, Motion<f64>, Motion<f64>) {
+    let half = 0.5;
+    (
+        v - vz.scale(half),
+        a + ja - ez.scale(half),
+        ez + v.cross_motion(&vz),
+    )
+}
+
+/// The torque into `data.tau`; whether it came from the kinematics' terms.
 #[inline(always)]
 fn pass<const C: bool>(
     model: &Model<f64>,
@@ -118,41 +159,28 @@ fn pass<const C: bool>(
     qd: &[f64],
     a: &[f64],
     z: &[f64],
-) {
+) -> bool {
     let n = model.nbodies();
     check_len("a", a, model.dof());
     check_len("z", z, model.dof());
     let half = 0.5;
-    let b0 = Motion {
-        ang: nalgebra::Vector3::zeros(),
-        lin: -model.gravity,
-    };
     let (parents, inertias) = (&model.parents[..n], &model.inertias[..n]);
     let (ks, kvs, kv, kom) = (&kin.s[..n], &kin.vs[..n], &kin.v[..n], &kin.om[..n]);
     let (koi, kbody) = (&kin.oi[..n], &kin.body_inertias[..n]);
     let ws = &mut data.rnea_mdot_world;
-    let (ou, ob, od) = (&mut ws.ou[..n], &mut ws.ob[..n], &mut ws.od[..n]);
-    let (of, oh) = (&mut ws.of[..n], &mut ws.oh[..n]);
-    for i in 0..n {
-        let (qdi, zi) = (model.joint_rate::<C>(qd, i), model.joint_rate::<C>(z, i));
-        let ai = model.joint_rate::<C>(a, i);
-        let s = ks[i];
-        let us = s.scale(qdi - zi * half);
-        let d = kvs[i].scale(zi);
-        (ou[i], ob[i], od[i]) = match parents[i] {
-            Some(p) => {
-                let up = ou[p];
-                let b = ob[p] + s.scale(ai) + up.cross_motion(&s.scale(qdi));
-                (up + us, b, od[p] + d)
-            }
-            None => (us, b0 + s.scale(ai), d),
-        };
-    }
     let nc = model.dof();
     let tau = &mut data.tau[..nc];
     if *kin.z == *z && *kin.gravity == model.gravity && *kin.armature == *model.armature() {
         // The operator of the kinematics' model from its terms, plus the bodies whose
         // inertias differ (the torque is linear in them).
+        let oja = &mut ws.oja[..n];
+        for i in 0..n {
+            let sa = ks[i].scale(model.joint_rate::<C>(a, i));
+            oja[i] = match parents[i] {
+                Some(p) => oja[p] + sa,
+                None => sa,
+            };
+        }
         let (bias, mdot_z) = (&kin.bias[..nc], &kin.mdot_z[..nc]);
         for c in 0..nc {
             tau[c] = bias[c] - half * mdot_z[c];
@@ -170,8 +198,9 @@ fn pass<const C: bool>(
                 continue;
             }
             let di = kom[k].act_inertia(&inertias[k]) - koi[k];
-            let (u, v) = (ou[k], kv[k]);
-            let df = di.mul_motion(&ob[k]) + v.cross_force(&di.mul_motion(&u));
+            let v = kv[k];
+            let (u, b, _) = from_terms(v, kin.a[k], kin.vz[k], kin.ez[k], oja[k]);
+            let df = di.mul_motion(&b) + v.cross_force(&di.mul_motion(&u));
             let dh = di.mul_motion(&(v - u));
             let mut next = Some(k);
             while let Some(i) = next {
@@ -180,9 +209,28 @@ fn pass<const C: bool>(
                 next = parents[i];
             }
         }
-        return;
+        return true;
     }
+    let b0 = Motion {
+        ang: nalgebra::Vector3::zeros(),
+        lin: -model.gravity,
+    };
+    let (ou, ob, od) = (&mut ws.ou[..n], &mut ws.ob[..n], &mut ws.od[..n]);
+    let (of, oh) = (&mut ws.of[..n], &mut ws.oh[..n]);
     for i in 0..n {
+        let (qdi, zi) = (model.joint_rate::<C>(qd, i), model.joint_rate::<C>(z, i));
+        let ai = model.joint_rate::<C>(a, i);
+        let s = ks[i];
+        let us = s.scale(qdi - zi * half);
+        let d = kvs[i].scale(zi);
+        (ou[i], ob[i], od[i]) = match parents[i] {
+            Some(p) => {
+                let up = ou[p];
+                let b = ob[p] + s.scale(ai) + up.cross_motion(&s.scale(qdi));
+                (up + us, b, od[p] + d)
+            }
+            None => (us, b0 + s.scale(ai), d),
+        };
         let (u, b, v) = (ou[i], ob[i], kv[i]);
         let inertia = if inertias[i] == kbody[i] {
             koi[i]
@@ -202,4 +250,5 @@ fn pass<const C: bool>(
             oh[p] += h;
         }
     }
+    false
 }
