@@ -172,7 +172,7 @@ impl<D: LinearInParameters> AdaptiveLaw<D> {
             z: &self.s.z,
         };
         let (cols, tau_model, grad) = (&self.unknown, &mut self.tau_model, &mut self.grad);
-        match &x.kinematics {
+        match x.kinematics {
             Some(k) => self
                 .model
                 .inverse_dynamics_mdot_adjoint_shared(&op, k, cols, tau_model, grad)?,

@@ -22,7 +22,7 @@ pub struct ControlInput<'a> {
     /// ([`optctl_dyn::algorithms::AllTerms::kinematics`]): a law whose model has the same
     /// kinematic tree evaluates its operator on them instead of its own kinematics pass
     /// (equal results to rounding); kinematics of another tree or state are not used.
-    pub kinematics: Option<WorldKinematics<'a>>,
+    pub kinematics: Option<&'a WorldKinematics<'a>>,
 }
 
 impl<'a> ControlInput<'a> {
@@ -44,7 +44,7 @@ impl<'a> ControlInput<'a> {
 
     /// The same state with the plant's world kinematics at it (see
     /// [`ControlInput::kinematics`]).
-    pub fn with_kinematics(self, kinematics: Option<WorldKinematics<'a>>) -> Self {
+    pub fn with_kinematics(self, kinematics: Option<&'a WorldKinematics<'a>>) -> Self {
         Self { kinematics, ..self }
     }
 

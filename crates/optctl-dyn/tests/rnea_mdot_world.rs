@@ -111,7 +111,7 @@ fn check(name: &str, plant: &Model) {
         let x2 = RneaMdotInput { q: &q2, ..x };
         let mut own = Data::new(&ctrl);
         assert!(matches!(
-            RneaMdotWorld::new(&ctrl, &mut own, kin, &x2),
+            RneaMdotWorld::new(&ctrl, &mut own, &kin, &x2),
             Err(DynError::Kinematics)
         ));
         shared
@@ -235,7 +235,7 @@ fn other_gravity_takes_the_world_recursions() {
         z: &z,
     };
     let mut data = Data::new(&ctrl);
-    let tau = RneaMdotWorld::new(&ctrl, &mut data, kin, &x)
+    let tau = RneaMdotWorld::new(&ctrl, &mut data, &kin, &x)
         .unwrap()
         .torque()
         .to_vec();

@@ -451,9 +451,10 @@ impl OdeSystem for ClosedLoop {
         {
             return Err(SimError::SingularInertia { t });
         }
+        let kinematics = self.terms.kinematics();
         let input = ControlInput::new(q, qd, &self.r)
             .with_thetahat(&x[o..o + self.p])
-            .with_kinematics(self.terms.kinematics());
+            .with_kinematics(kinematics.as_ref());
         self.act.apply(t, &input, self.perturbation.is_some())?;
         let input = AllTermsInput {
             q,

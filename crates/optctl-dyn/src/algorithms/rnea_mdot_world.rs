@@ -51,7 +51,7 @@ use crate::spatial::{Force, Motion};
 pub struct RneaMdotWorld<'a> {
     model: &'a Model<f64>,
     data: &'a Data<f64>,
-    kin: WorldKinematics<'a>,
+    kin: &'a WorldKinematics<'a>,
     /// The torque came from the kinematics' terms (`u`, `b`, `D` of a body from the
     /// kinematics' twists and `J a`), else from this pass's recursions.
     from_terms: bool,
@@ -64,13 +64,13 @@ impl<'a> RneaMdotWorld<'a> {
     pub fn new(
         model: &'a Model<f64>,
         data: &'a mut Data<f64>,
-        kin: WorldKinematics<'a>,
+        kin: &'a WorldKinematics<'a>,
         x: &super::RneaMdotInput<'_>,
     ) -> Result<Self, DynError> {
         if !kin.matches(model, x.q, x.qd) {
             return Err(DynError::Kinematics);
         }
-        let from_terms = dispatch_coupled!(model, pass(model, data, &kin, x.qd, x.a, x.z));
+        let from_terms = dispatch_coupled!(model, pass(model, data, kin, x.qd, x.a, x.z));
         Ok(RneaMdotWorld {
             model,
             data,
@@ -123,7 +123,7 @@ impl<'a> RneaMdotWorld<'a> {
     fn motions(&self, k: usize) -> (Motion<f64>, Motion<f64>, Motion<f64>) {
         let ws = &self.data.rnea_mdot_world;
         if self.from_terms {
-            let kin = &self.kin;
+            let kin = self.kin;
             from_terms(kin.v[k], kin.a[k], kin.vz[k], kin.ez[k], ws.oja[k])
         } else {
             (ws.ou[k], ws.ob[k], ws.od[k])
