@@ -93,30 +93,32 @@ impl<'a> RneaMdotWorld<'a> {
         if let Some(&index) = cols.iter().find(|&&c| c >= np) {
             return Err(ModelError::ParamIndex { index, count: np }.into());
         }
-        let mut last: Option<(usize, [f64; 10])> = None;
+        // Each run of columns of one body from one evaluation of its ten.
+        let (mut body, mut row) = (usize::MAX, [0.0; 10]);
         for (g, &c) in grad.iter_mut().zip(cols) {
             let k = c / 10;
-            let row = match last {
-                Some((b, r)) if b == k => r,
-                _ => {
-                    let om = &self.kin.om[k];
-                    let to_body = |m: &Motion<f64>| om.inv_act_motion(m);
-                    let (u, b, d) = self.motions(k);
-                    let (v, u) = (to_body(&self.kin.v[k]), to_body(&u));
-                    let (b, d) = (to_body(&b), to_body(&d));
-                    let w = v - u;
-                    let big_v = w + w;
-                    let g0 = inertia_pairing(&big_v, &b);
-                    let g1 = inertia_pairing(&v.cross_motion(&big_v), &u);
-                    let g2 = inertia_pairing(&d, &w);
-                    let r = std::array::from_fn(|e| g0[e] - g1[e] - g2[e]);
-                    last = Some((k, r));
-                    r
-                }
-            };
+            if k != body {
+                row = self.body_gradient(k);
+                body = k;
+            }
             *g = row[c % 10];
         }
         Ok(())
+    }
+
+    /// `d (z' tau) / d theta_k` for the ten parameters of body `k`.
+    fn body_gradient(&self, k: usize) -> [f64; 10] {
+        let om = &self.kin.om[k];
+        let to_body = |m: &Motion<f64>| om.inv_act_motion(m);
+        let (u, b, d) = self.motions(k);
+        let (v, u) = (to_body(&self.kin.v[k]), to_body(&u));
+        let (b, d) = (to_body(&b), to_body(&d));
+        let w = v - u;
+        let big_v = w + w;
+        let g0 = inertia_pairing(&big_v, &b);
+        let g1 = inertia_pairing(&v.cross_motion(&big_v), &u);
+        let g2 = inertia_pairing(&d, &w);
+        std::array::from_fn(|e| g0[e] - g1[e] - g2[e])
     }
 
     /// `u_k`, `b_k` and `D_k = Jdot_k z` of body `k` (world).
