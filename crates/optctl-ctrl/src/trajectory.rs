@@ -134,12 +134,16 @@ impl Reference for Trajectory {
                 freq_hz,
                 phase,
             } => {
-                for i in 0..offset.len() {
+                // All slices cut to n once: the loop indexes without bounds checks.
+                let n = offset.len();
+                let (amplitude, freq_hz, phase) = (&amplitude[..n], &freq_hz[..n], &phase[..n]);
+                let (q, qd, qdd) = (&mut out.q[..n], &mut out.qd[..n], &mut out.qdd[..n]);
+                for i in 0..n {
                     let w = 2.0 * std::f64::consts::PI * freq_hz[i];
                     let (s, c) = optctl_dyn::trig::sin_cos_f64(w * t + phase[i]);
-                    out.q[i] = offset[i] + amplitude[i] * s;
-                    out.qd[i] = amplitude[i] * w * c;
-                    out.qdd[i] = -amplitude[i] * w * w * s;
+                    q[i] = offset[i] + amplitude[i] * s;
+                    qd[i] = amplitude[i] * w * c;
+                    qdd[i] = -amplitude[i] * w * w * s;
                 }
             }
             Trajectory::Quintic { q0, q1, t0, t1 } => {
