@@ -17,9 +17,8 @@ use nalgebra::{DMatrix, DVector};
 use optctl_core::Design;
 use optctl_dyn::algorithms::AllTerms;
 
-use crate::controller::ControlInput;
 use crate::reference::RefSample;
-use crate::sparse::Sparse;
+use crate::sparse::{Sparse, sized};
 
 /// Scalars of one monitor evaluation.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -175,10 +174,14 @@ impl Monitor {
             .evaluate(plant, tau, theta_err, dthetahat)
     }
 
+    /// x~ (5) and z1 = T1 x~ (12), with n a constant for the sizes of [`sized!`].
     fn set_errors(&mut self, q: &[f64], qd: &[f64], r: &RefSample) {
-        ControlInput::new(q, qd, r).error_state(self.x_tilde.as_mut_slice());
-        self.t1
-            .mul(1.0, self.x_tilde.as_slice(), self.z1.as_mut_slice());
+        let n = self.n;
+        sized!(n => {
+            let xt = &mut self.x_tilde.as_mut_slice()[..2 * n];
+            r.error_state(q, qd, xt);
+            self.t1.mul(1.0, xt, &mut self.z1.as_mut_slice()[..n]);
+        })
     }
 
     fn v_of(&mut self, m: &DMatrix<f64>) -> f64 {
@@ -191,47 +194,51 @@ impl Monitor {
         0.5 * (kin + qt.dot(&self.tmpn))
     }
 
-    /// `1/2 x~'Q x~ + 1/2 u'R u (+ u'S x~)` given `xqx = x~'Q x~`.
-    fn lagrangian(&mut self, xqx: f64, star: bool) -> f64 {
-        let u = if star { &self.u_star } else { &self.u };
-        self.r.mul(1.0, u.as_slice(), self.tmpn.as_mut_slice());
-        let mut l = 0.5 * xqx + 0.5 * u.dot(&self.tmpn);
-        if let Some(s) = &self.s {
-            s.mul(1.0, self.x_tilde.as_slice(), self.tmpn.as_mut_slice());
-            l += u.dot(&self.tmpn);
-        }
-        l
-    }
-
+    /// The cost rates at the state of [`Monitor::set_errors`]: [`Monitor::rates_sized`]
+    /// with n a constant for the sizes of [`sized!`].
     fn rates(&mut self, r: &RefSample, plant: &AllTerms, tau: &[f64]) -> CostRates {
         let n = self.n;
-        let (qdd, m, g) = (&plant.qdd, &plant.m, &plant.g);
-        // x~' = (qdd - qdd_r, qd~).
-        let (xd_acc, xd_vel) = self.xd_tilde.as_mut_slice().split_at_mut(n);
-        for ((x, a), b) in xd_acc.iter_mut().zip(qdd).zip(&r.qdd) {
-            *x = a - b;
-        }
-        xd_vel.copy_from_slice(&self.x_tilde.as_slice()[..n]);
-        self.t1
-            .mul(1.0, self.xd_tilde.as_slice(), self.z1_dot.as_mut_slice());
-        self.u.gemv(1.0, m, &self.z1_dot, 0.0);
-        for i in 0..n {
-            self.u[i] += 0.5 * plant.mdot_z[i];
-        }
-        self.gain
-            .mul(-1.0, self.x_tilde.as_slice(), self.u_star.as_mut_slice());
+        sized!(n => self.rates_sized(n, r, plant, tau))
+    }
 
-        self.q
-            .mul(1.0, self.x_tilde.as_slice(), self.tmp2n.as_mut_slice());
-        let xqx = self.x_tilde.dot(&self.tmp2n);
-        let lagrangian = self.lagrangian(xqx, false);
-        let lagrangian_star = self.lagrangian(xqx, true);
+    /// x~' = (qdd - qdd_r, qd~), z1' = T1 x~', u = M z1' + 1/2 Mdot z1 (11), u* (23/31),
+    /// L (16)/(29) for u and u*, and the integrand of (52), every slice cut to its length
+    /// once. The products are those of the dense expressions in their order ([`Sparse`];
+    /// [`mat_vec`] and [`dot`] sum as nalgebra's `gemv` and `dot`).
+    #[inline(always)]
+    fn rates_sized(&mut self, n: usize, r: &RefSample, plant: &AllTerms, tau: &[f64]) -> CostRates {
+        let xt = &self.x_tilde.as_slice()[..2 * n];
+        let (qdd, qdd_r) = (&plant.qdd[..n], &r.qdd[..n]);
+        let xd = &mut self.xd_tilde.as_mut_slice()[..2 * n];
+        for i in 0..n {
+            xd[i] = qdd[i] - qdd_r[i];
+            xd[n + i] = xt[i];
+        }
+        let z1_dot = &mut self.z1_dot.as_mut_slice()[..n];
+        self.t1.mul(1.0, xd, z1_dot);
+        let u = &mut self.u.as_mut_slice()[..n];
+        mat_vec(&plant.m.as_slice()[..n * n], z1_dot, u);
+        let mdot_z = &plant.mdot_z[..n];
+        for i in 0..n {
+            u[i] += 0.5 * mdot_z[i];
+        }
+        let u_star = &mut self.u_star.as_mut_slice()[..n];
+        self.gain.mul(-1.0, xt, u_star);
+
+        let qx = &mut self.tmp2n.as_mut_slice()[..2 * n];
+        self.q.mul(1.0, xt, qx);
+        let xqx = dot(xt, qx);
+        let (rw, sw) = (&self.r, self.s.as_ref());
+        let tmp = &mut self.tmpn.as_mut_slice()[..n];
+        let lagrangian = lagrangian_of(rw, sw, xqx, xt, u, tmp);
+        let lagrangian_star = lagrangian_of(rw, sw, xqx, xt, u_star, tmp);
 
         // eq (52): u = tau - G, no 1/2 factors.
+        let (tau, g, tau_g) = (&tau[..n], &plant.g[..n], &mut self.tau_g[..n]);
         for i in 0..n {
-            self.tau_g[i] = tau[i] - g[i];
+            tau_g[i] = tau[i] - g[i];
         }
-        let integrand_eq52 = xqx + self.r.quadratic(&self.tau_g);
+        let integrand_eq52 = xqx + rw.quadratic(tau_g);
         CostRates {
             lagrangian,
             lagrangian_star,
@@ -273,6 +280,120 @@ impl Monitor {
             dv_dt,
             v_x,
             dvx_dt,
+        }
+    }
+}
+
+/// `1/2 x~'Q x~ + 1/2 u'R u (+ u'S x~)` of (16)/(29) given `xqx = x~'Q x~`, with `tmp`
+/// (length n) as workspace for `R u` and `S x~`.
+#[inline(always)]
+fn lagrangian_of(
+    r: &Sparse,
+    s: Option<&Sparse>,
+    xqx: f64,
+    x_tilde: &[f64],
+    u: &[f64],
+    tmp: &mut [f64],
+) -> f64 {
+    r.mul(1.0, u, tmp);
+    let mut l = 0.5 * xqx + 0.5 * dot(u, tmp);
+    if let Some(s) = s {
+        s.mul(1.0, x_tilde, tmp);
+        l += dot(u, tmp);
+    }
+    l
+}
+
+/// `a' b` (`b` at least as long as `a`) summed as nalgebra's `Matrix::dot` sums a
+/// dynamic vector, so the bits are the same: the products of whole chunks of 8 into eight
+/// partial sums `acc_k += a_(8c+k) b_(8c+k)` (from `+0`), then from `res = +0`
+/// `res += acc_0 + acc_4`, `res += acc_1 + acc_5`, `res += acc_2 + acc_6`,
+/// `res += acc_3 + acc_7`, and `res += a_i b_i` for the remaining i in order.
+#[inline(always)]
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    let n = a.len();
+    let b = &b[..n];
+    let mut acc = [0.0; 8];
+    let mut i = 0;
+    while n - i >= 8 {
+        for k in 0..8 {
+            acc[k] += a[i + k] * b[i + k];
+        }
+        i += 8;
+    }
+    let mut res = 0.0;
+    res += acc[0] + acc[4];
+    res += acc[1] + acc[5];
+    res += acc[2] + acc[6];
+    res += acc[3] + acc[7];
+    for k in i..n {
+        res += a[k] * b[k];
+    }
+    res
+}
+
+/// `y = M x` for the column-major n x n entries `m` of M (n = `y.len()`), summed as
+/// nalgebra's `gemv(1, M, x, 0)` sums it, so the bits are the same: `y = M_(:,0) x_0`,
+/// then `y = M_(:,j) x_j + y` for the columns j = 1 .. n-1 in order (written `y +=`: a
+/// floating-point sum of two terms does not depend on their order).
+#[inline(always)]
+fn mat_vec(m: &[f64], x: &[f64], y: &mut [f64]) {
+    let n = y.len();
+    if n == 0 {
+        return;
+    }
+    let (m, x) = (&m[..n * n], &x[..n]);
+    let col = &m[..n];
+    for i in 0..n {
+        y[i] = col[i] * x[0];
+    }
+    for j in 1..n {
+        let col = &m[j * n..j * n + n];
+        for i in 0..n {
+            y[i] += col[i] * x[j];
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::DVector;
+    use optctl_core::rng::{Rng64, SplitMix64};
+
+    /// Random entries with exact zeros of both signs mixed in (the signs of zero sums
+    /// depend on the order of the operations).
+    fn entries(rng: &mut SplitMix64, len: usize) -> Vec<f64> {
+        (0..len)
+            .map(|_| match rng.uniform(0.0, 1.0) {
+                p if p < 0.1 => 0.0,
+                p if p < 0.2 => -0.0,
+                _ => rng.uniform(-5.0, 5.0) * 10f64.powf(rng.uniform(-8.0, 8.0)),
+            })
+            .collect()
+    }
+
+    /// `dot` and `mat_vec` give nalgebra's `dot` and `gemv(1, M, x, 0)` bit for bit.
+    #[test]
+    fn dot_and_mat_vec_equal_nalgebra_bitwise() {
+        let mut rng = SplitMix64::new(0x5eed_0fd0);
+        for n in 0..=20 {
+            for _ in 0..50 {
+                let a = DVector::from_vec(entries(&mut rng, n));
+                let b = DVector::from_vec(entries(&mut rng, n));
+                assert_eq!(
+                    dot(a.as_slice(), b.as_slice()).to_bits(),
+                    a.dot(&b).to_bits()
+                );
+                let m = DMatrix::from_vec(n, n, entries(&mut rng, n * n));
+                let mut want = DVector::from_element(n, f64::NAN);
+                want.gemv(1.0, &m, &a, 0.0);
+                let mut got = vec![f64::NAN; n];
+                mat_vec(m.as_slice(), a.as_slice(), &mut got);
+                for i in 0..n {
+                    assert_eq!(got[i].to_bits(), want[i].to_bits(), "n = {n}, row {i}");
+                }
+            }
         }
     }
 }

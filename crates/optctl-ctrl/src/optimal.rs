@@ -16,7 +16,7 @@ use optctl_dyn::{Dynamics, RneaMdotInput};
 
 use crate::controller::{ControlInput, ControlOutput, Controller};
 use crate::error::{CtrlError, check_len};
-use crate::sparse::Sparse;
+use crate::sparse::{Sparse, sized};
 
 /// Preallocated vectors and matrices of one law evaluation.
 #[derive(Debug, Clone)]
@@ -52,11 +52,15 @@ impl LawScratch {
 
     /// x~ = (qd - qd_r, q - q_r), z1 = T1 x~, u* = -gain x~ (the dense products' values,
     /// see [`Sparse`]).
+    /// The slices are cut to n once, with n a constant for the sizes of [`sized!`].
     pub fn errors(&mut self, x: &ControlInput<'_>, t1: &Sparse, gain: &Sparse) {
-        x.error_state(self.x_tilde.as_mut_slice());
-        let xt = self.x_tilde.as_slice();
-        t1.mul(1.0, xt, self.z1.as_mut_slice());
-        gain.mul(-1.0, xt, self.u_star.as_mut_slice());
+        let n = self.z1.len();
+        sized!(n => {
+            let xt = &mut self.x_tilde.as_mut_slice()[..2 * n];
+            x.r.error_state(x.q, x.qd, xt);
+            t1.mul(1.0, xt, &mut self.z1.as_mut_slice()[..n]);
+            gain.mul(-1.0, xt, &mut self.u_star.as_mut_slice()[..n]);
+        })
     }
 }
 

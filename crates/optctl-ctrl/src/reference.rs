@@ -24,6 +24,21 @@ impl RefSample {
             qdd: vec![0.0; n],
         }
     }
+
+    /// The error state of eq (5), `x~ = (qd~, q~) = (qd - qd_r, q - q_r)`, into `x_tilde`
+    /// of length 2n (`q`, `qd` and the sample at least n long). The slices are cut to n
+    /// once, so the loop runs without bounds checks (and unrolls where the length of
+    /// `x_tilde` is a constant).
+    #[inline(always)]
+    pub(crate) fn error_state(&self, q: &[f64], qd: &[f64], x_tilde: &mut [f64]) {
+        let n = x_tilde.len() / 2;
+        let (q, qd, q_r, qd_r) = (&q[..n], &qd[..n], &self.q[..n], &self.qd[..n]);
+        let (qd_tilde, q_tilde) = x_tilde[..2 * n].split_at_mut(n);
+        for i in 0..n {
+            qd_tilde[i] = qd[i] - qd_r[i];
+            q_tilde[i] = q[i] - q_r[i];
+        }
+    }
 }
 
 /// A reference trajectory for n joints, possibly with internal state.
