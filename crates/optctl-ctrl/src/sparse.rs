@@ -87,36 +87,24 @@ impl Diagonals {
 
     /// `y = alpha A x` (`y` of length `nrows`), one diagonal at a time over all rows:
     /// row i's sum starts at `+0` and adds the diagonals' products in ascending order,
-    /// then is scaled by `alpha` (the first and the last diagonal fold the start and the
-    /// scaling into their loop).
+    /// then is scaled by `alpha` (a pass the compiler drops for a literal `alpha = 1`).
     #[inline(always)]
     fn mul(&self, alpha: f64, x: &[f64], y: &mut [f64]) {
         let n = y.len();
-        let last = self.offsets.len() - 1;
         for (k, &o) in self.offsets.iter().enumerate() {
             let (d, x) = (&self.values[k * n..k * n + n], &x[o..o + n]);
-            match (k == 0, k == last) {
-                (true, true) => {
-                    for i in 0..n {
-                        y[i] = alpha * (0.0 + d[i] * x[i]);
-                    }
+            if k == 0 {
+                for i in 0..n {
+                    y[i] = 0.0 + d[i] * x[i];
                 }
-                (true, false) => {
-                    for i in 0..n {
-                        y[i] = 0.0 + d[i] * x[i];
-                    }
-                }
-                (false, false) => {
-                    for i in 0..n {
-                        y[i] += d[i] * x[i];
-                    }
-                }
-                (false, true) => {
-                    for i in 0..n {
-                        y[i] = alpha * (y[i] + d[i] * x[i]);
-                    }
+            } else {
+                for i in 0..n {
+                    y[i] += d[i] * x[i];
                 }
             }
+        }
+        for yi in y {
+            *yi *= alpha;
         }
     }
 }
@@ -150,6 +138,12 @@ impl Sparse {
     /// `for j { acc -= a[i][j] * x[j] }` without its zero terms).
     #[inline(always)]
     pub(crate) fn row_sub(&self, i: usize, mut acc: f64, x: &[f64]) -> f64 {
+        if let Some(d) = &self.diagonals {
+            if let [o] = d.offsets.as_slice() {
+                // One diagonal: the row's only entry is `values[i]`, at column `i + o`.
+                return acc - d.values[i] * x[i + o];
+            }
+        }
         for &(j, a) in self.row(i) {
             acc -= a * x[j];
         }
@@ -174,6 +168,13 @@ impl Sparse {
                 return d.mul(alpha, x, y);
             }
         }
+        self.mul_by_entries(alpha, x, y);
+    }
+
+    /// [`Sparse::mul`] by the entries, row by row (kept out of line: the diagonal form
+    /// is the one inlined into the sized loops).
+    #[inline(never)]
+    fn mul_by_entries(&self, alpha: f64, x: &[f64], y: &mut [f64]) {
         for (yi, w) in y.iter_mut().zip(self.start.windows(2)) {
             let mut acc = 0.0;
             for &(j, a) in &self.entries[w[0]..w[1]] {
@@ -198,6 +199,13 @@ impl Sparse {
                 return acc;
             }
         }
+        self.quadratic_by_entries(x)
+    }
+
+    /// [`Sparse::quadratic`] by the entries, row by row (out of line).
+    #[inline(never)]
+    fn quadratic_by_entries(&self, x: &[f64]) -> f64 {
+        let mut acc = 0.0;
         for (i, xi) in x.iter().enumerate() {
             acc += xi * self.row_dot(i, x);
         }
@@ -314,6 +322,10 @@ mod tests {
                     if a.is_square() {
                         let (q, r) = (sp.quadratic(&x), by_entries.quadratic(&x));
                         assert!(same(q, r), "{q} vs {r}");
+                    }
+                    for (i, acc) in (0..n).zip([0.0, -0.0, 1.5, f64::INFINITY].iter().cycle()) {
+                        let (y, z) = (sp.row_sub(i, *acc, &x), by_entries.row_sub(i, *acc, &x));
+                        assert!(same(y, z), "{y} vs {z}");
                     }
                 }
             }
