@@ -51,8 +51,8 @@ impl LawScratch {
     }
 
     /// x~ = (qd - qd_r, q - q_r), z1 = T1 x~, u* = -gain x~ (the dense products' values,
-    /// see [`Sparse`]).
-    /// The slices are cut to n once, with n a constant for the sizes of [`sized!`].
+    /// see [`Sparse`]), the slices cut to n once, with n a constant for the sizes of
+    /// [`sized!`].
     pub fn errors(&mut self, x: &ControlInput<'_>, t1: &Sparse, gain: &Sparse) {
         let n = self.z1.len();
         sized!(n => {
