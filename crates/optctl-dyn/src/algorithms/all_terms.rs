@@ -163,7 +163,7 @@ impl AllTerms {
             body_inertias: Vec::new(),
             key: None,
             gravity: Vector3::zeros(),
-            armature: Vec::new(),
+            armature: Vec::with_capacity(n),
             state: vec![0.0; 3 * n],
             begun: false,
         };
@@ -339,11 +339,9 @@ pub fn all_terms_begin(model: &Model<f64>, terms: &mut AllTerms, q: &[f64], qd: 
     }
     terms.body_inertias.copy_from_slice(&model.inertias);
     terms.gravity = model.gravity;
-    if terms.armature.len() == model.armature().len() {
-        terms.armature.copy_from_slice(model.armature());
-    } else {
-        terms.armature = model.armature().to_vec();
-    }
+    // Within the capacity of n reserved by the constructor: no allocation.
+    terms.armature.clear();
+    terms.armature.extend_from_slice(model.armature());
     terms.begun = true;
 }
 
