@@ -10,6 +10,7 @@
 
 use nalgebra::DMatrix;
 use optctl_core::Design;
+use optctl_dyn::algorithms::RneaMdotShared;
 use optctl_dyn::{LinearInParameters, RneaMdotInput};
 
 use crate::controller::{ControlInput, ControlOutput, Controller};
@@ -173,9 +174,11 @@ impl<D: LinearInParameters> AdaptiveLaw<D> {
         };
         let (cols, tau_model, grad) = (&self.unknown, &mut self.tau_model, &mut self.grad);
         match x.kinematics {
-            Some(k) => self
-                .model
-                .inverse_dynamics_mdot_adjoint_shared(&op, k, cols, tau_model, grad)?,
+            Some(kinematics) => {
+                let x = RneaMdotShared { x: op, kinematics };
+                self.model
+                    .inverse_dynamics_mdot_adjoint_shared(&x, cols, tau_model, grad)?
+            }
             None => self
                 .model
                 .inverse_dynamics_mdot_adjoint(&op, cols, tau_model, grad)?,

@@ -8,7 +8,7 @@
 //! `dof() x dof()` (or `dof() x num_params()` for regressors) and are overwritten, and no
 //! method allocates: implementors keep their own preallocated workspace, hence `&mut self`.
 
-use crate::algorithms::{AllTerms, AllTermsInput, RneaMdotInput, WorldKinematics};
+use crate::algorithms::{AllTerms, AllTermsInput, RneaMdotInput, RneaMdotShared};
 use crate::error::DynError;
 use nalgebra::DMatrix;
 
@@ -175,21 +175,19 @@ pub trait LinearInParameters: Dynamics {
     ) -> Result<(), DynError>;
     /// [`LinearInParameters::inverse_dynamics_mdot_adjoint`] given the world kinematics of
     /// a plant pass ([`AllTerms::kinematics`]): a URDF model of the same kinematic tree at
-    /// the same `(q, qd)` ([`WorldKinematics::matches`]) evaluates the operator in world
+    /// the same `(q, qd)` ([`crate::algorithms::WorldKinematics::matches`]) evaluates the operator in world
     /// coordinates from them, without its own placements and twists
     /// ([`crate::algorithms::RneaMdotWorld`]); any other model, or kinematics of another
     /// tree or state, takes the model's own pass (the default). The results are equal to
     /// rounding.
     fn inverse_dynamics_mdot_adjoint_shared(
         &mut self,
-        x: &RneaMdotInput<'_>,
-        kinematics: &WorldKinematics<'_>,
+        x: &RneaMdotShared<'_>,
         cols: &[usize],
         tau: &mut [f64],
         grad: &mut [f64],
     ) -> Result<(), DynError> {
-        let _ = kinematics;
-        self.inverse_dynamics_mdot_adjoint(x, cols, tau, grad)
+        self.inverse_dynamics_mdot_adjoint(&x.x, cols, tau, grad)
     }
 }
 
@@ -312,13 +310,12 @@ macro_rules! forward_dynamics_impls {
             }
             fn inverse_dynamics_mdot_adjoint_shared(
                 &mut self,
-                x: &RneaMdotInput<'_>,
-                kinematics: &WorldKinematics<'_>,
+                x: &RneaMdotShared<'_>,
                 cols: &[usize],
                 tau: &mut [f64],
                 grad: &mut [f64],
             ) -> Result<(), DynError> {
-                (**self).inverse_dynamics_mdot_adjoint_shared(x, kinematics, cols, tau, grad)
+                (**self).inverse_dynamics_mdot_adjoint_shared(x, cols, tau, grad)
             }
         }
     };

@@ -2,7 +2,7 @@
 //! model's own workspace, without allocating; with `n` more columns, the rotor armature
 //! columns of [`crate::regressor::regressor_with_armature`].
 
-use crate::algorithms::{RneaMdotInput, WorldKinematics};
+use crate::algorithms::{RneaMdotInput, RneaMdotShared};
 use crate::dynamics::LinearInParameters;
 use crate::error::DynError;
 use crate::regressor::{RegressorInput, regressor, regressor_with_armature};
@@ -84,12 +84,11 @@ impl LinearInParameters for UrdfDynamics {
     }
     fn inverse_dynamics_mdot_adjoint_shared(
         &mut self,
-        x: &RneaMdotInput<'_>,
-        kinematics: &WorldKinematics<'_>,
+        x: &RneaMdotShared<'_>,
         cols: &[usize],
         tau: &mut [f64],
         grad: &mut [f64],
     ) -> Result<(), DynError> {
-        self.adjoint(x, Some(kinematics), cols, tau, grad)
+        self.adjoint(&x.x, Some(x.kinematics), cols, tau, grad)
     }
 }

@@ -9,8 +9,8 @@
 use nalgebra::DVector;
 use optctl_core::rng::{Lcg64, Rng64};
 use optctl_dyn::algorithms::{
-    AllTerms, AllTermsInput, RneaMdotInput, RneaMdotWorld, all_terms, all_terms_begin,
-    coriolis_matrix, crba, gravity, mass_matrix_derivative,
+    AllTerms, AllTermsInput, RneaMdotInput, RneaMdotShared, RneaMdotWorld, WorldKinematics,
+    all_terms, all_terms_begin, coriolis_matrix, crba, gravity, mass_matrix_derivative,
 };
 use optctl_dyn::{Data, DynError, LinearInParameters, MimicMode, Model, UrdfDynamics, UrdfOptions};
 
@@ -26,6 +26,10 @@ fn close(what: &str, a: &[f64], b: &[f64], tol: f64) {
         .zip(b)
         .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
     assert!(err <= tol * scale, "{what}: error {err:e} of {scale:e}");
+}
+
+fn on_pass<'a>(x: RneaMdotInput<'a>, kinematics: &'a WorldKinematics<'a>) -> RneaMdotShared<'a> {
+    RneaMdotShared { x, kinematics }
 }
 
 /// A controller model: the plant with the parameters of every third body (and the last)
@@ -91,7 +95,7 @@ fn check(name: &str, plant: &Model) {
             let kin = terms.kinematics().expect("a URDF pass");
             let (mut tau, mut grad) = (vec![0.0; n], vec![0.0; cols.len()]);
             shared
-                .inverse_dynamics_mdot_adjoint_shared(&x, &kin, &cols, &mut tau, &mut grad)
+                .inverse_dynamics_mdot_adjoint_shared(&on_pass(x, &kin), &cols, &mut tau, &mut grad)
                 .unwrap();
             let what = format!("{name} ({how})");
             close(&format!("{what}: torque"), &tau, want.as_slice(), 1e-12);
@@ -115,7 +119,7 @@ fn check(name: &str, plant: &Model) {
             Err(DynError::Kinematics)
         ));
         shared
-            .inverse_dynamics_mdot_adjoint_shared(&x2, &kin, &cols, &mut tau, &mut grad)
+            .inverse_dynamics_mdot_adjoint_shared(&on_pass(x2, &kin), &cols, &mut tau, &mut grad)
             .unwrap();
         reference
             .inverse_dynamics_mdot_adjoint(&x2, &cols, &mut tau_b, &mut grad_b)

@@ -22,7 +22,7 @@
 //! parameters.
 
 use nalgebra::DMatrix;
-use optctl_dyn::algorithms::{AllTerms, AllTermsInput, RneaMdotInput, WorldKinematics};
+use optctl_dyn::algorithms::{AllTerms, AllTermsInput, RneaMdotInput, RneaMdotShared};
 use optctl_dyn::{DynError, Dynamics, LinearInParameters, Model};
 
 /// The default Coulomb velocity `v_c` \[rad/s or m/s\] of the smoothed sign.
@@ -266,15 +266,14 @@ impl<D: LinearInParameters> LinearInParameters for WithFriction<D> {
     /// The inner operator on the shared kinematics plus `tau_f(qd)`.
     fn inverse_dynamics_mdot_adjoint_shared(
         &mut self,
-        x: &RneaMdotInput<'_>,
-        kinematics: &WorldKinematics<'_>,
+        x: &RneaMdotShared<'_>,
         cols: &[usize],
         tau: &mut [f64],
         grad: &mut [f64],
     ) -> Result<(), DynError> {
         self.inner
-            .inverse_dynamics_mdot_adjoint_shared(x, kinematics, cols, tau, grad)?;
-        self.friction.add_torque(x.qd, tau);
+            .inverse_dynamics_mdot_adjoint_shared(x, cols, tau, grad)?;
+        self.friction.add_torque(x.x.qd, tau);
         Ok(())
     }
 }

@@ -109,7 +109,7 @@ pub use kinematics::forward_kinematics;
 pub use mdot::mass_matrix_derivative;
 pub use rnea::rnea;
 pub use rnea_mdot::{RneaMdotAdjoint, RneaMdotInput, RneaMdotPass, rnea_mdot};
-pub use rnea_mdot_world::RneaMdotWorld;
+pub use rnea_mdot_world::{RneaMdotShared, RneaMdotWorld};
 
 #[inline(always)]
 pub(crate) fn check_len<T>(name: &str, s: &[T], n: usize) {

@@ -6,11 +6,23 @@
 
 use super::all_terms::WorldKinematics;
 use super::check_len;
+use super::rnea_mdot::RneaMdotInput;
 use crate::data::Data;
 use crate::error::{DynError, ModelError, check_length};
 use crate::model::Model;
 use crate::regressor::body::inertia_pairing;
 use crate::spatial::{Force, Motion};
+
+/// The arguments of the operator on another model's pass
+/// ([`crate::LinearInParameters::inverse_dynamics_mdot_adjoint_shared`]): the state and
+/// inputs `x` and the world kinematics and terms of a plant pass at `(x.q, x.qd)`.
+#[derive(Debug, Clone, Copy)]
+pub struct RneaMdotShared<'a> {
+    /// `(q, qd, a, z)` of the operator.
+    pub x: RneaMdotInput<'a>,
+    /// The pass's kinematics ([`crate::algorithms::AllTerms::kinematics`]).
+    pub kinematics: &'a WorldKinematics<'a>,
+}
 
 /// One evaluation of the direct torque in world coordinates, whose results stay readable
 /// for the adjoint product. Results equal those of
@@ -65,7 +77,7 @@ impl<'a> RneaMdotWorld<'a> {
         model: &'a Model<f64>,
         data: &'a mut Data<f64>,
         kin: &'a WorldKinematics<'a>,
-        x: &super::RneaMdotInput<'_>,
+        x: &RneaMdotInput<'_>,
     ) -> Result<Self, DynError> {
         if !kin.matches(model, x.q, x.qd) {
             return Err(DynError::Kinematics);
