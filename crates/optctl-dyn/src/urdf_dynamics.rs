@@ -330,7 +330,7 @@ impl UrdfDynamics {
         let model = &self.model;
         match kinematics.filter(|k| k.matches(model, q, qd)) {
             Some(k) => {
-                let pass = algorithms::RneaMdotWorld::new(model, &mut self.data, k, x)?;
+                let pass = algorithms::RneaMdotWorld::matched(model, &mut self.data, k, x);
                 with_armature(model, x, cols, pass.torque(), tau, grad, |c, g| {
                     pass.adjoint(c, g)
                 })

@@ -32,6 +32,16 @@ fn on_pass<'a>(x: RneaMdotInput<'a>, kinematics: &'a WorldKinematics<'a>) -> Rne
     RneaMdotShared { x, kinematics }
 }
 
+/// `M a + C qd + G - 1/2 Mdot z` of `model` from the single algorithms' matrices.
+fn matrix_formula(model: &Model, data: &mut Data, x: &RneaMdotInput<'_>) -> DVector<f64> {
+    let v = |s: &[f64]| DVector::from_column_slice(s);
+    let m = crba(model, data, x.q).clone();
+    let c = coriolis_matrix(model, data, x.q, x.qd).clone();
+    let g = v(gravity(model, data, x.q));
+    let mdot = mass_matrix_derivative(model, data, x.q, x.qd).clone();
+    &m * v(x.a) + &c * v(x.qd) + g - &mdot * v(x.z) * 0.5
+}
+
 /// A controller model: the plant with the parameters of every third body (and the last)
 /// changed, the others as the plant's.
 fn controller_of(plant: &Model) -> Model {
@@ -76,13 +86,7 @@ fn check(name: &str, plant: &Model) {
             a: &a,
             z: &z,
         };
-        // The matrix formula of the controller model.
-        let m = crba(&ctrl, &mut data, &q).clone();
-        let c = coriolis_matrix(&ctrl, &mut data, &q, &qd).clone();
-        let g = DVector::from_column_slice(gravity(&ctrl, &mut data, &q));
-        let mdot = mass_matrix_derivative(&ctrl, &mut data, &q, &qd).clone();
-        let v = |s: &[f64]| DVector::from_column_slice(s);
-        let want = &m * v(&a) + &c * v(&qd) + g - &mdot * v(&z) * 0.5;
+        let want = matrix_formula(&ctrl, &mut data, &x);
         // The body-frame pass and its adjoint product.
         let (mut tau_b, mut grad_b) = (vec![0.0; n], vec![0.0; cols.len()]);
         reference
@@ -243,11 +247,6 @@ fn other_gravity_takes_the_world_recursions() {
         .unwrap()
         .torque()
         .to_vec();
-    let m = crba(&ctrl, &mut data, &q).clone();
-    let c = coriolis_matrix(&ctrl, &mut data, &q, &qd).clone();
-    let g = DVector::from_column_slice(gravity(&ctrl, &mut data, &q));
-    let mdot = mass_matrix_derivative(&ctrl, &mut data, &q, &qd).clone();
-    let v = |s: &[f64]| DVector::from_column_slice(s);
-    let want = &m * v(&a) + &c * v(&qd) + g - &mdot * v(&z) * 0.5;
+    let want = matrix_formula(&ctrl, &mut data, &x);
     close("panda, other gravity", &tau, want.as_slice(), 1e-12);
 }

@@ -82,13 +82,23 @@ impl<'a> RneaMdotWorld<'a> {
         if !kin.matches(model, x.q, x.qd) {
             return Err(DynError::Kinematics);
         }
+        Ok(Self::matched(model, data, kin, x))
+    }
+
+    /// [`RneaMdotWorld::new`] for kinematics the caller has matched to `model` and `x`.
+    pub(crate) fn matched(
+        model: &'a Model<f64>,
+        data: &'a mut Data<f64>,
+        kin: &'a WorldKinematics<'a>,
+        x: &RneaMdotInput<'_>,
+    ) -> Self {
         let from_terms = dispatch_coupled!(model, pass(model, data, kin, x.qd, x.a, x.z));
-        Ok(RneaMdotWorld {
+        RneaMdotWorld {
             model,
             data,
             kin,
             from_terms,
-        })
+        }
     }
 
     /// The torque `M a + C qd + G - 1/2 Mdot z`.
