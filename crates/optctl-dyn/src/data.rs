@@ -57,8 +57,17 @@ pub struct Data<T: Scalar = f64> {
     /// Composite Coriolis factors `sum_k B(Y_k, v_k)` over the subtree, root frame.
     pub obc: Vec<CoriolisFactor<T>>,
     /// `Ic_i dJ_i + Bc_i J_i`, root frame: the force whose pairing with `J_j` is the
-    /// Coriolis entry `C_ji` of an ancestor `j` (Coriolis matrix).
+    /// Coriolis entry `C_ji` of an ancestor `j` (Coriolis matrix). With coupled mimic
+    /// joints, times the joint's multiplier `mult_i` (as are `oicj` and `obcj`).
     pub ocf: Vec<Force<T>>,
+    /// `Ic_i J_i`, root frame: with `obcj`, the force whose pairing with `(dJ_j, J_j)` is
+    /// the Coriolis entry `C_ij` of an ancestor `j` (coupled Coriolis pass).
+    pub oicj: Vec<Force<T>>,
+    /// `Bc_i' J_i`, root frame (coupled Coriolis pass; see `oicj`).
+    pub obcj: Vec<Force<T>>,
+    /// The rate of `Ic_i J_i`, `dIc_i J_i + Ic_i dJ_i`, root frame, times `mult_i` (coupled
+    /// `Mdot` pass, which leaves `mult_i Ic_i J_i` in `oicj`).
+    pub oicj_rate: Vec<Force<T>>,
     /// Workspace of the direct torque [`crate::algorithms::rnea_mdot()`].
     pub rnea_mdot: RneaMdotWorkspace<T>,
     /// Workspace of the direct torque in world coordinates
@@ -128,6 +137,36 @@ pub struct RegressorWorkspace<T: Scalar = f64> {
     /// `s_ip = pXi S_i`: the joint axes of the ancestors `i` of the body processed last,
     /// seen from its parent `p`.
     pub axes: Vec<Motion<T>>,
+    /// The inputs at the joints, gathered from the coordinates once per call with coupled
+    /// mimic joints (see [`JointInputs`]).
+    pub joints: JointInputs<T>,
+}
+
+/// A recursion's coordinate inputs at the joints of the bodies, `x_i = mult_i x_c` (and
+/// `q_i = mult_i q_c + offset_i`), gathered once per call with coupled mimic joints so
+/// that the recursion reads each body's value by its index (see [`crate::mimic`]).
+#[derive(Clone, Debug)]
+pub struct JointInputs<T: Scalar = f64> {
+    /// Positions `q_i`.
+    pub q: Vec<T>,
+    /// Velocities `qd_i`.
+    pub qd: Vec<T>,
+    /// The acceleration-like input (`qdd` or `a`).
+    pub acc: Vec<T>,
+    /// The second velocity-like input (`v`, `z`), when the recursion has one.
+    pub w: Vec<T>,
+}
+
+impl<T: Scalar> Default for JointInputs<T> {
+    /// Empty (no allocation): the state while a recursion holds the vectors.
+    fn default() -> Self {
+        JointInputs {
+            q: Vec::new(),
+            qd: Vec::new(),
+            acc: Vec::new(),
+            w: Vec::new(),
+        }
+    }
 }
 
 impl<T: Scalar> Data<T> {
@@ -138,8 +177,6 @@ impl<T: Scalar> Data<T> {
         let nc = model.dof();
         Data {
             jq: vec![T::zero(); n],
-            csin: vec![T::zero(); nc],
-            ccos: vec![T::zero(); nc],
             li_x: vec![Transform::identity(); n],
             o_x: vec![Transform::identity(); n],
             sin: vec![T::zero(); n],
@@ -173,6 +210,12 @@ impl<T: Scalar> Data<T> {
                 bp: motions(),
                 second: motions(),
                 axes: motions(),
+                joints: JointInputs {
+                    q: vec![T::zero(); n],
+                    qd: vec![T::zero(); n],
+                    acc: vec![T::zero(); n],
+                    w: vec![T::zero(); n],
+                },
             },
             tau: vec![T::zero(); nc],
             g: vec![T::zero(); nc],
@@ -181,6 +224,11 @@ impl<T: Scalar> Data<T> {
             c: DMatrix::zeros(nc, nc),
             mdot: DMatrix::zeros(nc, nc),
             chol: DMatrix::zeros(nc, nc),
+            csin: vec![T::zero(); nc],
+            ccos: vec![T::zero(); nc],
+            oicj: vec![Force::zero(); n],
+            obcj: vec![Force::zero(); n],
+            oicj_rate: vec![Force::zero(); n],
         }
     }
 

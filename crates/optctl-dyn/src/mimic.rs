@@ -23,9 +23,6 @@ use crate::model::{JointLimits, Model};
 use crate::scalar::Scalar;
 use nalgebra::DMatrix;
 
-mod write_plan;
-pub(crate) use write_plan::WritePlan;
-
 /// How a URDF's `<mimic>` elements are read.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum MimicMode {
@@ -102,8 +99,19 @@ pub(crate) struct Coupling<T: Scalar = f64> {
     /// a coupled pass zeroes only these before accumulating; empty when they are most of
     /// the matrix (it is then zeroed whole).
     pub(crate) pattern: Vec<usize>,
-    /// Which puts of the `Mdot` pass store and which add ([`WritePlan::tree`]).
-    pub(crate) tree_plan: WritePlan,
+    /// Per body `j`: the end (exclusive) of the run of consecutive bodies from `j` whose
+    /// joints share `j`'s coordinate (`j + 1` without coupling). A pass that pairs body
+    /// `i` with a range of bodies sums each run's vectors and pairs once per run.
+    pub(crate) run_end: Vec<usize>,
+    /// Per body: whether no other body of its coordinate is an ancestor or a descendant
+    /// of it. Such a body is the only one of its coordinate on any path to the root, so a
+    /// pass that writes one output per (body on the path, body) pair stores its value
+    /// instead of adding it.
+    pub(crate) alone: Vec<bool>,
+    /// Per body `i` of a run (see `run_end`) of two or more bodies whose paths to the
+    /// root all leave the run at one body `e`: `Some(e)`. The CRBA carries the run's
+    /// forces up to `e` one by one, and from there as one sum.
+    pub(crate) run_exit: Vec<Option<usize>>,
     /// The body whose joint is coordinate `c`.
     pub(crate) coord_body: Vec<usize>,
     /// Names of the coordinates (their joints' names).
@@ -268,13 +276,42 @@ impl Coupling<f64> {
         } else {
             body_parents.to_vec()
         };
-        let tree_plan = if coupled {
-            WritePlan::tree(&coord, nc, body_parents)
-        } else {
-            WritePlan::default()
-        };
         if 2 * pattern.len() > nc * nc {
             pattern.clear();
+        }
+        let mut alone = vec![true; n];
+        for i in 0..n {
+            let mut a = body_parents[i];
+            while let Some(k) = a {
+                if coord[k] == coord[i] {
+                    alone[i] = false;
+                    alone[k] = false;
+                }
+                a = body_parents[k];
+            }
+        }
+        let mut run_end: Vec<usize> = (1..=n).collect();
+        for j in (0..n.saturating_sub(1)).rev() {
+            if coupled && coord[j + 1] == coord[j] {
+                run_end[j] = run_end[j + 1];
+            }
+        }
+        let mut run_exit = vec![None; n];
+        let mut start = 0;
+        while start < n {
+            let end = run_end[start];
+            let exit = |i: usize| {
+                let mut a = body_parents[i];
+                while let Some(k) = a.filter(|&k| (start..end).contains(&k)) {
+                    a = body_parents[k];
+                }
+                a
+            };
+            let e = exit(start);
+            if end - start > 1 && e.is_some() && (start..end).all(|i| exit(i) == e) {
+                run_exit[start..end].fill(e);
+            }
+            start = end;
         }
         let own_trig = (0..n)
             .filter(|&i| {
@@ -290,7 +327,9 @@ impl Coupling<f64> {
             map: (0..n).map(|i| (coord[i], mult[i], offset[i])).collect(),
             own_trig,
             pattern,
-            tree_plan,
+            run_end,
+            alone,
+            run_exit,
             coord_body,
             limits: coord_limits,
             mimics,
@@ -308,7 +347,9 @@ impl Coupling<f64> {
                 .collect(),
             own_trig: self.own_trig.clone(),
             pattern: self.pattern.clone(),
-            tree_plan: self.tree_plan.clone(),
+            run_end: self.run_end.clone(),
+            alone: self.alone.clone(),
+            run_exit: self.run_exit.clone(),
             coord_body: self.coord_body.clone(),
             names: self.names.clone(),
             limits: self.limits.clone(),
@@ -342,6 +383,17 @@ pub(crate) struct PutRow<T> {
     coord: usize,
     col: usize,
     mult: T,
+}
+
+impl<T: Scalar> PutRow<T> {
+    /// The same entries with weight 1 on this side (for a value that carries it).
+    #[inline(always)]
+    pub(crate) fn unit(self) -> PutRow<T> {
+        PutRow {
+            mult: T::one(),
+            ..self
+        }
+    }
 }
 
 /// The coordinate map applied inside the recursions: joint values from coordinates on the

@@ -91,6 +91,100 @@ fn urdf(finger2_mass: f64) -> String {
     s
 }
 
+/// A gripper as published ones are built: on the wrist `w` of a two-joint arm, the
+/// source `g` and five followers (`ga` below `g`, `gb` and `gd` beside it, `gc` below
+/// `gb`, `ge` a slider below `gd`; multipliers -1, 1, -1, 0.7 with an offset, 0.02), one
+/// run of consecutive bodies on one coordinate whose paths all leave it at `w`; then a
+/// plain joint `h1` in another branch.
+fn gripper_urdf() -> String {
+    let link = |name: &str, m: f64, c: [f64; 3]| {
+        format!(
+            r#"<link name="{name}"><inertial><origin xyz="{} {} {}" rpy="0.3 -0.2 0.1"/><mass value="{m}"/>
+            <inertia ixx="{}" ixy="0.0004" ixz="-0.0003" iyy="{}" iyz="0.0002" izz="{}"/></inertial></link>"#,
+            c[0],
+            c[1],
+            c[2],
+            0.02 * m,
+            0.025 * m,
+            0.03 * m
+        )
+    };
+    let joint = |name: &str,
+                 kind: &str,
+                 parent: &str,
+                 child: &str,
+                 xyz: &str,
+                 axis: &str,
+                 mimic: &str| {
+        format!(
+            r#"<joint name="{name}" type="{kind}"><parent link="{parent}"/><child link="{child}"/>
+            <origin xyz="{xyz}" rpy="-0.1 0.3 0.2"/><axis xyz="{axis}"/>
+            <limit lower="-2" upper="2" effort="50" velocity="3"/>{mimic}</joint>"#
+        )
+    };
+    let follows = |m: &str, o: &str| format!(r#"<mimic joint="g" multiplier="{m}" offset="{o}"/>"#);
+    let mut s = String::from(r#"<robot name="gripper_tree"><link name="base"/>"#);
+    for (k, name) in ["a1", "a2", "w", "g", "ga", "gb", "gc", "gd", "ge", "h1"]
+        .iter()
+        .enumerate()
+    {
+        let f = k as f64;
+        s += &link(name, 1.5 - 0.12 * f, [0.01 * f, 0.02, 0.05 - 0.003 * f]);
+    }
+    s += &joint("a1", "revolute", "base", "a1", "0 0 0.3", "0 0 1", "");
+    s += &joint("a2", "revolute", "a1", "a2", "0.1 0 0.3", "0 1 0", "");
+    s += &joint("w", "revolute", "a2", "w", "0 0.1 0.3", "1 0 0", "");
+    s += &joint("g", "revolute", "w", "g", "0.02 0 0.1", "0 0 1", "");
+    s += &joint(
+        "ga",
+        "revolute",
+        "g",
+        "ga",
+        "0 0.03 0.05",
+        "0 1 0",
+        &follows("-1", "0"),
+    );
+    s += &joint(
+        "gb",
+        "revolute",
+        "w",
+        "gb",
+        "-0.02 0 0.1",
+        "0 0 1",
+        &follows("1", "0"),
+    );
+    s += &joint(
+        "gc",
+        "revolute",
+        "gb",
+        "gc",
+        "0 -0.03 0.05",
+        "0 1 0",
+        &follows("-1", "0"),
+    );
+    s += &joint(
+        "gd",
+        "revolute",
+        "w",
+        "gd",
+        "0 0.02 0.1",
+        "1 0 0",
+        &follows("0.7", "0.1"),
+    );
+    s += &joint(
+        "ge",
+        "prismatic",
+        "gd",
+        "ge",
+        "0 0 0.04",
+        "0 1 0",
+        &follows("0.02", "0"),
+    );
+    s += &joint("h1", "revolute", "a1", "h1", "-0.1 0 0.2", "0 1 0", "");
+    s += "</robot>";
+    s
+}
+
 fn load(xml: &str, mode: MimicMode) -> Result<Model, ModelError> {
     Model::from_urdf_str_with(xml, "mimic_tree", &UrdfOptions::default().mimic(mode))
 }
@@ -98,9 +192,13 @@ fn load(xml: &str, mode: MimicMode) -> Result<Model, ModelError> {
 /// The coupled model, the independent one, and `P` (`nbodies x dof`) and `o` with the
 /// independent model's joints (body order, which is the same in both).
 fn models(finger2_mass: f64) -> (Model, Model, DMatrix<f64>, DVector<f64>) {
-    let xml = urdf(finger2_mass);
-    let coupled = load(&xml, MimicMode::Coupled).unwrap();
-    let full = load(&xml, MimicMode::Independent).unwrap();
+    models_of(&urdf(finger2_mass))
+}
+
+/// [`models`] of a URDF text.
+fn models_of(xml: &str) -> (Model, Model, DMatrix<f64>, DVector<f64>) {
+    let coupled = load(xml, MimicMode::Coupled).unwrap();
+    let full = load(xml, MimicMode::Independent).unwrap();
     assert_eq!(coupled.all_joint_names(), full.joint_names());
     let (nb, n) = (coupled.nbodies(), coupled.dof());
     let mut p = DMatrix::zeros(nb, n);
@@ -162,7 +260,25 @@ fn resolution_flattens_chains_across_branches() {
 
 #[test]
 fn every_term_is_the_reduced_full_term() {
-    let (model, full, p, o) = models(0.3);
+    every_term_reduced(models(0.3));
+}
+
+#[test]
+fn every_term_of_a_gripper_run_is_the_reduced_full_term() {
+    let models = models_of(&gripper_urdf());
+    let names = models.0.all_joint_names();
+    let coords: Vec<usize> = (0..models.0.nbodies())
+        .map(|i| models.0.joint_coordinate(i).0)
+        .collect();
+    // The fixture: bodies 3..9 (g .. ge, consecutive) share g's coordinate, h1 comes after.
+    assert_eq!(names[3], "g");
+    assert_eq!(names[9], "h1");
+    assert!(coords[3..9].iter().all(|&c| c == coords[3]));
+    assert_eq!(models.0.dof(), 5);
+    every_term_reduced(models);
+}
+
+fn every_term_reduced((model, full, p, o): (Model, Model, DMatrix<f64>, DVector<f64>)) {
     let (n, nb) = (model.dof(), model.nbodies());
     let mut d = Data::new(&model);
     let mut df = Data::new(&full);

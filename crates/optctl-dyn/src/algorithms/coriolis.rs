@@ -38,6 +38,11 @@ fn pass<T: Scalar, const C: bool>(model: &Model<T>, data: &mut Data<T>, q: &[T],
         let l = mat_vec(&y.i, &v.ang) + cross(&y.h, &v.lin);
         data.obc[i] = data.oydot[i].coriolis_factor(&l);
     }
+    if C {
+        coupled_backward(model, data);
+        return;
+    }
+    // Backward.
     // Backward.
     for i in (0..n).rev() {
         let yc = data.oycrb[i];
@@ -56,6 +61,52 @@ fn pass<T: Scalar, const C: bool>(model: &Model<T>, data: &mut Data<T>, q: &[T],
             model.put_entry::<C>(&mut data.c, i, j, cij);
             k = model.parents[j];
         }
+        if let Some(p) = model.parents[i] {
+            data.oycrb[p] += yc;
+            data.obc[p] += bc;
+        }
+    }
+}
+
+/// The backward pass with coupled mimic joints, into `C_r = P' C P`. Body `i` writes the
+/// entries of its whole subtree: `C_ij` (row `i`) and `C_ji` (column `i`) for each `j` in
+/// it, from the forces `ocf_j`, `Ic_j J_j` and `Bc_j' J_j` that body `j` left behind
+/// (composites of a subtree are final once its root is done). A run of consecutive `j`
+/// on one coordinate `c` enters as one pairing with the run's sums of those forces, each
+/// body's times its multiplier: `C_r[c_i, c] += mult_i J_i . sum mult_j ocf_j` and
+/// `C_r[c, c_i] += mult_i (dJ_i . sum mult_j Ic_j J_j + J_i . sum mult_j Bc_j' J_j)`.
+#[inline(always)]
+fn coupled_backward<T: Scalar>(model: &Model<T>, data: &mut Data<T>) {
+    let n = model.nbodies();
+    let rows = data.c.nrows();
+    let map = &model.coupling.map;
+    let run_end = &model.coupling.run_end;
+    for i in (0..n).rev() {
+        let yc = data.oycrb[i];
+        let bc: CoriolisFactor<T> = data.obc[i];
+        let (ji, dji) = (data.oj[i], data.odj[i]);
+        let (ci, mi, _) = map[i];
+        let cf = (yc.mul_motion(&dji) + bc.apply(&ji)).scale(mi);
+        let icj = yc.mul_motion(&ji).scale(mi);
+        let bcj = bc.apply_transposed(&ji).scale(mi);
+        let s = data.c.as_mut_slice();
+        s[ci + ci * rows] += mi * ji.dot(&cf);
+        let end = model.subtree_end[i];
+        let mut j = i + 1;
+        while j < end {
+            let stop = run_end[j].min(end);
+            let (mut f, mut a, mut r) = (data.ocf[j], data.oicj[j], data.obcj[j]);
+            for k in j + 1..stop {
+                f += data.ocf[k];
+                a += data.oicj[k];
+                r += data.obcj[k];
+            }
+            let cj = map[j].0;
+            s[ci + cj * rows] += mi * ji.dot(&f);
+            s[cj + ci * rows] += mi * (dji.dot(&a) + ji.dot(&r));
+            j = stop;
+        }
+        (data.ocf[i], data.oicj[i], data.obcj[i]) = (cf, icj, bcj);
         if let Some(p) = model.parents[i] {
             data.oycrb[p] += yc;
             data.obc[p] += bc;

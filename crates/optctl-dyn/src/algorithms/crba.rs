@@ -2,8 +2,10 @@
 
 use super::kinematics::{joint_sin_cos, joint_transform};
 use crate::data::Data;
+use crate::mimic::PutRow;
 use crate::model::Model;
 use crate::scalar::Scalar;
+use crate::spatial::Force;
 use nalgebra::DMatrix;
 
 /// Composite-rigid-body algorithm (Featherstone, RBDA Table 6.2, body frames): `M(q)` of
@@ -28,6 +30,8 @@ fn crba_pass<T: Scalar, const C: bool>(model: &Model<T>, data: &mut Data<T>, q: 
     // last one added to the parent (children are visited from the highest index, and no
     // index lies between i and i + 1), carried in a local instead of a store and a load.
     let mut carried: Option<crate::spatial::Inertia<T>> = None;
+    // The forces of the bodies of a run, carried to its exit body and summed.
+    let mut run_sum = Force::zero();
     for i in (0..n).rev() {
         let mut yc = data.ycrb[i];
         if let Some(c) = carried.take() {
@@ -46,6 +50,10 @@ fn crba_pass<T: Scalar, const C: bool>(model: &Model<T>, data: &mut Data<T>, q: 
         model.put_entry::<C>(&mut data.m, i, i, model.joints[i].project(&f));
         // Body i's coordinate, column offset and multiplier, looked up once per column.
         let row = model.put_row::<C>(data.m.nrows(), i);
+        if let Some(e) = model.coupling.run_exit[i].filter(|_| C) {
+            run_sum = run_member(model, data, &row, (i, e), f, run_sum);
+            continue;
+        }
         let mut j = i;
         while let Some(p) = model.parents[j] {
             f = data.li_x[j].act_force(&f);
@@ -54,4 +62,40 @@ fn crba_pass<T: Scalar, const C: bool>(model: &Model<T>, data: &mut Data<T>, q: 
             model.put_symmetric_from::<C>(&mut data.m, &row, j, mij);
         }
     }
+}
+
+/// Body `i` of a run on one coordinate whose paths to the root all leave the run at body
+/// `e` (`Coupling::run_exit`), with its force `f = Ic_i S_i`: the entries up to `e` body by
+/// body, then `mult_i eXi f` added to the run's `sum`, which the run's first body (visited
+/// last) carries from `e` to the root as one force. Returns the sum still to carry.
+#[inline(always)]
+fn run_member<T: Scalar>(
+    model: &Model<T>,
+    data: &mut Data<T>,
+    row: &PutRow<T>,
+    (i, e): (usize, usize),
+    mut f: Force<T>,
+    sum: Force<T>,
+) -> Force<T> {
+    let mut j = i;
+    while let Some(p) = model.parents[j].filter(|&p| p != e) {
+        f = data.li_x[j].act_force(&f);
+        j = p;
+        model.put_symmetric_from::<true>(&mut data.m, row, j, model.joints[j].project(&f));
+    }
+    let sum = sum
+        + data.li_x[j]
+            .act_force(&f)
+            .scale(model.joint_coordinate(i).1);
+    if i > 0 && model.coupling.run_end[i - 1] != i {
+        return sum;
+    }
+    let (row, mut f, mut j) = (row.unit(), sum, e);
+    loop {
+        model.put_symmetric_from::<true>(&mut data.m, &row, j, model.joints[j].project(&f));
+        let Some(p) = model.parents[j] else { break };
+        f = data.li_x[j].act_force(&f);
+        j = p;
+    }
+    Force::zero()
 }

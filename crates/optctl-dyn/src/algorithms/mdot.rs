@@ -11,7 +11,8 @@ use nalgebra::DMatrix;
 /// `dIc_i = sum_k (v_k x* Y_k - Y_k v_k x)` ([`crate::spatial::Inertia::variation`]),
 /// `Mdot_ji = dJ_j' (Ic_i J_i) + J_j' (dIc_i J_i + Ic_i dJ_i)`.
 /// Results: `Mdot` in `data.mdot` and, as a by-product, `M(q)` in `data.m`. Overwrites the
-/// root-frame fields `ov`, `oj`, `odj`, `oycrb`, `oydot` and the kinematics.
+/// root-frame fields `ov`, `oj`, `odj`, `oycrb`, `oydot` and the kinematics (and, with
+/// coupled mimic joints, `oicj` and `oicj_rate`).
 pub fn mass_matrix_derivative<'a, T: Scalar>(
     model: &Model<T>,
     data: &'a mut Data<T>,
@@ -26,30 +27,77 @@ pub fn mass_matrix_derivative<'a, T: Scalar>(
 fn pass<T: Scalar, const C: bool>(model: &Model<T>, data: &mut Data<T>, q: &[T], qd: &[T]) {
     let n = model.nbodies();
     world_velocities::<_, C>(model, data, q, qd);
-    let plan = &model.coupling.tree_plan;
-    model.begin_planned::<C>(plan, &mut data.m);
-    model.begin_planned::<C>(plan, &mut data.mdot);
+    if C {
+        coupled_backward(model, data);
+        return;
+    }
     for i in (0..n).rev() {
         let yc = data.oycrb[i];
         let yd = data.oydot[i];
         let (ji, dji) = (data.oj[i], data.odj[i]);
         let f = yc.mul_motion(&ji);
         let df = yd.apply(&ji) + yc.mul_motion(&dji);
-        // Bit d: whether the d-th put of this body stores (else it adds), as planned.
-        let mut first = model.first_writes::<C>(plan, i);
-        let store = first & 1 != 0;
-        model.write_entry::<C>(&mut data.m, i, i, ji.dot(&f), store);
-        model.write_entry::<C>(&mut data.mdot, i, i, dji.dot(&f) + ji.dot(&df), store);
+        data.m[(i, i)] = ji.dot(&f);
+        data.mdot[(i, i)] = dji.dot(&f) + ji.dot(&df);
         let mut k = model.parents[i];
         while let Some(j) = k {
             let mji = data.oj[j].dot(&f);
             let dji = data.odj[j].dot(&f) + data.oj[j].dot(&df);
-            first >>= 1;
-            let out = (&mut data.m, &mut data.mdot);
-            model.write_symmetric2::<C>(out, j, i, (mji, dji), first & 1 != 0);
+            (data.m[(j, i)], data.m[(i, j)]) = (mji, mji);
+            (data.mdot[(j, i)], data.mdot[(i, j)]) = (dji, dji);
             k = model.parents[j];
         }
         if let Some(p) = model.parents[i] {
+            data.oycrb[p] += yc;
+            data.oydot[p] += yd;
+        }
+    }
+}
+
+/// The backward pass with coupled mimic joints, into `P' M P` and `P' Mdot P`. Body `j`
+/// writes the entries of its whole subtree, `M_ji = J_j . f_i` and
+/// `Mdot_ji = dJ_j . f_i + J_j . df_i` (and their transposes), from the forces
+/// `f_i = Ic_i J_i` and `df_i = dIc_i J_i + Ic_i dJ_i` that body `i` left behind
+/// (composites of a subtree are final once its root is done). A run of consecutive `i` on
+/// one coordinate `c` enters as one pairing with the run's sums of those forces, each
+/// body's times its multiplier (`Coupling::run_end`).
+#[inline(always)]
+fn coupled_backward<T: Scalar>(model: &Model<T>, data: &mut Data<T>) {
+    let n = model.nbodies();
+    let rows = data.m.nrows();
+    let (map, run_end) = (&model.coupling.map, &model.coupling.run_end);
+    model.begin_matrix::<true>(&mut data.m);
+    model.begin_matrix::<true>(&mut data.mdot);
+    for j in (0..n).rev() {
+        let yc = data.oycrb[j];
+        let yd = data.oydot[j];
+        let (jj, djj) = (data.oj[j], data.odj[j]);
+        let (cj, mj, _) = map[j];
+        let f = yc.mul_motion(&jj).scale(mj);
+        let df = (yd.apply(&jj) + yc.mul_motion(&djj)).scale(mj);
+        let (sm, sd) = (data.m.as_mut_slice(), data.mdot.as_mut_slice());
+        sm[cj + cj * rows] += mj * jj.dot(&f);
+        sd[cj + cj * rows] += mj * (djj.dot(&f) + jj.dot(&df));
+        let end = model.subtree_end[j];
+        let mut i = j + 1;
+        while i < end {
+            let stop = run_end[i].min(end);
+            let (mut a, mut b) = (data.oicj[i], data.oicj_rate[i]);
+            for k in i + 1..stop {
+                a += data.oicj[k];
+                b += data.oicj_rate[k];
+            }
+            let ci = map[i].0;
+            let (mji, dji) = (mj * jj.dot(&a), mj * (djj.dot(&a) + jj.dot(&b)));
+            let (k, l) = (cj + ci * rows, ci + cj * rows);
+            sm[k] += mji;
+            sm[l] += mji;
+            sd[k] += dji;
+            sd[l] += dji;
+            i = stop;
+        }
+        (data.oicj[j], data.oicj_rate[j]) = (f, df);
+        if let Some(p) = model.parents[j] {
             data.oycrb[p] += yc;
             data.oydot[p] += yd;
         }

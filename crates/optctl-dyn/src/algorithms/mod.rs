@@ -57,7 +57,6 @@ macro_rules! dispatch_coupled {
         }
     };
 }
-pub(crate) use dispatch_coupled;
 
 /// Evaluates `$body` with `$j` bound to a copy of the joint `$joint` whose kind and axis
 /// are literals in each arm (axis `X`, `Y` or `Z`; any other axis keeps its runtime

@@ -30,7 +30,6 @@
 
 use super::body::{BodyRegressor, inertia_pairing};
 use crate::algorithms::check_len;
-use crate::algorithms::dispatch_coupled;
 use crate::coriolis_variant::CoriolisVariant;
 use crate::data::Data;
 use crate::joint::{Joint, JointKind};
@@ -97,11 +96,11 @@ struct MdotArg<'a, T: Scalar> {
 }
 
 impl<T: Scalar> MdotArg<'_, T> {
+    /// `u_k` from the joint values `qd_k` and `uvec_k`.
     #[inline(always)]
-    fn at<const C: bool>(&self, model: &Model<T>, qd: &[T], k: usize) -> T {
-        let qdk = model.joint_rate::<C>(qd, k);
+    fn at(&self, qdk: T, k: usize) -> T {
         match self.uvec {
-            Some((u, c)) => qdk * self.uq + model.joint_rate::<C>(u, k) * c,
+            Some((u, c)) => qdk * self.uq + u[k] * c,
             None => qdk * self.uq,
         }
     }
@@ -144,11 +143,18 @@ fn put<T: Scalar, const C: bool>(
     row: &[T; 10],
 ) {
     if C {
-        // Row i of the full regressor onto its coordinate: Y_r = P' Y.
+        // Row i of the full regressor onto its coordinate: Y_r = P' Y. Block k is written
+        // once per body on the path of k; only bodies sharing a coordinate on one path add.
         let (c, m, _) = model.joint_coordinate(i);
         let block = &mut y[10 * k * n + c..];
-        for (p, v) in row.iter().enumerate() {
-            block[p * n] += m * *v;
+        if model.coupling.alone[i] {
+            for (p, v) in row.iter().enumerate() {
+                block[p * n] = m * *v;
+            }
+        } else {
+            for (p, v) in row.iter().enumerate() {
+                block[p * n] += m * *v;
+            }
         }
         return;
     }
@@ -259,9 +265,48 @@ pub(crate) fn rigid_columns<T: Scalar>(
             (a, vel, t11)
         }
     };
-    dispatch_coupled!(model, run::<T>(model, data, q, qd, acc, vel, c, out))
+    if !model.is_coupled() {
+        return run::<T, false>(model, data, q, qd, acc, vel, c, out);
+    }
+    // Coupled: the inputs at the joints, once; the recursion then reads them by body.
+    let mut at = std::mem::take(&mut data.regressor.joints);
+    for k in 0..model.nbodies() {
+        at.q[k] = model.joint_position::<true>(q, k);
+        at.qd[k] = model.joint_rate::<true>(qd, k);
+        at.acc[k] = model.joint_rate::<true>(acc, k);
+    }
+    let second = match vel {
+        Velocity::Free(w)
+        | Velocity::Scaled {
+            mdot: MdotArg {
+                uvec: Some((w, _)), ..
+            },
+            ..
+        } => Some(w),
+        _ => None,
+    };
+    if let Some(w) = second {
+        for k in 0..model.nbodies() {
+            at.w[k] = model.joint_rate::<true>(w, k);
+        }
+    }
+    let vel = match vel {
+        Velocity::Qd => Velocity::Qd,
+        Velocity::Free(_) => Velocity::Free(&at.w),
+        Velocity::Scaled { lambda, mdot } => Velocity::Scaled {
+            lambda,
+            mdot: MdotArg {
+                uq: mdot.uq,
+                uvec: mdot.uvec.map(|(_, s)| (&at.w[..], s)),
+            },
+        },
+    };
+    run::<T, true>(model, data, &at.q, &at.qd, &at.acc, vel, c, out);
+    data.regressor.joints = at;
 }
 
+/// The recursion on the inputs at the joints (`q`, `qd`, `acc` and `vel`'s vector one value
+/// per body); `C`: the rows go onto coordinates ([`put`]).
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
 fn run<T: Scalar, const C: bool>(
@@ -286,9 +331,9 @@ fn run<T: Scalar, const C: bool>(
     let has_second = has_u || matches!(vel, Velocity::Free(_));
     for k in 0..model.nbodies() {
         let joint = &model.joints[k];
-        let x = joint.transform(model.joint_position::<C>(q, k));
+        let x = joint.transform(q[k]);
         let parent = model.parents[k];
-        let qdk = model.joint_rate::<C>(qd, k);
+        let qdk = qd[k];
         let vk = match parent {
             Some(p) => x.inv_act_motion(&data.v[p]) + joint.motion(qdk),
             None => joint.motion(qdk),
@@ -296,9 +341,9 @@ fn run<T: Scalar, const C: bool>(
         // Second velocity-like twist (W or U) and the joint rate multiplying dJ_k.
         let (second_rate, rate) = match vel {
             Velocity::Qd => (zero, qdk),
-            Velocity::Free(w) => (model.joint_rate::<C>(w, k), model.joint_rate::<C>(w, k)),
+            Velocity::Free(w) => (w[k], w[k]),
             Velocity::Scaled { lambda, mdot } => {
-                let uk = mdot.at::<C>(model, qd, k);
+                let uk = mdot.at(qdk, k);
                 (uk, qdk * lambda + uk * half)
             }
         };
@@ -313,7 +358,7 @@ fn run<T: Scalar, const C: bool>(
         let bp = (match parent {
             Some(p) => x.inv_act_motion(&data.regressor.bp[p]),
             None => x.inv_act_motion(&a0),
-        } + joint.motion(model.joint_rate::<C>(acc, k)))
+        } + joint.motion(acc[k]))
             + joint.cross_motion(&vk, rate);
         let yb = match vel {
             Velocity::Qd => {
@@ -374,7 +419,7 @@ fn run<T: Scalar, const C: bool>(
             let mut row = yb.project(&s);
             if has_u {
                 add_half(&mut row, &inertia_pairing(&w.cross_motion(&s), &second));
-                w = w - s.scale(model.joint_rate::<C>(qd, i));
+                w = w - s.scale(qd[i]);
             }
             put::<T, C>(model, out, n, i, k, &row);
             match model.parents[i] {
