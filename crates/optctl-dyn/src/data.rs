@@ -26,10 +26,6 @@ pub struct Data<T: Scalar = f64> {
     /// Joint positions of the bodies, `q_i = mult_i q_c + offset_i` (written by the
     /// kinematics of a model with coupled mimic joints only; see [`crate::mimic`]).
     pub jq: Vec<T>,
-    /// `sin`, `cos` of the coordinates (kinematics of a coupled model only).
-    pub csin: Vec<T>,
-    /// See `csin`.
-    pub ccos: Vec<T>,
     /// `sin q_i` (revolute joints; from the last kinematics pass).
     pub sin: Vec<T>,
     /// `cos q_i`.
@@ -224,8 +220,6 @@ impl<T: Scalar> Data<T> {
             c: DMatrix::zeros(nc, nc),
             mdot: DMatrix::zeros(nc, nc),
             chol: DMatrix::zeros(nc, nc),
-            csin: vec![T::zero(); nc],
-            ccos: vec![T::zero(); nc],
             oicj: vec![Force::zero(); n],
             obcj: vec![Force::zero(); n],
             oicj_rate: vec![Force::zero(); n],

@@ -112,6 +112,9 @@ pub(crate) struct Coupling<T: Scalar = f64> {
     /// root all leave the run at one body `e`: `Some(e)`. The CRBA carries the run's
     /// forces up to `e` one by one, and from there as one sum.
     pub(crate) run_exit: Vec<Option<usize>>,
+    /// The number of leading bodies that are coordinates `0, 1, ...` themselves (every
+    /// body without coupling): body `i` below it has coordinate `i`, multiplier 1, offset 0.
+    pub(crate) plain_prefix: usize,
     /// The body whose joint is coordinate `c`.
     pub(crate) coord_body: Vec<usize>,
     /// Names of the coordinates (their joints' names).
@@ -296,6 +299,9 @@ impl Coupling<f64> {
                 run_end[j] = run_end[j + 1];
             }
         }
+        let plain_prefix = (0..n)
+            .position(|i| !(coord[i] == i && mult[i] == 1.0 && offset[i] == 0.0))
+            .unwrap_or(n);
         let mut run_exit = vec![None; n];
         let mut start = 0;
         while start < n {
@@ -330,6 +336,7 @@ impl Coupling<f64> {
             run_end,
             alone,
             run_exit,
+            plain_prefix,
             coord_body,
             limits: coord_limits,
             mimics,
@@ -350,6 +357,7 @@ impl Coupling<f64> {
             run_end: self.run_end.clone(),
             alone: self.alone.clone(),
             run_exit: self.run_exit.clone(),
+            plain_prefix: self.plain_prefix,
             coord_body: self.coord_body.clone(),
             names: self.names.clone(),
             limits: self.limits.clone(),
@@ -411,11 +419,22 @@ impl<T: Scalar> Model<T> {
             q[i]
         }
     }
+    /// Position of body `i`'s joint after the kinematics gathered `jq`
+    /// ([`joint_sin_cos`](crate::algorithms::kinematics)): `q_i` itself in the plain prefix
+    /// (and without coupling), else `jq_i`.
+    #[inline(always)]
+    pub(crate) fn joint_q<const C: bool>(&self, jq: &[T], q: &[T], i: usize) -> T {
+        if C && i >= self.coupling.plain_prefix {
+            jq[i]
+        } else {
+            q[i]
+        }
+    }
     /// A rate (velocity, acceleration, any `qd`-like vector) of body `i`'s joint:
     /// `mult_i x_c`.
     #[inline(always)]
     pub(crate) fn joint_rate<const C: bool>(&self, x: &[T], i: usize) -> T {
-        if C {
+        if C && i >= self.coupling.plain_prefix {
             let (c, m, _) = self.coupling.map[i];
             m * x[c]
         } else {

@@ -10,11 +10,15 @@ use crate::spatial::Transform;
 
 /// Fills `data.sin`, `data.cos` with `sin q_i`, `cos q_i` for the revolute joints
 /// ([`Scalar::sin_cos_slice`]: for `f64` all joints, in one pass that pipelines ahead of
-/// the recursions). With coupled mimic joints that pass runs over the coordinates, and one
-/// loop over the bodies reads the one entry `(c, mult, offset)` of each to gather
-/// `q_i = mult q_c + offset` into `data.jq` and `sin q_i = mult sin q_c`,
+/// the recursions). With coupled mimic joints that pass runs over the coordinates, into the
+/// first `dof` slots: the bodies before the first mimic joint (`Coupling::plain_prefix`)
+/// are coordinates `0, 1, ...` in order, so their values are in place. From the last body
+/// down to that prefix, one loop reads each body's entry `(c, mult, offset)` and spreads
+/// `q_i = mult q_c + offset` into `data.jq` (read by [`Model::joint_q`]) and `sin q_i = mult sin q_c`,
 /// `cos q_i = cos q_c` (exact for the multipliers 1 and -1 with offset 0 of published
-/// grippers); the other revolute joints (`Coupling::own_trig`) then evaluate their own.
+/// grippers); such a body's coordinate is below its own index, so its slot is read before
+/// it is overwritten. The other revolute joints (`Coupling::own_trig`) then evaluate their
+/// own.
 #[inline(always)]
 pub(crate) fn joint_sin_cos<T: Scalar, const C: bool>(
     model: &Model<T>,
@@ -27,17 +31,14 @@ pub(crate) fn joint_sin_cos<T: Scalar, const C: bool>(
     if C {
         let coupling = &model.coupling;
         let cb = &coupling.coord_body;
-        T::sin_cos_slice(q, &mut data.csin, &mut data.ccos, |c| revolute(cb[c]));
-        let n = coupling.map.len();
+        let (n, nc, k0) = (coupling.map.len(), q.len(), coupling.plain_prefix);
         let (jq, sin, cos) = (&mut data.jq[..n], &mut data.sin[..n], &mut data.cos[..n]);
-        // One length for the three coordinate vectors: one bound check per body, not three.
-        let nc = q.len();
-        let (q, csin, ccos) = (&q[..nc], &data.csin[..nc], &data.ccos[..nc]);
-        let out = jq.iter_mut().zip(sin.iter_mut()).zip(cos.iter_mut());
-        for (&(c, m, o), ((jq, sin), cos)) in coupling.map.iter().zip(out) {
-            *jq = m * q[c] + o;
-            *sin = m * csin[c];
-            *cos = ccos[c];
+        T::sin_cos_slice(q, &mut sin[..nc], &mut cos[..nc], |c| revolute(cb[c]));
+        for i in (k0..n).rev() {
+            let (c, m, o) = coupling.map[i];
+            jq[i] = m * q[c] + o;
+            sin[i] = m * sin[c];
+            cos[i] = cos[c];
         }
         for &i in &coupling.own_trig {
             let (s, c) = jq[i].sin_and_cos();
@@ -57,7 +58,7 @@ pub(crate) fn joint_transform<T: Scalar, const C: bool>(
     q: &[T],
     i: usize,
 ) -> Transform<T> {
-    let qi = if C { data.jq[i] } else { q[i] };
+    let qi = model.joint_q::<C>(&data.jq, q, i);
     model.joints[i].transform_sc(qi, data.sin[i], data.cos[i])
 }
 

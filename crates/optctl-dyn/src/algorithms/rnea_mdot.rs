@@ -243,7 +243,7 @@ fn pass<T: Scalar, const ADJOINT: bool, const C: bool>(
     };
     for i in 0..n {
         with_static_joint!(&model.joints[i], |joint| {
-            let qi = if C { data.jq[i] } else { q[i] };
+            let qi = model.joint_q::<C>(&data.jq, q, i);
             let x = joint.transform_sc(qi, data.sin[i], data.cos[i]);
             let (qdi, zi) = (model.joint_rate::<C>(qd, i), model.joint_rate::<C>(z, i));
             let s = qdi - zi * half;
