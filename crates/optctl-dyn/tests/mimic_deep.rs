@@ -1,8 +1,8 @@
-//! `Mdot` of a coupled model whose recursion puts more than 64 entries for one body (a
-//! 70-joint chain, then a branch): the entries written first past the 64th put of a body,
-//! those a mimic joint below its own source writes twice, and those two branches share,
-//! all equal `P' Mdot P` of the independent model, call after call on one workspace (a
-//! stale entry from the previous call would show).
+//! `Mdot` of a coupled model on a 70-joint chain with two branches: a mimic joint below
+//! its own source (entries written twice by one pair), one past the 64th body of a path,
+//! and one on another branch (entries two branches share) all give `P' Mdot P` of the
+//! independent model, call after call on one workspace (a stale entry from the previous
+//! call would show).
 
 use nalgebra::{DMatrix, DVector};
 use optctl_dyn::algorithms::{crba, mass_matrix_derivative};
