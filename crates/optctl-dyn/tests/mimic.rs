@@ -14,36 +14,42 @@ use optctl_dyn::algorithms::{
 use optctl_dyn::regressor::{regressor_paper, regressor_slotine_li, regressor_standard};
 use optctl_dyn::{Data, MimicMode, Model, ModelError, ModelWarning, UrdfOptions};
 
+/// A link with an inertial of mass `m` whose centre of mass is at `c`.
+fn link(name: &str, m: f64, c: [f64; 3]) -> String {
+    format!(
+        r#"<link name="{name}"><inertial><origin xyz="{} {} {}" rpy="0.1 0.2 0.3"/><mass value="{m}"/>
+        <inertia ixx="{}" ixy="0.001" ixz="0.002" iyy="{}" iyz="0.0005" izz="{}"/></inertial></link>"#,
+        c[0],
+        c[1],
+        c[2],
+        0.02 * m,
+        0.03 * m,
+        0.025 * m
+    )
+}
+
+/// A joint with limits and an optional `<mimic>` element.
+fn joint(
+    name: &str,
+    kind: &str,
+    parent: &str,
+    child: &str,
+    xyz: &str,
+    axis: &str,
+    mimic: &str,
+) -> String {
+    format!(
+        r#"<joint name="{name}" type="{kind}"><parent link="{parent}"/><child link="{child}"/>
+        <origin xyz="{xyz}" rpy="0.2 -0.1 0.4"/><axis xyz="{axis}"/>
+        <limit lower="-2" upper="2" effort="50" velocity="3"/>{mimic}</joint>"#
+    )
+}
+
 /// A tree with a gripper (`f2` mimics `f1` with -1 on another branch), a joint that
 /// mimics one later in the document and in another branch (`b1` follows `e2`), and a
 /// chain of mimics (`b2` follows `b1`, which follows `e2`). The massless `f2` finger is
 /// only possible coupled.
 fn urdf(finger2_mass: f64) -> String {
-    let link = |name: &str, m: f64, c: [f64; 3]| {
-        format!(
-            r#"<link name="{name}"><inertial><origin xyz="{} {} {}" rpy="0.1 0.2 0.3"/><mass value="{m}"/>
-            <inertia ixx="{}" ixy="0.001" ixz="0.002" iyy="{}" iyz="0.0005" izz="{}"/></inertial></link>"#,
-            c[0],
-            c[1],
-            c[2],
-            0.02 * m,
-            0.03 * m,
-            0.025 * m
-        )
-    };
-    let joint = |name: &str,
-                 kind: &str,
-                 parent: &str,
-                 child: &str,
-                 xyz: &str,
-                 axis: &str,
-                 mimic: &str| {
-        format!(
-            r#"<joint name="{name}" type="{kind}"><parent link="{parent}"/><child link="{child}"/>
-            <origin xyz="{xyz}" rpy="0.2 -0.1 0.4"/><axis xyz="{axis}"/>
-            <limit lower="-2" upper="2" effort="50" velocity="3"/>{mimic}</joint>"#
-        )
-    };
     let mut s = String::from(r#"<robot name="mimic_tree"><link name="base"/>"#);
     s += &link("l1", 2.0, [0.1, 0.0, 0.2]);
     s += &link("l2", 1.5, [0.0, 0.1, 0.15]);
@@ -97,90 +103,65 @@ fn urdf(finger2_mass: f64) -> String {
 /// run of consecutive bodies on one coordinate whose paths all leave it at `w`; then a
 /// plain joint `h1` in another branch.
 fn gripper_urdf() -> String {
-    let link = |name: &str, m: f64, c: [f64; 3]| {
-        format!(
-            r#"<link name="{name}"><inertial><origin xyz="{} {} {}" rpy="0.3 -0.2 0.1"/><mass value="{m}"/>
-            <inertia ixx="{}" ixy="0.0004" ixz="-0.0003" iyy="{}" iyz="0.0002" izz="{}"/></inertial></link>"#,
-            c[0],
-            c[1],
-            c[2],
-            0.02 * m,
-            0.025 * m,
-            0.03 * m
-        )
-    };
-    let joint = |name: &str,
-                 kind: &str,
-                 parent: &str,
-                 child: &str,
-                 xyz: &str,
-                 axis: &str,
-                 mimic: &str| {
-        format!(
-            r#"<joint name="{name}" type="{kind}"><parent link="{parent}"/><child link="{child}"/>
-            <origin xyz="{xyz}" rpy="-0.1 0.3 0.2"/><axis xyz="{axis}"/>
-            <limit lower="-2" upper="2" effort="50" velocity="3"/>{mimic}</joint>"#
-        )
-    };
-    let follows = |m: &str, o: &str| format!(r#"<mimic joint="g" multiplier="{m}" offset="{o}"/>"#);
     let mut s = String::from(r#"<robot name="gripper_tree"><link name="base"/>"#);
-    for (k, name) in ["a1", "a2", "w", "g", "ga", "gb", "gc", "gd", "ge", "h1"]
-        .iter()
-        .enumerate()
-    {
+    // (joint = child link, kind, parent, origin, axis, multiplier and offset on `g`)
+    let joints = [
+        ("a1", "revolute", "base", "0 0 0.3", "0 0 1", None),
+        ("a2", "revolute", "a1", "0.1 0 0.3", "0 1 0", None),
+        ("w", "revolute", "a2", "0 0.1 0.3", "1 0 0", None),
+        ("g", "revolute", "w", "0.02 0 0.1", "0 0 1", None),
+        (
+            "ga",
+            "revolute",
+            "g",
+            "0 0.03 0.05",
+            "0 1 0",
+            Some((-1.0, 0.0)),
+        ),
+        (
+            "gb",
+            "revolute",
+            "w",
+            "-0.02 0 0.1",
+            "0 0 1",
+            Some((1.0, 0.0)),
+        ),
+        (
+            "gc",
+            "revolute",
+            "gb",
+            "0 -0.03 0.05",
+            "0 1 0",
+            Some((-1.0, 0.0)),
+        ),
+        (
+            "gd",
+            "revolute",
+            "w",
+            "0 0.02 0.1",
+            "1 0 0",
+            Some((0.7, 0.1)),
+        ),
+        (
+            "ge",
+            "prismatic",
+            "gd",
+            "0 0 0.04",
+            "0 1 0",
+            Some((0.02, 0.0)),
+        ),
+        ("h1", "revolute", "a1", "-0.1 0 0.2", "0 1 0", None),
+    ];
+    for (k, (name, ..)) in joints.iter().enumerate() {
         let f = k as f64;
         s += &link(name, 1.5 - 0.12 * f, [0.01 * f, 0.02, 0.05 - 0.003 * f]);
     }
-    s += &joint("a1", "revolute", "base", "a1", "0 0 0.3", "0 0 1", "");
-    s += &joint("a2", "revolute", "a1", "a2", "0.1 0 0.3", "0 1 0", "");
-    s += &joint("w", "revolute", "a2", "w", "0 0.1 0.3", "1 0 0", "");
-    s += &joint("g", "revolute", "w", "g", "0.02 0 0.1", "0 0 1", "");
-    s += &joint(
-        "ga",
-        "revolute",
-        "g",
-        "ga",
-        "0 0.03 0.05",
-        "0 1 0",
-        &follows("-1", "0"),
-    );
-    s += &joint(
-        "gb",
-        "revolute",
-        "w",
-        "gb",
-        "-0.02 0 0.1",
-        "0 0 1",
-        &follows("1", "0"),
-    );
-    s += &joint(
-        "gc",
-        "revolute",
-        "gb",
-        "gc",
-        "0 -0.03 0.05",
-        "0 1 0",
-        &follows("-1", "0"),
-    );
-    s += &joint(
-        "gd",
-        "revolute",
-        "w",
-        "gd",
-        "0 0.02 0.1",
-        "1 0 0",
-        &follows("0.7", "0.1"),
-    );
-    s += &joint(
-        "ge",
-        "prismatic",
-        "gd",
-        "ge",
-        "0 0 0.04",
-        "0 1 0",
-        &follows("0.02", "0"),
-    );
-    s += &joint("h1", "revolute", "a1", "h1", "-0.1 0 0.2", "0 1 0", "");
+    for (name, kind, parent, xyz, axis, mimic) in joints {
+        let mimic = mimic.map_or(String::new(), |(m, o)| {
+            format!(r#"<mimic joint="g" multiplier="{m}" offset="{o}"/>"#)
+        });
+        s += &joint(name, kind, parent, name, xyz, axis, &mimic);
+    }
     s += "</robot>";
     s
 }
