@@ -43,7 +43,6 @@ fn pass<T: Scalar, const C: bool>(model: &Model<T>, data: &mut Data<T>, q: &[T],
         return;
     }
     // Backward.
-    // Backward.
     for i in (0..n).rev() {
         let yc = data.oycrb[i];
         let bc: CoriolisFactor<T> = data.obc[i];
