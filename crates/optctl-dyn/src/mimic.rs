@@ -115,6 +115,17 @@ pub(crate) struct Coupling<T: Scalar = f64> {
     /// The number of leading bodies that are coordinates `0, 1, ...` themselves (every
     /// body without coupling): body `i` below it has coordinate `i`, multiplier 1, offset 0.
     pub(crate) plain_prefix: usize,
+    /// Per body: whether it is the last body (highest index) of its coordinate, the first
+    /// of them that a backward pass reaches: [`Model::put`] stores its value, the others
+    /// add theirs, so no zeroing before the pass.
+    pub(crate) coord_last: Vec<bool>,
+    /// Whether the CRBA and `Mdot` (which call [`Model::begin_run_matrix`]) write each entry
+    /// of their coordinate matrices once, apart from a run's diagonal entry: each
+    /// coordinate's bodies form one run (`run_end`), and the bodies of a run are siblings
+    /// (children of one body), as in a gripper whose fingers follow one joint. Their
+    /// writes then store and nothing is zeroed first (a run's diagonal entry: the CRBA sums
+    /// it and writes once; `Mdot` stores the run's last body's term and adds the others).
+    pub(crate) store_matrix: bool,
     /// The body whose joint is coordinate `c`.
     pub(crate) coord_body: Vec<usize>,
     /// Names of the coordinates (their joints' names).
@@ -319,6 +330,19 @@ impl Coupling<f64> {
             }
             start = end;
         }
+        let mut last = vec![0; nc];
+        for i in 0..n {
+            last[coord[i]] = i;
+        }
+        let coord_last = (0..n).map(|i| last[coord[i]] == i).collect();
+        // One run per coordinate (from each body, its run reaches the coordinate's last
+        // body), and a run's bodies children of one body.
+        let store_matrix = coupled
+            && (0..n).all(|i| last[coord[i]] < run_end[i])
+            && (1..n).all(|i| {
+                coord[i - 1] != coord[i]
+                    || (body_parents[i].is_some() && body_parents[i] == body_parents[i - 1])
+            });
         let own_trig = (0..n)
             .filter(|&i| {
                 coupled
@@ -337,6 +361,8 @@ impl Coupling<f64> {
             alone,
             run_exit,
             plain_prefix,
+            coord_last,
+            store_matrix,
             coord_body,
             limits: coord_limits,
             mimics,
@@ -358,6 +384,8 @@ impl Coupling<f64> {
             alone: self.alone.clone(),
             run_exit: self.run_exit.clone(),
             plain_prefix: self.plain_prefix,
+            coord_last: self.coord_last.clone(),
+            store_matrix: self.store_matrix,
             coord_body: self.coord_body.clone(),
             names: self.names.clone(),
             limits: self.limits.clone(),
@@ -394,6 +422,16 @@ pub(crate) struct PutRow<T> {
 }
 
 impl<T: Scalar> PutRow<T> {
+    /// `mult_i^2 x`: a diagonal term of body `i` weighted onto `(c_i, c_i)`.
+    #[inline(always)]
+    pub(crate) fn weight(&self, x: T) -> T {
+        self.mult * self.mult * x
+    }
+    /// The storage index of `(c_i, c_i)` (the matrix's rows are in `col = c_i rows`).
+    #[inline(always)]
+    pub(crate) fn diagonal(&self) -> usize {
+        self.coord + self.col
+    }
     /// The same entries with weight 1 on this side (for a value that carries it).
     #[inline(always)]
     pub(crate) fn unit(self) -> PutRow<T> {
@@ -441,20 +479,21 @@ impl<T: Scalar> Model<T> {
             x[i]
         }
     }
-    /// Prepares a coordinate vector to receive [`Model::put`] (zeros it when coupled).
-    #[inline(always)]
-    pub(crate) fn begin<const C: bool>(&self, out: &mut [T]) {
-        if C {
-            out.fill(T::zero());
-        }
-    }
     /// Body `i`'s joint projection `value` into the coordinate vector `out`
-    /// (`out = P' x` over all bodies): `out_c += mult_i value`.
+    /// (`out = P' x` over all bodies): `out_c = mult_i value` for the last body of
+    /// coordinate `c` (`Coupling::coord_last`), `out_c += mult_i value` for the others.
+    /// Called once per body in decreasing body order (a backward pass), it writes every
+    /// coordinate without zeroing `out` first (a `memset` call before a pass of 200 ns
+    /// cost the coupled panda's `gravity` about 5 %).
     #[inline(always)]
     pub(crate) fn put<const C: bool>(&self, out: &mut [T], i: usize, value: T) {
         if C {
             let (k, m, _) = self.coupling.map[i];
-            out[k] += m * value;
+            if self.coupling.coord_last[i] {
+                out[k] = m * value;
+            } else {
+                out[k] += m * value;
+            }
         } else {
             out[i] = value;
         }
@@ -469,6 +508,25 @@ impl<T: Scalar> Model<T> {
                 s.fill(T::zero());
             }
             zero_entries(s, &self.coupling.pattern);
+        }
+    }
+    /// [`Model::begin_matrix`] for the CRBA and `Mdot`: nothing to zero when they store
+    /// their entries (`Coupling::store_matrix`).
+    #[inline(always)]
+    pub(crate) fn begin_run_matrix<const C: bool>(&self, out: &mut DMatrix<T>) {
+        if C && !self.coupling.store_matrix {
+            self.begin_matrix::<C>(out);
+        }
+    }
+    /// A write of `x` to storage index `k` of a coupled matrix begun by
+    /// [`Model::begin_run_matrix`]: stored where each entry is written once
+    /// (`Coupling::store_matrix`), else added.
+    #[inline(always)]
+    pub(crate) fn write_run(&self, s: &mut [T], k: usize, x: T) {
+        if self.coupling.store_matrix {
+            s[k] = x;
+        } else {
+            s[k] += x;
         }
     }
     /// Entry `(i, j)` of a full joint matrix `X` into `out = P' X P`:
@@ -487,6 +545,33 @@ impl<T: Scalar> Model<T> {
             out.as_mut_slice()[a + b * rows] += ma * mb * value;
         } else {
             out[(i, j)] = value;
+        }
+    }
+    /// Body `i`'s diagonal entry `X_ii` of a full joint matrix into `out = P' X P` (begun
+    /// by [`Model::begin_run_matrix`]): `mult_i^2 X_ii` onto `(c_i, c_i)` by
+    /// [`Model::add_diagonal`].
+    #[inline(always)]
+    pub(crate) fn put_diagonal<const C: bool>(&self, out: &mut DMatrix<T>, i: usize, value: T) {
+        if C {
+            let m = self.coupling.map[i].1;
+            let rows = out.nrows();
+            self.add_diagonal(out.as_mut_slice(), rows, i, m * m * value);
+        } else {
+            out[(i, i)] = value;
+        }
+    }
+    /// Body `i`'s weighted diagonal term `x` onto `(c_i, c_i)` of the column-major storage
+    /// `s` (`rows` rows) of a coupled matrix begun by [`Model::begin_run_matrix`], bodies
+    /// in decreasing order: written by [`Model::write_run`] for the last body of the
+    /// coordinate (`Coupling::coord_last`), added for the others.
+    #[inline(always)]
+    pub(crate) fn add_diagonal(&self, s: &mut [T], rows: usize, i: usize, x: T) {
+        let c = self.coupling.map[i].0;
+        let k = c + c * rows;
+        if self.coupling.coord_last[i] {
+            self.write_run(s, k, x);
+        } else {
+            s[k] += x;
         }
     }
     /// The storage indices of entries `(c_i, c_j)` and `(c_j, c_i)` of a column-major
@@ -547,11 +632,16 @@ impl<T: Scalar> Model<T> {
         value: T,
     ) {
         if C {
-            let (cj, mj, _) = self.coupling.map[j];
-            let (k, l, w) = (row.coord + cj * out.nrows(), cj + row.col, row.mult * mj);
+            // A body of the plain prefix is its own coordinate with multiplier 1.
+            let (k, l, w) = if j < self.coupling.plain_prefix {
+                (row.coord + j * out.nrows(), j + row.col, row.mult)
+            } else {
+                let (cj, mj, _) = self.coupling.map[j];
+                (row.coord + cj * out.nrows(), cj + row.col, row.mult * mj)
+            };
             let s = out.as_mut_slice();
-            s[k] += w * value;
-            s[l] += w * value;
+            self.write_run(s, k, w * value);
+            self.write_run(s, l, w * value);
         } else {
             out[(row.body, j)] = value;
             out[(j, row.body)] = value;

@@ -101,8 +101,11 @@ fn urdf(finger2_mass: f64) -> String {
 /// source `g` and five followers (`ga` below `g`, `gb` and `gd` beside it, `gc` below
 /// `gb`, `ge` a slider below `gd`; multipliers -1, 1, -1, 0.7 with an offset, 0.02), one
 /// run of consecutive bodies on one coordinate whose paths all leave it at `w`; then a
-/// plain joint `h1` in another branch.
-fn gripper_urdf() -> String {
+/// plain joint `h1` in another branch. With `siblings`, `ga`, `gc` and `ge` sit on `w`
+/// too: six fingers side by side, so that each entry of `M` and `Mdot` is written once
+/// (stored, nothing zeroed first) except the run's diagonal entry.
+fn gripper_urdf(siblings: bool) -> String {
+    let on = |parent| if siblings { "w" } else { parent };
     let mut s = String::from(r#"<robot name="gripper_tree"><link name="base"/>"#);
     // (joint = child link, kind, parent, origin, axis, multiplier and offset on `g`)
     let joints = [
@@ -113,7 +116,7 @@ fn gripper_urdf() -> String {
         (
             "ga",
             "revolute",
-            "g",
+            on("g"),
             "0 0.03 0.05",
             "0 1 0",
             Some((-1.0, 0.0)),
@@ -129,7 +132,7 @@ fn gripper_urdf() -> String {
         (
             "gc",
             "revolute",
-            "gb",
+            on("gb"),
             "0 -0.03 0.05",
             "0 1 0",
             Some((-1.0, 0.0)),
@@ -145,7 +148,7 @@ fn gripper_urdf() -> String {
         (
             "ge",
             "prismatic",
-            "gd",
+            on("gd"),
             "0 0 0.04",
             "0 1 0",
             Some((0.02, 0.0)),
@@ -246,7 +249,7 @@ fn every_term_is_the_reduced_full_term() {
 
 #[test]
 fn every_term_of_a_gripper_run_is_the_reduced_full_term() {
-    let models = models_of(&gripper_urdf());
+    let models = models_of(&gripper_urdf(false));
     let names = models.0.all_joint_names();
     let coords: Vec<usize> = (0..models.0.nbodies())
         .map(|i| models.0.joint_coordinate(i).0)
@@ -255,6 +258,22 @@ fn every_term_of_a_gripper_run_is_the_reduced_full_term() {
     assert_eq!(names[3], "g");
     assert_eq!(names[9], "h1");
     assert!(coords[3..9].iter().all(|&c| c == coords[3]));
+    assert_eq!(models.0.dof(), 5);
+    every_term_reduced(models);
+}
+
+#[test]
+fn every_term_of_a_sibling_gripper_is_the_reduced_full_term() {
+    let models = models_of(&gripper_urdf(true));
+    let names = models.0.all_joint_names();
+    let coords: Vec<usize> = (0..models.0.nbodies())
+        .map(|i| models.0.joint_coordinate(i).0)
+        .collect();
+    // Bodies 3..9 share g's coordinate and are children of the wrist (body 2).
+    assert_eq!(names[3], "g");
+    assert_eq!(names[9], "h1");
+    assert!(coords[3..9].iter().all(|&c| c == coords[3]));
+    assert!((3..9).all(|i| models.0.parent(i) == Some(2)));
     assert_eq!(models.0.dof(), 5);
     every_term_reduced(models);
 }

@@ -438,9 +438,6 @@ fn pass<const C: bool>(model: &Model<f64>, terms: &mut AllTerms, q: &[f64], qd: 
             wez[i] = ez;
         });
     }
-    model.begin::<C>(&mut w.bias);
-    model.begin::<C>(&mut w.g);
-    model.begin::<C>(&mut w.mdot_z);
     model.begin_matrix::<C>(&mut w.m);
     for i in (0..n).rev() {
         let s = ws[i];

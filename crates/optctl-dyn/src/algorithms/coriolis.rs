@@ -80,16 +80,24 @@ fn coupled_backward<T: Scalar>(model: &Model<T>, data: &mut Data<T>) {
     let rows = data.c.nrows();
     let map = &model.coupling.map;
     let run_end = &model.coupling.run_end;
+    // Bodies of the plain prefix have multiplier 1: no scaling of their forces and terms.
+    let plain = model.coupling.plain_prefix;
     for i in (0..n).rev() {
         let yc = data.oycrb[i];
         let bc: CoriolisFactor<T> = data.obc[i];
         let (ji, dji) = (data.oj[i], data.odj[i]);
         let (ci, mi, _) = map[i];
-        let cf = (yc.mul_motion(&dji) + bc.apply(&ji)).scale(mi);
-        let icj = yc.mul_motion(&ji).scale(mi);
-        let bcj = bc.apply_transposed(&ji).scale(mi);
+        let (mut cf, mut icj, mut bcj) = (
+            yc.mul_motion(&dji) + bc.apply(&ji),
+            yc.mul_motion(&ji),
+            bc.apply_transposed(&ji),
+        );
+        let weigh = |x: T| if i < plain { x } else { mi * x };
+        if i >= plain {
+            (cf, icj, bcj) = (cf.scale(mi), icj.scale(mi), bcj.scale(mi));
+        }
         let s = data.c.as_mut_slice();
-        s[ci + ci * rows] += mi * ji.dot(&cf);
+        s[ci + ci * rows] += weigh(ji.dot(&cf));
         let end = model.subtree_end[i];
         let mut j = i + 1;
         while j < end {
@@ -101,8 +109,8 @@ fn coupled_backward<T: Scalar>(model: &Model<T>, data: &mut Data<T>) {
                 r += data.obcj[k];
             }
             let cj = map[j].0;
-            s[ci + cj * rows] += mi * ji.dot(&f);
-            s[cj + ci * rows] += mi * (dji.dot(&a) + ji.dot(&r));
+            s[ci + cj * rows] += weigh(ji.dot(&f));
+            s[cj + ci * rows] += weigh(dji.dot(&a) + ji.dot(&r));
             j = stop;
         }
         (data.ocf[i], data.oicj[i], data.obcj[i]) = (cf, icj, bcj);

@@ -21,7 +21,7 @@ pub fn crba<'a, T: Scalar>(model: &Model<T>, data: &'a mut Data<T>, q: &[T]) -> 
 fn crba_pass<T: Scalar, const C: bool>(model: &Model<T>, data: &mut Data<T>, q: &[T]) {
     let n = model.nbodies();
     joint_sin_cos::<_, C>(model, data, q);
-    model.begin_matrix::<C>(&mut data.m);
+    model.begin_run_matrix::<C>(&mut data.m);
     for i in 0..n {
         data.li_x[i] = joint_transform::<_, C>(model, data, q, i);
         data.ycrb[i] = model.inertias[i];
@@ -32,6 +32,9 @@ fn crba_pass<T: Scalar, const C: bool>(model: &Model<T>, data: &mut Data<T>, q: 
     let mut carried: Option<crate::spatial::Inertia<T>> = None;
     // The forces of the bodies of a run, carried to its exit body and summed.
     let mut run_sum = Force::zero();
+    // Their diagonal terms `mult_i^2 S_i' Ic_i S_i`, summed and written at the run's first
+    // body (an entry added to right after it was written costs more than the sum).
+    let mut run_diagonal = T::zero();
     for i in (0..n).rev() {
         let mut yc = data.ycrb[i];
         if let Some(c) = carried.take() {
@@ -47,13 +50,19 @@ fn crba_pass<T: Scalar, const C: bool>(model: &Model<T>, data: &mut Data<T>, q: 
             }
         }
         let mut f = model.joints[i].inertia_times_subspace(&yc);
-        model.put_entry::<C>(&mut data.m, i, i, model.joints[i].project(&f));
+        let mii = model.joints[i].project(&f);
         // Body i's coordinate, column offset and multiplier, looked up once per column.
         let row = model.put_row::<C>(data.m.nrows(), i);
         if let Some(e) = model.coupling.run_exit[i].filter(|_| C) {
+            run_diagonal += row.weight(mii);
+            if i == 0 || model.coupling.run_end[i - 1] == i {
+                model.write_run(data.m.as_mut_slice(), row.diagonal(), run_diagonal);
+                run_diagonal = T::zero();
+            }
             run_sum = run_member(model, data, &row, (i, e), f, run_sum);
             continue;
         }
+        model.put_diagonal::<C>(&mut data.m, i, mii);
         let mut j = i;
         while let Some(p) = model.parents[j] {
             f = data.li_x[j].act_force(&f);

@@ -37,7 +37,6 @@ fn gravity_pass<T: Scalar, const C: bool>(model: &Model<T>, data: &mut Data<T>, 
         data.a[i].lin = a;
         data.li_x[i] = x;
     }
-    model.begin::<C>(&mut data.g);
     for i in (0..n).rev() {
         let f = data.f[i];
         model.put::<C>(&mut data.g, i, model.joints[i].project(&f));

@@ -66,18 +66,23 @@ fn coupled_backward<T: Scalar>(model: &Model<T>, data: &mut Data<T>) {
     let n = model.nbodies();
     let rows = data.m.nrows();
     let (map, run_end) = (&model.coupling.map, &model.coupling.run_end);
-    model.begin_matrix::<true>(&mut data.m);
-    model.begin_matrix::<true>(&mut data.mdot);
+    // Bodies of the plain prefix have multiplier 1: no scaling of their forces and terms.
+    let plain = model.coupling.plain_prefix;
+    model.begin_run_matrix::<true>(&mut data.m);
+    model.begin_run_matrix::<true>(&mut data.mdot);
     for j in (0..n).rev() {
         let yc = data.oycrb[j];
         let yd = data.oydot[j];
         let (jj, djj) = (data.oj[j], data.odj[j]);
         let (cj, mj, _) = map[j];
-        let f = yc.mul_motion(&jj).scale(mj);
-        let df = (yd.apply(&jj) + yc.mul_motion(&djj)).scale(mj);
+        let (mut f, mut df) = (yc.mul_motion(&jj), yd.apply(&jj) + yc.mul_motion(&djj));
+        let weigh = |x: T| if j < plain { x } else { mj * x };
+        if j >= plain {
+            (f, df) = (f.scale(mj), df.scale(mj));
+        }
         let (sm, sd) = (data.m.as_mut_slice(), data.mdot.as_mut_slice());
-        sm[cj + cj * rows] += mj * jj.dot(&f);
-        sd[cj + cj * rows] += mj * (djj.dot(&f) + jj.dot(&df));
+        model.add_diagonal(sm, rows, j, weigh(jj.dot(&f)));
+        model.add_diagonal(sd, rows, j, weigh(djj.dot(&f) + jj.dot(&df)));
         let end = model.subtree_end[j];
         let mut i = j + 1;
         while i < end {
@@ -88,12 +93,12 @@ fn coupled_backward<T: Scalar>(model: &Model<T>, data: &mut Data<T>) {
                 b += data.oicj_rate[k];
             }
             let ci = map[i].0;
-            let (mji, dji) = (mj * jj.dot(&a), mj * (djj.dot(&a) + jj.dot(&b)));
+            let (mji, dji) = (weigh(jj.dot(&a)), weigh(djj.dot(&a) + jj.dot(&b)));
             let (k, l) = (cj + ci * rows, ci + cj * rows);
-            sm[k] += mji;
-            sm[l] += mji;
-            sd[k] += dji;
-            sd[l] += dji;
+            model.write_run(sm, k, mji);
+            model.write_run(sm, l, mji);
+            model.write_run(sd, k, dji);
+            model.write_run(sd, l, dji);
             i = stop;
         }
         (data.oicj[j], data.oicj_rate[j]) = (f, df);

@@ -77,7 +77,6 @@ fn rnea_pass<T: Scalar, const C: bool>(
         data.v[i] = v;
         data.a[i] = a;
     }
-    model.begin::<C>(&mut data.tau);
     for i in (0..n).rev() {
         let f: Force<T> = data.f[i];
         model.put::<C>(&mut data.tau, i, model.joints[i].project(&f));

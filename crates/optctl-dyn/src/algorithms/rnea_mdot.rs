@@ -279,7 +279,6 @@ fn pass<T: Scalar, const ADJOINT: bool, const C: bool>(
             ws.beta[i] = b;
         });
     }
-    model.begin::<C>(&mut data.tau);
     for i in (0..n).rev() {
         with_static_joint!(&model.joints[i], |joint| {
             let f: Force<T> = data.f[i];

@@ -265,7 +265,6 @@ fn pass<const C: bool>(
         oh[i] = inertia.mul_motion(&(v - u));
         of[i] = inertia.mul_motion(&b) + v.cross_force(&iu);
     }
-    model.begin::<C>(tau);
     for i in (0..n).rev() {
         let (f, h): (Force<f64>, Force<f64>) = (of[i], oh[i]);
         model.put::<C>(tau, i, ks[i].dot(&f) - kvs[i].dot(&h));

@@ -145,6 +145,14 @@ fn put<T: Scalar, const C: bool>(
     if C {
         // Row i of the full regressor onto its coordinate: Y_r = P' Y. Block k is written
         // once per body on the path of k; only bodies sharing a coordinate on one path add.
+        if i < model.coupling.plain_prefix && model.coupling.alone[i] {
+            // Its own coordinate with multiplier 1, and the only body of it on the path.
+            let block = &mut y[10 * k * n + i..];
+            for (p, v) in row.iter().enumerate() {
+                block[p * n] = *v;
+            }
+            return;
+        }
         let (c, m, _) = model.joint_coordinate(i);
         let block = &mut y[10 * k * n + c..];
         if model.coupling.alone[i] {
