@@ -76,6 +76,71 @@ fn mimic_mode_changes_the_coordinates() {
     }
 }
 
+/// `--compare-mimic`: both modes in one run, every timed path with the two times and
+/// their ratio; a robot without mimic joints, or with `--mimic`, is bad input.
+#[test]
+fn compare_mimic_times_both_modes() {
+    let path = repo("fixtures/corpus/panda.urdf");
+    let path = path.to_str().unwrap();
+    let o = optctl(&[
+        "bench",
+        path,
+        "--compare-mimic",
+        "--json",
+        "--samples",
+        "20",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("JSON");
+    assert_eq!(
+        (v["dof"].as_u64(), v["dof_independent"].as_u64()),
+        (Some(8), Some(9))
+    );
+    let mut want = documented_names();
+    want.sort_unstable();
+    for key in ["ns_per_call", "ns_per_call_independent", "ratio"] {
+        let mut keys: Vec<&str> = v[key]
+            .as_object()
+            .expect(key)
+            .keys()
+            .map(String::as_str)
+            .collect();
+        keys.sort_unstable();
+        assert_eq!(keys, want, "{key}");
+    }
+    for name in &want {
+        let c = v["ns_per_call"][name].as_f64().unwrap_or(f64::NAN);
+        let i = v["ns_per_call_independent"][name]
+            .as_f64()
+            .unwrap_or(f64::NAN);
+        let r = v["ratio"][name].as_f64().unwrap_or(f64::NAN);
+        assert!(
+            c > 0.0 && i > 0.0 && (r - c / i).abs() <= 1e-12 * r,
+            "{name}: {c} {i} {r}"
+        );
+    }
+    let o = optctl(&["bench", path, "--compare-mimic", "--samples", "20"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        text.contains("coupled 8 joints, independent 9 joints"),
+        "{text}"
+    );
+
+    let arm = repo("fixtures/panda_arm.urdf");
+    let o = optctl(&[
+        "bench",
+        arm.to_str().unwrap(),
+        "--compare-mimic",
+        "--samples",
+        "20",
+    ]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("no mimic joints"), "{}", stderr(&o));
+    let o = optctl(&["bench", path, "--compare-mimic", "--mimic", "independent"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+}
+
 #[test]
 fn text_table_and_scenario() {
     let path = repo("fixtures/panda_arm.urdf");

@@ -1,5 +1,5 @@
 //! `optctl bench [URDF] [--strict] [--json] [--samples N] [--scenario | --scenario-file
-//! FILE] [--runs N]`: timings of the rigid-body algorithms, the regressors and the control laws
+//! FILE] [--runs N] [--compare-mimic]`: timings of the rigid-body algorithms, the regressors and the control laws
 //! on a URDF robot (median ns per call over batches), and the wall time of a closed loop:
 //! the paper's Fig. 3 (`--scenario`) or a scenario file as written (`--scenario-file`),
 //! with the simulate time per right-hand-side evaluation.
@@ -17,7 +17,7 @@ use std::time::Instant;
 
 use clap::Args;
 
-use crate::cmd::model_args::ModelArgs;
+use crate::cmd::model_args::{MimicArg, ModelArgs};
 use nalgebra::DMatrix;
 use optctl::rng::{Rng64, SplitMix64};
 use optctl_core::synthesize;
@@ -62,6 +62,12 @@ pub struct BenchArgs {
     /// Runs of the closed loop (the median is reported).
     #[arg(long, default_value_t = 7)]
     pub runs: usize,
+    /// Time a robot with mimic joints coupled and in `independent` mode in one process:
+    /// the same motions in both, the batches of the two modes interleaved. Prints both
+    /// times and their ratio (JSON: `ns_per_call` coupled, `ns_per_call_independent`,
+    /// `ratio` = coupled / independent).
+    #[arg(long, requires = "urdf", conflicts_with_all = ["mimic", "scenario", "scenario_file"])]
+    pub compare_mimic: bool,
     #[command(flatten)]
     pub model: ModelArgs,
 }
@@ -197,8 +203,14 @@ fn median(v: &mut [f64]) -> f64 {
     }
 }
 
-/// Times the algorithms with interleaved batches: batch b runs algorithm 0, 1, ... in turn.
-fn time_interleaved(algs: &mut [Box<dyn Batch + '_>], samples: usize) -> Vec<Stat> {
+/// Times the algorithms with interleaved batches: batch b runs algorithm 0, 1, ... in turn
+/// (with `swap_pairs`, in odd rounds 1, 0, 3, 2, ...: the two members of each pair take
+/// turns going first).
+fn time_interleaved(
+    algs: &mut [Box<dyn Batch + '_>],
+    samples: usize,
+    swap_pairs: bool,
+) -> Vec<Stat> {
     let batch = samples.clamp(1, BATCH);
     let nbatch = samples.div_ceil(batch).max(1);
     let warm = samples.clamp(1, WARMUP);
@@ -207,10 +219,16 @@ fn time_interleaved(algs: &mut [Box<dyn Batch + '_>], samples: usize) -> Vec<Sta
         alg.run(&mut k[a], warm);
     }
     let mut per_call = vec![Vec::with_capacity(nbatch); algs.len()];
-    for _ in 0..nbatch {
-        for (a, alg) in algs.iter_mut().enumerate() {
+    let len = algs.len();
+    for round in 0..nbatch {
+        for slot in 0..len {
+            let a = if swap_pairs && round % 2 == 1 && (slot ^ 1) < len {
+                slot ^ 1
+            } else {
+                slot
+            };
             let t0 = Instant::now();
-            alg.run(&mut k[a], batch);
+            algs[a].run(&mut k[a], batch);
             let dt = t0.elapsed();
             per_call[a].push(dt.as_secs_f64() * 1e9 / batch as f64);
         }
@@ -256,22 +274,137 @@ fn timed_load(urdf: &Path, options: &ModelArgs) -> Result<(f64, optctl_dyn::Mode
     Ok((best, model))
 }
 
-fn bench_robot(
-    urdf: &Path,
-    samples: usize,
-    options: &ModelArgs,
-) -> Result<(UrdfDynamics, Vec<Stat>, f64), CliError> {
+/// The timed load of `urdf` as dynamics (a robot without moving joints is bad input).
+fn load_robot(urdf: &Path, options: &ModelArgs) -> Result<(UrdfDynamics, f64), CliError> {
     let (load_ms, model) = timed_load(urdf, options)?;
-    let mut dynamics = UrdfDynamics::new(model);
-    let n = dynamics.model().dof();
-    if n == 0 {
+    if model.dof() == 0 {
         return Err(CliError::input(format!(
             "{}: the robot has no moving joints",
             urdf.display()
         )));
     }
+    Ok((UrdfDynamics::new(model), load_ms))
+}
+
+fn bench_robot(
+    urdf: &Path,
+    samples: usize,
+    options: &ModelArgs,
+) -> Result<(UrdfDynamics, Vec<Stat>, f64), CliError> {
+    let (mut dynamics, load_ms) = load_robot(urdf, options)?;
     let st = states(&mut dynamics);
-    let st = &st;
+    let mut algs = algorithms(&dynamics, &st)?;
+    let stats = time_interleaved(&mut algs, samples, false);
+    drop(algs);
+    Ok((dynamics, stats, load_ms))
+}
+
+/// The states of `st` (drawn for the coupled `from`) for the same robot in `independent`
+/// mode: every joint at `q_i = mult_i q_c + offset_i` (rates `mult_i x_c`), the joints
+/// matched by name, and forward dynamics' input `tau` from `independent`'s RNEA. Both
+/// modes then time the same motions.
+fn expand_states(from: &optctl_dyn::Model, independent: &mut UrdfDynamics, st: &States) -> States {
+    let map: Vec<(usize, f64, f64)> = independent
+        .model()
+        .joint_names()
+        .iter()
+        .map(|name| {
+            let body = from
+                .all_joint_names()
+                .iter()
+                .position(|b| b == name)
+                .expect("both modes have the same joints");
+            from.joint_coordinate(body)
+        })
+        .collect();
+    let q = |x: &[f64]| -> Vec<f64> { map.iter().map(|&(c, m, o)| m * x[c] + o).collect() };
+    let rate = |x: &[f64]| -> Vec<f64> { map.iter().map(|&(c, m, _)| m * x[c]).collect() };
+    let mut out = States {
+        q: st.q.iter().map(|x| q(x)).collect(),
+        qd: st.qd.iter().map(|x| rate(x)).collect(),
+        qdd: st.qdd.iter().map(|x| rate(x)).collect(),
+        tau: Vec::with_capacity(NSTATES),
+        v: st.v.iter().map(|x| rate(x)).collect(),
+        a: st.a.iter().map(|x| rate(x)).collect(),
+        r: st
+            .r
+            .iter()
+            .map(|r| RefSample {
+                q: q(&r.q),
+                qd: rate(&r.qd),
+                qdd: rate(&r.qdd),
+            })
+            .collect(),
+    };
+    for k in 0..out.q.len() {
+        let (model, data) = independent.parts_mut();
+        let tau = rnea(model, data, &out.q[k], &out.qd[k], &out.qdd[k]).to_vec();
+        out.tau.push(tau);
+    }
+    out
+}
+
+/// `--compare-mimic`: the robot coupled and in `independent` mode, the same motions
+/// ([`expand_states`]), each algorithm's batches of the two modes interleaved in one
+/// process (their order swapped every round), so that a slow phase of the machine hits
+/// both alike. Returns the two dynamics, the two statistics and the coupled load time.
+fn compare_mimic(
+    urdf: &Path,
+    samples: usize,
+    options: &ModelArgs,
+) -> Result<CompareMimic, CliError> {
+    let coupled_args = ModelArgs {
+        mimic: MimicArg::Coupled,
+        ..options.clone()
+    };
+    let independent_args = ModelArgs {
+        mimic: MimicArg::Independent,
+        ..options.clone()
+    };
+    let (mut coupled, load_ms) = load_robot(urdf, &coupled_args)?;
+    if !coupled.model().is_coupled() {
+        return Err(CliError::input(format!(
+            "{}: --compare-mimic: the robot has no mimic joints (both modes are the same model)",
+            urdf.display()
+        )));
+    }
+    let (mut independent, _) = load_robot(urdf, &independent_args)?;
+    let st = states(&mut coupled);
+    let sti = expand_states(coupled.model(), &mut independent, &st);
+    let mut algs = Vec::with_capacity(2 * NAMES.len());
+    for (c, i) in algorithms(&coupled, &st)?
+        .into_iter()
+        .zip(algorithms(&independent, &sti)?)
+    {
+        algs.push(c);
+        algs.push(i);
+    }
+    let stats = time_interleaved(&mut algs, samples, true);
+    drop(algs);
+    let (c, i): (Vec<_>, Vec<_>) = stats.chunks_exact(2).map(|s| (s[0], s[1])).unzip();
+    Ok(CompareMimic {
+        coupled,
+        independent,
+        stats: (c, i),
+        load_ms,
+    })
+}
+
+/// What [`compare_mimic`] measured.
+struct CompareMimic {
+    coupled: UrdfDynamics,
+    independent: UrdfDynamics,
+    /// Coupled, independent.
+    stats: (Vec<Stat>, Vec<Stat>),
+    load_ms: f64,
+}
+
+/// The timed algorithms of [`NAMES`] on `dynamics` over the states `st`.
+fn algorithms<'a>(
+    dynamics: &'a UrdfDynamics,
+    st: &'a States,
+) -> Result<Vec<Box<dyn Batch + 'a>>, CliError> {
+    let n = dynamics.model().dof();
     let (wq, wr) = bench_weights(n);
     let design = synthesize(&wq, &wr, None)
         .map_err(|e| CliError::run(format!("synthesis of the benchmark weights: {e}")))?;
@@ -294,7 +427,7 @@ fn bench_robot(
     let t11 = design.scalar_t11.unwrap_or(1.0);
 
     let d = || dynamics.clone();
-    let mut algs: Vec<Box<dyn Batch + '_>> = Vec::with_capacity(NAMES.len());
+    let mut algs: Vec<Box<dyn Batch + 'a>> = Vec::with_capacity(NAMES.len());
     {
         let mut m = d();
         algs.push(Box::new(Alg(move |k| {
@@ -391,9 +524,7 @@ fn bench_robot(
             black_box((&tau, &dth));
         })));
     }
-    let stats = time_interleaved(&mut algs, samples);
-    drop(algs);
-    Ok((dynamics, stats, load_ms))
+    Ok(algs)
 }
 
 /// The closed loop to time: the embedded Fig. 3 (10 s, rtol 1e-9) or a scenario file.
@@ -520,7 +651,50 @@ pub fn run(args: &BenchArgs) -> Result<(), CliError> {
     }
     let mut out = Map::new();
     let mut text = String::new();
-    if let Some(urdf) = &args.urdf {
+    if let Some(urdf) = args.urdf.as_ref().filter(|_| args.compare_mimic) {
+        let cmp = compare_mimic(urdf, args.samples, &args.model)?;
+        let (model, independent) = (cmp.coupled.model(), cmp.independent.model());
+        let batch = args.samples.clamp(1, BATCH);
+        let nbatch = args.samples.div_ceil(batch);
+        text.push_str(&format!(
+            "robot {}: coupled {} joints, independent {} joints (the same motions); {} calls \
+             each, {nbatch} batches of {batch} interleaved, {NSTATES} states\n",
+            model.name(),
+            model.dof(),
+            independent.dof(),
+            nbatch * batch,
+        ));
+        text.push_str(&format!(
+            "{:<22} {:>12} {:>12} {:>8}\n",
+            "median ns", "coupled", "independent", "ratio"
+        ));
+        let (mut ns, mut nsi, mut ratio) = (Map::new(), Map::new(), Map::new());
+        let (mut ns_min, mut nsi_min) = (Map::new(), Map::new());
+        for ((name, c), i) in NAMES.iter().zip(&cmp.stats.0).zip(&cmp.stats.1) {
+            let r = c.median / i.median;
+            ns.insert((*name).into(), json!(c.median));
+            nsi.insert((*name).into(), json!(i.median));
+            ns_min.insert((*name).into(), json!(c.min));
+            nsi_min.insert((*name).into(), json!(i.min));
+            ratio.insert((*name).into(), json!(r));
+            text.push_str(&format!(
+                "{name:<22} {:>12.1} {:>12.1} {r:>8.3}\n",
+                c.median, i.median
+            ));
+        }
+        out.insert("robot".into(), json!(model.name()));
+        out.insert("dof".into(), json!(model.dof()));
+        out.insert("dof_independent".into(), json!(independent.dof()));
+        out.insert("samples".into(), json!(nbatch * batch));
+        out.insert("ns_per_call".into(), Value::Object(ns));
+        out.insert("ns_per_call_independent".into(), Value::Object(nsi));
+        out.insert("ratio".into(), Value::Object(ratio));
+        out.insert("min_ns_per_call".into(), Value::Object(ns_min));
+        out.insert("min_ns_per_call_independent".into(), Value::Object(nsi_min));
+        out.insert("batch".into(), json!(batch));
+        out.insert("states".into(), json!(NSTATES));
+        out.insert("load_ms".into(), json!(cmp.load_ms));
+    } else if let Some(urdf) = &args.urdf {
         let (dynamics, stats, load_ms) = bench_robot(urdf, args.samples, &args.model)?;
         let model = dynamics.model();
         let batch = args.samples.clamp(1, BATCH);
