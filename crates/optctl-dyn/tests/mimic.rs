@@ -247,35 +247,28 @@ fn every_term_is_the_reduced_full_term() {
     every_term_reduced(models(0.3));
 }
 
+/// The gripper fixture's models, its structure asserted: bodies 3..9 (g .. ge,
+/// consecutive) share g's coordinate, h1 comes after; with `siblings`, bodies 3..9 are
+/// children of the wrist (body 2), else not all of them.
+fn gripper_models(siblings: bool) -> (Model, Model, DMatrix<f64>, DVector<f64>) {
+    let models = models_of(&gripper_urdf(siblings));
+    let names = models.0.all_joint_names();
+    assert_eq!((names[3].as_str(), names[9].as_str()), ("g", "h1"));
+    let coord = |i| models.0.joint_coordinate(i).0;
+    assert!((3..9).all(|i| coord(i) == coord(3)));
+    assert_eq!((3..9).all(|i| models.0.parent(i) == Some(2)), siblings);
+    assert_eq!(models.0.dof(), 5);
+    models
+}
+
 #[test]
 fn every_term_of_a_gripper_run_is_the_reduced_full_term() {
-    let models = models_of(&gripper_urdf(false));
-    let names = models.0.all_joint_names();
-    let coords: Vec<usize> = (0..models.0.nbodies())
-        .map(|i| models.0.joint_coordinate(i).0)
-        .collect();
-    // The fixture: bodies 3..9 (g .. ge, consecutive) share g's coordinate, h1 comes after.
-    assert_eq!(names[3], "g");
-    assert_eq!(names[9], "h1");
-    assert!(coords[3..9].iter().all(|&c| c == coords[3]));
-    assert_eq!(models.0.dof(), 5);
-    every_term_reduced(models);
+    every_term_reduced(gripper_models(false));
 }
 
 #[test]
 fn every_term_of_a_sibling_gripper_is_the_reduced_full_term() {
-    let models = models_of(&gripper_urdf(true));
-    let names = models.0.all_joint_names();
-    let coords: Vec<usize> = (0..models.0.nbodies())
-        .map(|i| models.0.joint_coordinate(i).0)
-        .collect();
-    // Bodies 3..9 share g's coordinate and are children of the wrist (body 2).
-    assert_eq!(names[3], "g");
-    assert_eq!(names[9], "h1");
-    assert!(coords[3..9].iter().all(|&c| c == coords[3]));
-    assert!((3..9).all(|i| models.0.parent(i) == Some(2)));
-    assert_eq!(models.0.dof(), 5);
-    every_term_reduced(models);
+    every_term_reduced(gripper_models(true));
 }
 
 fn every_term_reduced((model, full, p, o): (Model, Model, DMatrix<f64>, DVector<f64>)) {
