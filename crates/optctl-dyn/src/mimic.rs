@@ -395,6 +395,15 @@ impl Coupling<f64> {
     }
 }
 
+impl<T: Scalar> Coupling<T> {
+    /// Whether body `i` is the first of its run (`run_end`): the last one a backward pass
+    /// reaches.
+    #[inline(always)]
+    pub(crate) fn run_starts_at(&self, i: usize) -> bool {
+        i == 0 || self.run_end[i - 1] == i
+    }
+}
+
 /// Sets `s[k] = 0` for every `k` of `entries`, four per step (a quarter of the loop
 /// overhead of one per step; the pattern is typically a few hundred scattered entries).
 #[inline(always)]
@@ -427,7 +436,7 @@ impl<T: Scalar> PutRow<T> {
     pub(crate) fn weight(&self, x: T) -> T {
         self.mult * self.mult * x
     }
-    /// The storage index of `(c_i, c_i)` (the matrix's rows are in `col = c_i rows`).
+    /// The storage index of `(c_i, c_i)` in the column-major matrix of `col`.
     #[inline(always)]
     pub(crate) fn diagonal(&self) -> usize {
         self.coord + self.col

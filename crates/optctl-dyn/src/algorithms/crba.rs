@@ -55,7 +55,7 @@ fn crba_pass<T: Scalar, const C: bool>(model: &Model<T>, data: &mut Data<T>, q: 
         let row = model.put_row::<C>(data.m.nrows(), i);
         if let Some(e) = model.coupling.run_exit[i].filter(|_| C) {
             run_diagonal += row.weight(mii);
-            if i == 0 || model.coupling.run_end[i - 1] == i {
+            if model.coupling.run_starts_at(i) {
                 model.write_run(data.m.as_mut_slice(), row.diagonal(), run_diagonal);
                 run_diagonal = T::zero();
             }
@@ -96,7 +96,7 @@ fn run_member<T: Scalar>(
         + data.li_x[j]
             .act_force(&f)
             .scale(model.joint_coordinate(i).1);
-    if i > 0 && model.coupling.run_end[i - 1] != i {
+    if !model.coupling.run_starts_at(i) {
         return sum;
     }
     let (row, mut f, mut j) = (row.unit(), sum, e);
