@@ -94,18 +94,92 @@ pub const NAMES: [&str; 11] = [
     "adaptive_step",
 ];
 
+/// `len` vectors of `n` numbers each, one after the other in one buffer: consecutive
+/// states are consecutive in memory whatever the allocator does, so every robot and both
+/// modes of `--compare-mimic` read their inputs with the same access pattern (a
+/// `Vec<Vec<f64>>` drawn state by state interleaves its vectors with the other inputs'
+/// allocations; timed after other algorithms had evicted them, the strided reads cost the
+/// coupled panda's `gravity` about a third more than the independent one's contiguous
+/// inputs).
+struct Samples {
+    n: usize,
+    data: Vec<f64>,
+}
+
+impl Samples {
+    fn new(n: usize) -> Self {
+        Samples {
+            n,
+            data: Vec::with_capacity(n * NSTATES),
+        }
+    }
+    fn push(&mut self, x: &[f64]) {
+        debug_assert_eq!(x.len(), self.n);
+        self.data.extend_from_slice(x);
+    }
+    fn len(&self) -> usize {
+        self.data.len() / self.n.max(1)
+    }
+    fn iter(&self) -> impl Iterator<Item = &[f64]> {
+        (0..self.len()).map(|k| &self[k])
+    }
+    /// `f` applied to every vector.
+    fn map(&self, n: usize, f: impl Fn(&[f64]) -> Vec<f64>) -> Samples {
+        let mut out = Samples::new(n);
+        for x in self.iter() {
+            out.push(&f(x));
+        }
+        out
+    }
+}
+
+impl std::ops::Index<usize> for Samples {
+    type Output = [f64];
+    fn index(&self, k: usize) -> &[f64] {
+        &self.data[k * self.n..(k + 1) * self.n]
+    }
+}
+
 /// The random inputs, one entry per state.
 struct States {
-    q: Vec<Vec<f64>>,
-    qd: Vec<Vec<f64>>,
-    qdd: Vec<Vec<f64>>,
+    q: Samples,
+    qd: Samples,
+    qdd: Samples,
     /// `rnea(q, qd, qdd)`, the input of forward dynamics.
-    tau: Vec<Vec<f64>>,
+    tau: Samples,
     /// A second velocity and acceleration (Slotine-Li `v, a`; paper `a, z`).
-    v: Vec<Vec<f64>>,
-    a: Vec<Vec<f64>>,
-    /// Reference samples of the control laws.
+    v: Samples,
+    a: Samples,
+    /// Reference samples of the control laws (built from [`States::reference`]).
     r: Vec<RefSample>,
+}
+
+impl States {
+    fn new(n: usize) -> Self {
+        States {
+            q: Samples::new(n),
+            qd: Samples::new(n),
+            qdd: Samples::new(n),
+            tau: Samples::new(n),
+            v: Samples::new(n),
+            a: Samples::new(n),
+            r: Vec::with_capacity(NSTATES),
+        }
+    }
+    /// The reference samples from their positions, velocities and accelerations, each
+    /// array allocated in one pass (the same allocation pattern for every model).
+    fn reference(q: &Samples, qd: &Samples, qdd: &Samples) -> Vec<RefSample> {
+        let (q, qd, qdd): (Vec<_>, Vec<_>, Vec<_>) = (
+            q.iter().map(<[f64]>::to_vec).collect(),
+            qd.iter().map(<[f64]>::to_vec).collect(),
+            qdd.iter().map(<[f64]>::to_vec).collect(),
+        );
+        q.into_iter()
+            .zip(qd)
+            .zip(qdd)
+            .map(|((q, qd), qdd)| RefSample { q, qd, qdd })
+            .collect()
+    }
 }
 
 fn states(dynamics: &mut UrdfDynamics) -> States {
@@ -129,34 +203,25 @@ fn states(dynamics: &mut UrdfDynamics) -> States {
         .collect();
     // Seeded, so every run times the same states.
     let mut rng = SplitMix64::new(12345);
-    let mut s = States {
-        q: Vec::new(),
-        qd: Vec::new(),
-        qdd: Vec::new(),
-        tau: Vec::new(),
-        v: Vec::new(),
-        a: Vec::new(),
-        r: Vec::new(),
-    };
+    let mut s = States::new(n);
+    let (mut rq, mut rqd, mut rqdd) = (Samples::new(n), Samples::new(n), Samples::new(n));
     for _ in 0..NSTATES {
         let q: Vec<f64> = bounds.iter().map(|&(lo, hi)| rng.uniform(lo, hi)).collect();
         let qd = rng.vector(n, -2.0, 2.0);
         let qdd = rng.vector(n, -2.0, 2.0);
         let (model, data) = dynamics.parts_mut();
-        let tau = rnea(model, data, &q, &qd, &qdd).to_vec();
-        let r = RefSample {
-            q: q.iter().map(|x| x + rng.uniform(-0.5, 0.5)).collect(),
-            qd: rng.vector(n, -2.0, 2.0),
-            qdd: rng.vector(n, -2.0, 2.0),
-        };
-        s.v.push(rng.vector(n, -2.0, 2.0));
-        s.a.push(rng.vector(n, -2.0, 2.0));
-        s.q.push(q);
-        s.qd.push(qd);
-        s.qdd.push(qdd);
-        s.tau.push(tau);
-        s.r.push(r);
+        s.tau.push(rnea(model, data, &q, &qd, &qdd));
+        let r: Vec<f64> = q.iter().map(|x| x + rng.uniform(-0.5, 0.5)).collect();
+        rq.push(&r);
+        rqd.push(&rng.vector(n, -2.0, 2.0));
+        rqdd.push(&rng.vector(n, -2.0, 2.0));
+        s.v.push(&rng.vector(n, -2.0, 2.0));
+        s.a.push(&rng.vector(n, -2.0, 2.0));
+        s.q.push(&q);
+        s.qd.push(&qd);
+        s.qdd.push(&qdd);
     }
+    s.r = States::reference(&rq, &rqd, &rqdd);
     s
 }
 
@@ -319,27 +384,27 @@ fn expand_states(from: &optctl_dyn::Model, independent: &mut UrdfDynamics, st: &
         .collect();
     let q = |x: &[f64]| -> Vec<f64> { map.iter().map(|&(c, m, o)| m * x[c] + o).collect() };
     let rate = |x: &[f64]| -> Vec<f64> { map.iter().map(|&(c, m, _)| m * x[c]).collect() };
+    let n = map.len();
     let mut out = States {
-        q: st.q.iter().map(|x| q(x)).collect(),
-        qd: st.qd.iter().map(|x| rate(x)).collect(),
-        qdd: st.qdd.iter().map(|x| rate(x)).collect(),
-        tau: Vec::with_capacity(NSTATES),
-        v: st.v.iter().map(|x| rate(x)).collect(),
-        a: st.a.iter().map(|x| rate(x)).collect(),
-        r: st
-            .r
-            .iter()
-            .map(|r| RefSample {
-                q: q(&r.q),
-                qd: rate(&r.qd),
-                qdd: rate(&r.qdd),
-            })
-            .collect(),
+        q: st.q.map(n, q),
+        qd: st.qd.map(n, rate),
+        qdd: st.qdd.map(n, rate),
+        tau: Samples::new(n),
+        v: st.v.map(n, rate),
+        a: st.a.map(n, rate),
+        r: Vec::new(),
     };
+    let (mut rq, mut rqd, mut rqdd) = (Samples::new(n), Samples::new(n), Samples::new(n));
+    for r in &st.r {
+        rq.push(&q(&r.q));
+        rqd.push(&rate(&r.qd));
+        rqdd.push(&rate(&r.qdd));
+    }
+    out.r = States::reference(&rq, &rqd, &rqdd);
     for k in 0..out.q.len() {
         let (model, data) = independent.parts_mut();
-        let tau = rnea(model, data, &out.q[k], &out.qd[k], &out.qdd[k]).to_vec();
-        out.tau.push(tau);
+        out.tau
+            .push(rnea(model, data, &out.q[k], &out.qd[k], &out.qdd[k]));
     }
     out
 }
@@ -767,4 +832,66 @@ pub fn run(args: &BenchArgs) -> Result<(), CliError> {
         text
     };
     write_stdout(&text)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The panda with its gripper (one mimic finger), loaded in both modes.
+    fn panda_both() -> (UrdfDynamics, UrdfDynamics) {
+        let urdf = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/corpus/panda.urdf");
+        let load = |mimic| {
+            let args = ModelArgs {
+                mimic,
+                strict: false,
+            };
+            load_robot(&urdf, &args).expect("the fixture loads").0
+        };
+        (load(MimicArg::Coupled), load(MimicArg::Independent))
+    }
+
+    #[test]
+    fn states_are_one_buffer_per_input_and_expand_onto_the_same_motions() {
+        let (mut coupled, mut independent) = panda_both();
+        let (nc, ni) = (coupled.model().dof(), independent.model().dof());
+        assert_eq!((nc, ni), (8, 9));
+        let st = states(&mut coupled);
+        let sti = expand_states(coupled.model(), &mut independent, &st);
+        for (s, n) in [(&st, nc), (&sti, ni)] {
+            for x in [&s.q, &s.qd, &s.qdd, &s.tau, &s.v, &s.a] {
+                assert_eq!((x.n, x.data.len(), x.len()), (n, n * NSTATES, NSTATES));
+                assert_eq!(&x[NSTATES - 1], &x.data[(NSTATES - 1) * n..]);
+            }
+            assert_eq!(s.r.len(), NSTATES);
+        }
+        // The independent model's torques at the expanded states reduce to the coupled
+        // model's (tau_r = P' tau): the two modes time the same motions.
+        let model = coupled.model();
+        let (mut worst, mut scale) = (0.0f64, 0.0f64);
+        for k in 0..NSTATES {
+            let mut reduced = vec![0.0; nc];
+            for (i, name) in independent.model().joint_names().iter().enumerate() {
+                let body = model
+                    .all_joint_names()
+                    .iter()
+                    .position(|b| b == name)
+                    .unwrap();
+                let (c, m, o) = model.joint_coordinate(body);
+                assert_eq!(sti.q[k][i], m * st.q[k][c] + o);
+                assert_eq!(sti.qd[k][i], m * st.qd[k][c]);
+                assert_eq!(sti.r[k].q[i], m * st.r[k].q[c] + o);
+                reduced[c] += m * sti.tau[k][i];
+            }
+            for c in 0..nc {
+                worst = worst.max((reduced[c] - st.tau[k][c]).abs());
+                scale = scale.max(st.tau[k][c].abs());
+            }
+        }
+        assert!(scale > 1.0, "torques of a real arm, {scale}");
+        assert!(
+            worst <= 1e-12 * scale,
+            "P' tau - tau_r = {worst:e} (scale {scale})"
+        );
+    }
 }
