@@ -126,6 +126,12 @@ pub(crate) struct Coupling<T: Scalar = f64> {
     /// writes then store and nothing is zeroed first (a run's diagonal entry: the CRBA sums
     /// it and writes once; `Mdot` stores the run's last body's term and adds the others).
     pub(crate) store_matrix: bool,
+    /// Per body: whether the CRBA writes its entries as without coupling. It is a body of
+    /// the plain prefix (its coordinate is its own index, multiplier 1, and so are its
+    /// ancestors'), the only body of its coordinate, and `store_matrix` holds (each entry
+    /// is written once), so its entries `(i, j)`, `(j, i)` and `(i, i)` are stored
+    /// directly, without a lookup or a test.
+    pub(crate) solo: Vec<bool>,
     /// The body whose joint is coordinate `c`.
     pub(crate) coord_body: Vec<usize>,
     /// Names of the coordinates (their joints' names).
@@ -343,6 +349,13 @@ impl Coupling<f64> {
                 coord[i - 1] != coord[i]
                     || (body_parents[i].is_some() && body_parents[i] == body_parents[i - 1])
             });
+        let mut bodies_of = vec![0usize; nc];
+        for i in 0..n {
+            bodies_of[coord[i]] += 1;
+        }
+        let solo = (0..n)
+            .map(|i| store_matrix && i < plain_prefix && bodies_of[coord[i]] == 1)
+            .collect();
         let own_trig = (0..n)
             .filter(|&i| {
                 coupled
@@ -363,6 +376,7 @@ impl Coupling<f64> {
             plain_prefix,
             coord_last,
             store_matrix,
+            solo,
             coord_body,
             limits: coord_limits,
             mimics,
@@ -386,6 +400,7 @@ impl Coupling<f64> {
             plain_prefix: self.plain_prefix,
             coord_last: self.coord_last.clone(),
             store_matrix: self.store_matrix,
+            solo: self.solo.clone(),
             coord_body: self.coord_body.clone(),
             names: self.names.clone(),
             limits: self.limits.clone(),

@@ -271,6 +271,33 @@ fn every_term_of_a_sibling_gripper_is_the_reduced_full_term() {
     every_term_reduced(gripper_models(true));
 }
 
+/// A chain of three joints whose last one follows the first (`c3 = 0.5 c1 + 0.1`): the
+/// entry `(c1, c2)` of `M_r` gets the middle body's term and the tip's, so a pass that
+/// wrote the middle body's entries as if nothing else shared them would lose one.
+#[test]
+fn every_term_of_a_chain_whose_tip_follows_its_base_is_the_reduced_full_term() {
+    let mut s = String::from(r#"<robot name="tip_follows_base"><link name="base"/>"#);
+    s += &link("c1", 1.2, [0.1, 0.0, 0.2]);
+    s += &link("c2", 0.8, [0.0, 0.1, 0.15]);
+    s += &link("c3", 0.5, [0.05, 0.02, 0.1]);
+    s += &joint("c1", "revolute", "base", "c1", "0 0 0.3", "0 0 1", "");
+    s += &joint("c2", "revolute", "c1", "c2", "0.1 0 0.3", "0 1 0", "");
+    s += &joint(
+        "c3",
+        "revolute",
+        "c2",
+        "c3",
+        "0 0.1 0.3",
+        "1 0 0",
+        r#"<mimic joint="c1" multiplier="0.5" offset="0.1"/>"#,
+    );
+    s += "</robot>";
+    let models = models_of(&s);
+    assert_eq!((models.0.dof(), models.0.nbodies()), (2, 3));
+    assert_eq!(models.0.joint_coordinate(2).0, 0);
+    every_term_reduced(models);
+}
+
 fn every_term_reduced((model, full, p, o): (Model, Model, DMatrix<f64>, DVector<f64>)) {
     let (n, nb) = (model.dof(), model.nbodies());
     let mut d = Data::new(&model);

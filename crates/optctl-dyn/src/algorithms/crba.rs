@@ -49,27 +49,47 @@ fn crba_pass<T: Scalar, const C: bool>(model: &Model<T>, data: &mut Data<T>, q: 
                 data.ycrb[p] += yp;
             }
         }
-        let mut f = model.joints[i].inertia_times_subspace(&yc);
+        let f = model.joints[i].inertia_times_subspace(&yc);
         let mii = model.joints[i].project(&f);
-        // Body i's coordinate, column offset and multiplier, looked up once per column.
-        let row = model.put_row::<C>(data.m.nrows(), i);
-        if let Some(e) = model.coupling.run_exit[i].filter(|_| C) {
-            run_diagonal += row.weight(mii);
-            if model.coupling.run_starts_at(i) {
-                model.write_run(data.m.as_mut_slice(), row.diagonal(), run_diagonal);
-                run_diagonal = T::zero();
+        if C && !model.coupling.solo[i] {
+            // Body i's coordinate, column offset and multiplier, looked up once per column.
+            let row = model.put_row::<C>(data.m.nrows(), i);
+            if let Some(e) = model.coupling.run_exit[i] {
+                run_diagonal += row.weight(mii);
+                if model.coupling.run_starts_at(i) {
+                    model.write_run(data.m.as_mut_slice(), row.diagonal(), run_diagonal);
+                    run_diagonal = T::zero();
+                }
+                run_sum = run_member(model, data, &row, (i, e), f, run_sum);
+                continue;
             }
-            run_sum = run_member(model, data, &row, (i, e), f, run_sum);
-            continue;
+            model.put_diagonal::<C>(&mut data.m, i, mii);
+            to_root::<T, C>(model, data, &row, i, f);
+        } else {
+            // Without coupling, or a body whose entries are as without (`Coupling::solo`).
+            model.put_diagonal::<false>(&mut data.m, i, mii);
+            let row = model.put_row::<false>(data.m.nrows(), i);
+            to_root::<T, false>(model, data, &row, i, f);
         }
-        model.put_diagonal::<C>(&mut data.m, i, mii);
-        let mut j = i;
-        while let Some(p) = model.parents[j] {
-            f = data.li_x[j].act_force(&f);
-            j = p;
-            let mij = model.joints[j].project(&f);
-            model.put_symmetric_from::<C>(&mut data.m, &row, j, mij);
-        }
+    }
+}
+
+/// The entries `M_ij = M_ji = S_j' F` of body `i`'s column for every ancestor `j`, with
+/// `F = Ic_i S_i` carried up the path (`F <- pXj F`).
+#[inline(always)]
+fn to_root<T: Scalar, const C: bool>(
+    model: &Model<T>,
+    data: &mut Data<T>,
+    row: &PutRow<T>,
+    i: usize,
+    mut f: Force<T>,
+) {
+    let mut j = i;
+    while let Some(p) = model.parents[j] {
+        f = data.li_x[j].act_force(&f);
+        j = p;
+        let mij = model.joints[j].project(&f);
+        model.put_symmetric_from::<C>(&mut data.m, row, j, mij);
     }
 }
 
