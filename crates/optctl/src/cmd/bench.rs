@@ -163,7 +163,7 @@ impl States {
             tau: Samples::new(n),
             v: Samples::new(n),
             a: Samples::new(n),
-            r: Vec::with_capacity(NSTATES),
+            r: Vec::new(),
         }
     }
     /// The reference samples from their positions, velocities and accelerations, each
@@ -385,6 +385,12 @@ fn expand_states(from: &optctl_dyn::Model, independent: &mut UrdfDynamics, st: &
     let q = |x: &[f64]| -> Vec<f64> { map.iter().map(|&(c, m, o)| m * x[c] + o).collect() };
     let rate = |x: &[f64]| -> Vec<f64> { map.iter().map(|&(c, m, _)| m * x[c]).collect() };
     let n = map.len();
+    let (mut rq, mut rqd, mut rqdd) = (Samples::new(n), Samples::new(n), Samples::new(n));
+    for r in &st.r {
+        rq.push(&q(&r.q));
+        rqd.push(&rate(&r.qd));
+        rqdd.push(&rate(&r.qdd));
+    }
     let mut out = States {
         q: st.q.map(n, q),
         qd: st.qd.map(n, rate),
@@ -392,15 +398,8 @@ fn expand_states(from: &optctl_dyn::Model, independent: &mut UrdfDynamics, st: &
         tau: Samples::new(n),
         v: st.v.map(n, rate),
         a: st.a.map(n, rate),
-        r: Vec::new(),
+        r: States::reference(&rq, &rqd, &rqdd),
     };
-    let (mut rq, mut rqd, mut rqdd) = (Samples::new(n), Samples::new(n), Samples::new(n));
-    for r in &st.r {
-        rq.push(&q(&r.q));
-        rqd.push(&rate(&r.qd));
-        rqdd.push(&rate(&r.qdd));
-    }
-    out.r = States::reference(&rq, &rqd, &rqdd);
     for k in 0..out.q.len() {
         let (model, data) = independent.parts_mut();
         out.tau
